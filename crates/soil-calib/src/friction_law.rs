@@ -336,6 +336,7 @@ pub struct TablePoint {
 /// A friction law as data, as read from and written to RON. Not yet validated: call
 /// [`FrictionLawSpec::validate`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum FrictionLawSpec {
     /// Gu et al. (2022) eq. 10, range 5–40 %.
     Gu2022Eq10,
@@ -397,7 +398,7 @@ fn invalid(
 pub enum FrictionLawError {
     /// The text is not valid RON for a [`FrictionLawSpec`].
     #[error(
-        "{source_name}:{line}:{col}: not a friction law: {message}; expected one of \
+        "{source_name}:{line}:{col}: not a friction law: {message}; the accepted forms are \
          `Gu2022Eq10`, `Polynomial(coefficients: [..], w_min_pct: .., w_max_pct: ..)`, \
          `Table(points: [(w_pct: .., mu: ..), ..])`, `Constant(mu: ..)`"
     )]
