@@ -76,7 +76,10 @@ impl FrictionValue {
     }
 }
 
-/// A calibrated range of gravimetric-style water content in percent, w = 100·θ.
+/// A calibrated range of water content in percent, w = 100·θ with θ volumetric.
+///
+/// The paper does not say whether its w is gravimetric or volumetric; this crate reads it
+/// as 100·θ, consistent with its θ_s = 0.4 (Table 1) and wettest group of 40 %.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WaterRange {
     /// Lower end, %.

@@ -472,6 +472,30 @@ pub struct Calibration {
     pub chart: FitChart,
 }
 
+impl Calibration {
+    /// The fitted law as RON, preceded by `//` comment lines saying where it came from
+    /// (`source_name`, degree, R², the groups' μ); [`FrictionLawSpec::load_ron_str`] reads
+    /// it back (RON allows comments).
+    pub fn law_ron_string(&self, source_name: &str) -> Result<String, crate::FrictionLawError> {
+        let mut out = format!(
+            "// Friction law μ(w), w in %, fitted by soil-calib to {source_name}:\n\
+             // degree {}, R² = {}, {} water-content groups (w %: μ):\n",
+            self.fit.degree(),
+            self.fit.r_squared,
+            self.groups.len()
+        );
+        for g in &self.groups {
+            out.push_str(&format!(
+                "//   {}: {} (spread over the normal stresses {})\n",
+                g.water_content_pct, g.mu, g.mu_spread
+            ));
+        }
+        out.push_str(&self.law.to_ron_string()?);
+        out.push('\n');
+        Ok(out)
+    }
+}
+
 /// Why a calibration failed.
 #[derive(Debug, thiserror::Error)]
 pub enum CalibrationError<E: std::error::Error + 'static> {

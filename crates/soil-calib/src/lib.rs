@@ -16,6 +16,37 @@
 //!    implement, the bracketed root finder for μ, and [`calibrate`]: lab table → μ per
 //!    water content → fitted law + chart data ([`fit_chart`]).
 //!
+//! ## How the DEM half plugs in
+//!
+//! The virtual direct shear test implements [`ShearStrengthOracle`]; `cargo xtask
+//! calibrate` then reads a [`LabTable`], calls [`calibrate`], writes
+//! [`Calibration::law_ron_string`] and hands [`Calibration::chart`] to the report crate.
+//! Here with an analytic stand-in for the shear box (τ_f = 1 kPa + σ·μ, the forward
+//! relation of `data/lab/synthetic_direct_shear.csv`):
+//!
+//! ```
+//! use soil_calib::{calibrate, CalibrationSettings, FrictionLaw, FrictionLawSpec, LabTable,
+//!                  ShearStrengthOracle};
+//!
+//! struct StandIn;
+//! impl ShearStrengthOracle for StandIn {
+//!     type Error = std::convert::Infallible;
+//!     fn peak_shear_strength_pa(&mut self, mu: f64, sigma_pa: f64) -> Result<f64, Self::Error> {
+//!         Ok(1e3 + sigma_pa * mu)
+//!     }
+//! }
+//!
+//! let csv = "water_content_pct,normal_stress_kpa,shear_strength_kpa\n\
+//!            10,50,28.28\n10,100,55.56\n20,50,31.28\n20,100,61.56\n30,50,30.28\n30,100,59.56\n";
+//! let table = LabTable::parse_str(csv, "lab.csv")?;
+//! let cal = calibrate(&table, &mut StandIn, &CalibrationSettings::default())?;
+//! let ron = cal.law_ron_string("lab.csv")?;
+//! let law = FrictionLawSpec::load_ron_str(&ron, "fitted.ron")?;
+//! // Eq. 10 at 20 %: −0.16 + 0.36 + 0.4056.
+//! assert!((law.mu_at(0.20).mu - 0.6056).abs() < 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! SI inside: stresses in Pa, water content as θ (0..1) at the [`FrictionLaw`] call and
 //! as w in % (= 100·θ) where the paper uses it, always named `_pct`. No DEM dependency.
 

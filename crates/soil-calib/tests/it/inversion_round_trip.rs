@@ -122,6 +122,10 @@ fn the_fitted_law_round_trips_through_ron_and_feeds_a_chart() {
     let text = cal.law.to_ron_string().unwrap();
     let back = FrictionLawSpec::load_ron_str(&text, "fitted.ron").unwrap();
     assert_eq!(back.spec(), &cal.law);
+    let commented = cal.law_ron_string("round-trip.csv").unwrap();
+    assert!(commented.starts_with("// Friction law μ(w), w in %, fitted by soil-calib to round-trip.csv:\n// degree 2, R² = "), "{commented}");
+    let back2 = FrictionLawSpec::load_ron_str(&commented, "fitted.ron").unwrap();
+    assert_eq!(back2.spec(), &cal.law);
     for w in [5.0, 12.5, 22.5, 40.0] {
         assert_eq!(
             back.mu_at(w / 100.0).mu,
