@@ -1,0 +1,255 @@
+//! Implicit stepping: backward Euler with the mass-conservative modified Picard iteration
+//! of Celia, Bouloutas & Zarba (1990), on the network.
+//!
+//! Backward Euler of eqs. 2/6 in mixed form: find θ* with
+//!
+//! ```text
+//! Rᵢ(θ*) = Vᵢ(θᵢ* − θᵢⁿ) − Δt·(Σⱼ Q_ij(θ*) + boundaryᵢ(θ*) + rainᵢ) = 0.
+//! ```
+//!
+//! Each Picard iteration freezes the conductances at the iterate θᵏ and solves a
+//! symmetric M-matrix system with preconditioned conjugate gradients:
+//!
+//! - `richards`: unknown δh, `(Vᵢ·Cᵢ)·δhᵢ + Δt·Σⱼ K_ij G_ij (δhᵢ − δhⱼ) + Δt·Σ_b K_b G_b δhᵢ = −Rᵢ`
+//!   with Cᵢ = dθ/dh (regularised, [`crate::van_genuchten`]); then
+//!   `θᵢᵏ⁺¹ = θᵢᵏ + θ(hᵢᵏ + δhᵢ) − θ(hᵢᵏ)`, the modified Picard update whose residual is
+//!   the θ-form (hence mass-conservative);
+//! - diffusion laws: unknown δθ, `Vᵢ·δθᵢ + Δt·Σⱼ c_ij (δθᵢ − δθⱼ) + Δt·c_b δθᵢ = −Rᵢ`.
+//!
+//! Iterates are clamped to [θr, θs]. A node at θs whose residual asks for more water (or at
+//! θr asking for less) counts as converged: the excess becomes overflow, the deficit is
+//! caught by the outflow limiter. Convergence is `maxᵢ |Rᵢ|/Vᵢ ≤ tolerance_theta`.
+//!
+//! Exact conservation: once converged, the step is *applied* in flux form with the fluxes
+//! evaluated at θ* (`θⁿ⁺¹ = θⁿ + Δt·net(θ*)/V`, the same conservative update as the explicit
+//! scheme), so the mass balance closes to round-off however loose the tolerance; θⁿ⁺¹
+//! differs from θ* by at most the tolerance.
+//!
+//! Step control: a step that does not converge in `max_iterations` is halved (down to
+//! `min_dt_s`, then [`HydroError::ImplicitNotConverged`]); one that converges in at most 5
+//! iterations lets the next grow by `growth` up to `max_dt_s`. Steps are cut at
+//! hyetograph changes. The linear solves run on one thread, so results are bitwise
+//! independent of the thread count.
+
+use crate::boundary::BoundaryKind;
+use crate::error::HydroError;
+use crate::explicit::check_dt;
+use crate::flux_law::{harmonic_mean, FluxLaw};
+use crate::model::{AdvanceReport, HydroModel};
+
+impl HydroModel {
+    /// One backward-Euler step of `dt_s`; returns the Picard iterations used. On failure
+    /// the state is unchanged.
+    pub fn step_implicit(&mut self, dt_s: f64) -> Result<usize, HydroError> {
+        check_dt(dt_s)?;
+        let settings = self.config.implicit;
+        let n = self.theta.len();
+        let theta_n = self.theta.clone();
+        let mut iterate = theta_n.clone();
+        let mut residual = vec![0.0; n];
+        let mut diag = vec![0.0; n];
+        let mut coef = vec![0.0; self.geo.edge_i.len()];
+        let mut x = vec![0.0; n];
+        let mut worst = f64::INFINITY;
+        for it in 0..settings.max_iterations {
+            self.evaluate(&iterate);
+            worst = 0.0;
+            for i in 0..n {
+                let mut r = self.geo.volume_m3[i] * (iterate[i] - theta_n[i]) - dt_s * self.scratch.sum[i].net;
+                if (iterate[i] >= self.geo.theta_s[i] && r < 0.0) || (iterate[i] <= self.geo.theta_r[i] && r > 0.0) {
+                    r = 0.0;
+                }
+                residual[i] = -r;
+                worst = f64::max(worst, r.abs() / self.geo.volume_m3[i]);
+            }
+            if worst <= settings.tolerance_theta {
+                // Fluxes in the scratch are those at θ*: apply them conservatively.
+                self.apply(dt_s);
+                return Ok(it + 1);
+            }
+            self.assemble(dt_s, &mut diag, &mut coef);
+            x.iter_mut().for_each(|v| *v = 0.0);
+            pcg(&diag, &self.geo.edge_i, &self.geo.edge_j, &coef, &residual, &mut x, 1e-12, 4 * n + 100);
+            let richards = matches!(self.config.flux_law, FluxLaw::Richards { .. });
+            for i in 0..n {
+                let soil = self.soil(i);
+                let dtheta = if richards {
+                    let h = self.scratch.node[i].h;
+                    soil.theta_of_head(h + x[i]) - soil.theta_of_head(h)
+                } else {
+                    x[i]
+                };
+                let t = iterate[i] + dtheta;
+                iterate[i] = if t.is_finite() { t.clamp(self.geo.theta_r[i], self.geo.theta_s[i]) } else { iterate[i] };
+            }
+        }
+        Err(HydroError::ImplicitNotConverged { time_s: self.time_s, dt_s, residual: worst })
+    }
+
+    /// Diagonal and edge coefficients of the Picard system at the last evaluation.
+    fn assemble(&self, dt: f64, diag: &mut [f64], coef: &mut [f64]) {
+        let geo = &self.geo;
+        let sc = &self.scratch;
+        match self.config.flux_law {
+            FluxLaw::Richards { mean } => {
+                for i in 0..diag.len() {
+                    diag[i] = geo.volume_m3[i] / sc.node[i].dh;
+                }
+                for e in 0..coef.len() {
+                    let (i, j) = (geo.edge_i[e] as usize, geo.edge_j[e] as usize);
+                    let (ni, nj) = (&sc.node[i], &sc.node[j]);
+                    coef[e] = dt * mean.combine(ni.k, nj.k, ni.h, nj.h + geo.edge_dz_m[e]) * geo.edge_g_m[e];
+                }
+                for link in &self.links {
+                    if let BoundaryKind::FixedHead { h_m } = link.kind {
+                        let i = link.node;
+                        let soil = self.soil(i);
+                        let kb = soil.conductivity_m_per_s(soil.theta_of_head(h_m));
+                        let ni = &sc.node[i];
+                        let k = mean.combine(ni.k, kb, ni.h + geo.z_m[i], h_m + link.face_height_m);
+                        diag[i] += dt * k * link.area_m2 / link.distance_m;
+                    }
+                }
+            }
+            law => {
+                diag.copy_from_slice(&geo.volume_m3);
+                for e in 0..coef.len() {
+                    coef[e] = dt * sc.edge[e].c;
+                }
+                for link in &self.links {
+                    if let BoundaryKind::FixedHead { h_m } = link.kind {
+                        let i = link.node;
+                        let soil = self.soil(i);
+                        let tb = soil.theta_of_head(h_m);
+                        let db = match law {
+                            FluxLaw::ConstantDiffusivity { d_m2_per_s } => d_m2_per_s,
+                            _ => soil.diffusivity_m2_per_s(tb),
+                        };
+                        let di = if geo.w_m2[i] > 0.0 { sc.node[i].dw / geo.w_m2[i] } else { 0.0 };
+                        diag[i] += dt * harmonic_mean(db, di) * link.area_m2 / link.distance_m;
+                    }
+                }
+            }
+        }
+    }
+
+    pub(crate) fn advance_implicit(&mut self, interval_s: f64) -> Result<AdvanceReport, HydroError> {
+        let t_end = self.time_s + interval_s;
+        let s = self.config.implicit;
+        let mut rep = AdvanceReport { min_dt_s: f64::INFINITY, ..Default::default() };
+        self.implicit_dt_s = self.implicit_dt_s.clamp(s.min_dt_s, s.max_dt_s);
+        while self.time_s < t_end {
+            let (dt, landing) = self.cut_step(self.implicit_dt_s, t_end);
+            match self.step_implicit(dt) {
+                Ok(iters) => {
+                    if let Some(target) = landing {
+                        self.time_s = target;
+                    }
+                    rep.steps += 1;
+                    rep.iterations += iters;
+                    rep.min_dt_s = rep.min_dt_s.min(dt);
+                    rep.max_dt_s = rep.max_dt_s.max(dt);
+                    if iters <= 5 && dt >= self.implicit_dt_s * (1.0 - 1e-12) {
+                        self.implicit_dt_s = (self.implicit_dt_s * s.growth).min(s.max_dt_s);
+                    }
+                }
+                Err(e) => {
+                    if dt <= s.min_dt_s {
+                        return Err(e);
+                    }
+                    rep.rejected_steps += 1;
+                    self.implicit_dt_s = (0.5 * dt).max(s.min_dt_s);
+                }
+            }
+        }
+        if rep.steps == 0 {
+            rep.min_dt_s = 0.0;
+        }
+        Ok(rep)
+    }
+}
+
+/// Jacobi-preconditioned conjugate gradients for `A x = b` with
+/// `(A x)ᵢ = diagᵢ xᵢ + Σ_e coef_e (xᵢ − x_other)` (symmetric positive definite when
+/// diag > 0). Sequential; returns the iterations used.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn pcg(diag: &[f64], ei: &[u32], ej: &[u32], coef: &[f64], b: &[f64], x: &mut [f64], rel_tol: f64, max_it: usize) -> usize {
+    let n = diag.len();
+    let apply = |v: &[f64], out: &mut [f64]| {
+        for i in 0..n {
+            out[i] = diag[i] * v[i];
+        }
+        for e in 0..coef.len() {
+            let (i, j) = (ei[e] as usize, ej[e] as usize);
+            let f = coef[e] * (v[i] - v[j]);
+            out[i] += f;
+            out[j] -= f;
+        }
+    };
+    let mut pre = diag.to_vec();
+    for e in 0..coef.len() {
+        pre[ei[e] as usize] += coef[e];
+        pre[ej[e] as usize] += coef[e];
+    }
+    for p in pre.iter_mut() {
+        *p = if *p > 0.0 { 1.0 / *p } else { 1.0 };
+    }
+    let mut r = vec![0.0; n];
+    apply(x, &mut r);
+    for i in 0..n {
+        r[i] = b[i] - r[i];
+    }
+    let bnorm = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if bnorm == 0.0 {
+        return 0;
+    }
+    let mut z: Vec<f64> = (0..n).map(|i| pre[i] * r[i]).collect();
+    let mut p = z.clone();
+    let mut ap = vec![0.0; n];
+    let mut rz: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
+    for it in 0..max_it {
+        apply(&p, &mut ap);
+        let pap: f64 = p.iter().zip(&ap).map(|(a, b)| a * b).sum();
+        if !(pap > 0.0) {
+            return it;
+        }
+        let alpha = rz / pap;
+        for i in 0..n {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * ap[i];
+        }
+        let rnorm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if rnorm <= rel_tol * bnorm {
+            return it + 1;
+        }
+        for i in 0..n {
+            z[i] = pre[i] * r[i];
+        }
+        let rz_new: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
+        let beta = rz_new / rz;
+        rz = rz_new;
+        for i in 0..n {
+            p[i] = z[i] + beta * p[i];
+        }
+    }
+    max_it
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pcg_solves_a_small_laplacian() {
+        // 3 nodes in a chain, diag 1, coefficients 2: A = [[3,-2,0],[-2,5,-2],[0,-2,3]].
+        let diag = [1.0, 1.0, 1.0];
+        let (ei, ej, c) = ([0u32, 1], [1u32, 2], [2.0, 2.0]);
+        let b = [1.0, 2.0, 3.0];
+        let mut x = [0.0; 3];
+        pcg(&diag, &ei, &ej, &c, &b, &mut x, 1e-14, 50);
+        let ax = [3.0 * x[0] - 2.0 * x[1], -2.0 * x[0] + 5.0 * x[1] - 2.0 * x[2], -2.0 * x[1] + 3.0 * x[2]];
+        for k in 0..3 {
+            assert!((ax[k] - b[k]).abs() < 1e-12, "{ax:?}");
+        }
+    }
+}

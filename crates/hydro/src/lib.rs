@@ -1,0 +1,47 @@
+//! hydro: moisture transfer on a particle network (Gu et al. 2022, sections 2.1 and 2.3),
+//! corrected and extended.
+//!
+//! Every node (particle) carries a volumetric water content θᵢ in its equivalent continuous
+//! volume Vᵢ; water moves along edges (contacts). hydro sees the particles only through the
+//! [`Network`] trait, so it runs on lattices in tests and on DEM contacts in scenarios.
+//!
+//! - [`van_genuchten`]: retention θ(h), h(θ), Mualem K(θ), D(θ) of eq. 3, Table 1 readings,
+//!   regularisation of the singular ends;
+//! - [`network`]: the [`Network`] trait and the owned [`OwnedNetwork`] (columns, lattices);
+//! - [`flux_law`]: the `paper` law (eqs. 4–6, harmonic eq. 5) and the `richards` law;
+//! - [`model`]: [`HydroModel`], state and the conservative update; [`explicit`] and
+//!   [`implicit`] stepping;
+//! - [`hyetograph`], [`boundary`], [`mass_balance`]: rain, boundary faces, bookkeeping;
+//! - [`seepage`]: hydraulic gradient and seepage force (eqs. 7–8);
+//! - [`column`]: the 1-D column tool behind `examples/column.rs`.
+//!
+//! A coupling loop builds a [`HydroModel`] on the frozen contact network, calls
+//! [`HydroModel::set_rain`] with the surface nodes and their catchment areas, then each
+//! interval [`HydroModel::advance`], and reads [`HydroModel::theta`],
+//! [`HydroModel::seepage_forces_n`] and [`HydroModel::mass_balance`]; after the contacts
+//! change, [`HydroModel::set_network`] keeps θ and the balance.
+//!
+//! Determinism: results are bitwise identical for any rayon thread count (see [`model`]).
+
+pub mod boundary;
+pub mod column;
+pub mod error;
+pub mod explicit;
+pub mod flux_law;
+pub mod hyetograph;
+pub mod implicit;
+pub mod mass_balance;
+pub mod model;
+pub mod network;
+pub mod seepage;
+pub mod van_genuchten;
+
+pub use boundary::{BoundaryKind, BoundaryLink};
+pub use error::HydroError;
+pub use flux_law::{ConductivityMean, FluxLaw};
+pub use hyetograph::Hyetograph;
+pub use mass_balance::MassBalance;
+pub use model::{AdvanceReport, ExplicitSettings, HydroConfig, HydroModel, ImplicitSettings, OverflowPolicy, Scheme, StepLimit};
+pub use network::{Edge, Network, OwnedNetwork};
+pub use seepage::{SeepageDirection, GAMMA_W_N_PER_M3};
+pub use van_genuchten::{Hydraulics, Table1Reading, VanGenuchten, VanGenuchtenParams};

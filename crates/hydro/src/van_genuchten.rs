@@ -1,0 +1,523 @@
+//! van Genuchten retention, Mualem conductivity and the diffusivity of eq. 3.
+//!
+//! Effective saturation and retention (eq. 9 of Gu et al. 2022; van Genuchten 1980):
+//!
+//! ```text
+//! Se = (θ − θr) / (θs − θr) = [1 + (α|h|)ⁿ]^(−m)      (h < 0),   Se = 1 (h ≥ 0)
+//! |h|(Se) = (Se^(−1/m) − 1)^(1/n) / α
+//! ```
+//!
+//! Mualem conductivity with tortuosity exponent l = 1/2:
+//!
+//! ```text
+//! K(Se) = Ks · Se^l · [1 − (1 − Se^(1/m))^m]²
+//! ```
+//!
+//! Diffusivity D = K · dh/dθ, with
+//!
+//! ```text
+//! dh/dθ = x · (x − 1)^(1/n − 1) / (α n m (θs − θr) Se),   x = Se^(−1/m)
+//! ```
+//!
+//! When m = 1 − 1/n this is exactly eq. 3 of the paper,
+//! `D = (1−m) Ks / (α m (θs−θr)) · Se^(1/2 − 1/m) · [(1 − Se^(1/m))^(−m) + (1 − Se^(1/m))^m − 2]`,
+//! which [`VanGenuchten::diffusivity_eq3_m2_per_s`] evaluates literally (a unit test checks
+//! the two agree). With an independent m the Mualem closed form is an approximation (as in
+//! the paper); D is still K·dh/dθ so that the `paper` and `richards` flux laws describe the
+//! same soil.
+//!
+//! # Table 1 of the paper
+//!
+//! Table 1 prints "α, m, n = 1.76, 4.53, 0.22", unusable as printed (m must lie in (0, 1)).
+//! Since 4.53 × 0.22 ≈ 1 one number was derived from the other; the two consistent readings
+//! are [`Table1Reading::A`] (n = 4.53, m = 1 − 1/n = 0.779) and [`Table1Reading::B`]
+//! (m = 0.22, n = 1/(1 − m) = 1.282). The printed triple is refused by
+//! [`VanGenuchtenParams::build`] with an error naming both readings.
+//!
+//! # Regularisation of the singular ends
+//!
+//! - **Se → 1**: dh/dθ and D diverge. Derivatives (dh/dθ, D, dK/dθ) are evaluated at
+//!   Se clamped to at most `se_max` (default [`DEFAULT_SE_MAX`] = 1 − 1e-6), so they stay
+//!   finite; h and K themselves are exact up to Se = 1 (h = 0, K = Ks).
+//! - **Se → 0**: |h| → ∞ and D → 0. Suction is capped at `suction_cap_m` (default
+//!   [`DEFAULT_SUCTION_CAP_M`] = 1e4 m of water, HYDRUS's usual `hCritA` of 10⁶ cm); below
+//!   the matching saturation `se_min = Se(−suction_cap_m)` the head stays at −suction_cap_m
+//!   (so the head-driven flux between two such nodes vanishes) and derivatives are those at
+//!   `se_min`, an upper bound used for step limits.
+
+use crate::error::HydroError;
+
+/// Default upper cap on Se used for the derivatives dh/dθ, D and dK/dθ.
+pub const DEFAULT_SE_MAX: f64 = 1.0 - 1e-6;
+/// Default cap on suction |h|, m of water.
+pub const DEFAULT_SUCTION_CAP_M: f64 = 1.0e4;
+/// Mualem's tortuosity–connectivity exponent l.
+pub const MUALEM_L: f64 = 0.5;
+
+/// The two consistent readings of the paper's Table 1 triple "α, m, n = 1.76, 4.53, 0.22".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Table1Reading {
+    /// n = 4.53, m = 1 − 1/n = 0.779 (sand-like, steep retention curve).
+    A,
+    /// m = 0.22, n = 1/(1 − m) = 1.282 (clay-like, flat retention curve).
+    B,
+}
+
+/// Unvalidated van Genuchten–Mualem parameters as a user writes them (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VanGenuchtenParams {
+    /// Residual volumetric water content θr, in [0, θs).
+    pub theta_r: f64,
+    /// Saturated volumetric water content θs, in (θr, 1].
+    pub theta_s: f64,
+    /// Inverse air-entry scale α, 1/m, > 0.
+    pub alpha_per_m: f64,
+    /// Shape exponent n, > 1.
+    pub n: f64,
+    /// Shape exponent m: `None` applies the Mualem constraint m = 1 − 1/n, `Some(x)` sets it
+    /// independently (must lie in (0, 1)).
+    pub m: Option<f64>,
+    /// Saturated hydraulic conductivity Ks, m/s, > 0.
+    pub ks_m_per_s: f64,
+}
+
+impl VanGenuchtenParams {
+    /// The paper's Table 1 soil (θs = 0.4, θr = 0.008, Ks = 2.46e-6 m/s, α = 1.76 1/m) in one
+    /// of the two consistent readings of its (α, m, n) triple.
+    pub fn table1(reading: Table1Reading) -> Self {
+        let (n, m) = match reading {
+            Table1Reading::A => (4.53, None),
+            Table1Reading::B => (1.0 / (1.0 - 0.22), Some(0.22)),
+        };
+        Self { theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n, m, ks_m_per_s: 2.46e-6 }
+    }
+
+    /// The paper's Table 1 triple exactly as printed (m = 4.53, n = 0.22). [`Self::build`]
+    /// refuses it; it exists so that the refusal can be shown and tested.
+    pub fn table1_as_printed() -> Self {
+        Self { theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n: 0.22, m: Some(4.53), ks_m_per_s: 2.46e-6 }
+    }
+
+    /// Validates the parameters and builds the soil with default regularisation.
+    pub fn build(&self) -> Result<VanGenuchten, HydroError> {
+        VanGenuchten::new(*self)
+    }
+}
+
+/// A validated van Genuchten–Mualem soil with its regularisation caps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VanGenuchten {
+    theta_r: f64,
+    theta_s: f64,
+    alpha_per_m: f64,
+    n: f64,
+    m: f64,
+    ks_m_per_s: f64,
+    se_max: f64,
+    suction_cap_m: f64,
+    se_min: f64,
+}
+
+/// Hydraulic state of one node: everything the flux laws and step limits need, computed
+/// from θ with shared powers.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Hydraulics {
+    /// Pressure head h, m (≤ 0).
+    pub h_m: f64,
+    /// Conductivity K, m/s.
+    pub k_m_per_s: f64,
+    /// dh/dθ, m (> 0, regularised).
+    pub dh_dtheta_m: f64,
+    /// dK/dθ, m/s (≥ 0, regularised).
+    pub dk_dtheta_m_per_s: f64,
+}
+
+fn invalid(field: &'static str, value: f64, reason: impl Into<String>) -> HydroError {
+    HydroError::InvalidSoil { field, value, reason: reason.into() }
+}
+
+impl VanGenuchten {
+    /// Validates `p` and builds the soil with the default caps [`DEFAULT_SE_MAX`] and
+    /// [`DEFAULT_SUCTION_CAP_M`].
+    pub fn new(p: VanGenuchtenParams) -> Result<Self, HydroError> {
+        let finite = |field, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(invalid(field, v, "must be a finite number"))
+            }
+        };
+        finite("theta_r", p.theta_r)?;
+        finite("theta_s", p.theta_s)?;
+        finite("alpha_per_m", p.alpha_per_m)?;
+        finite("n", p.n)?;
+        finite("ks_m_per_s", p.ks_m_per_s)?;
+        if p.theta_r < 0.0 {
+            return Err(invalid("theta_r", p.theta_r, "residual water content must be >= 0"));
+        }
+        if p.theta_s > 1.0 || p.theta_s <= 0.0 {
+            return Err(invalid("theta_s", p.theta_s, "saturated water content must lie in (0, 1] (volumetric)"));
+        }
+        if p.theta_r >= p.theta_s {
+            return Err(invalid(
+                "theta_r",
+                p.theta_r,
+                format!("residual water content must be below theta_s = {}", p.theta_s),
+            ));
+        }
+        if p.ks_m_per_s <= 0.0 {
+            return Err(invalid("ks_m_per_s", p.ks_m_per_s, "saturated conductivity must be > 0 (m/s)"));
+        }
+        if p.alpha_per_m <= 0.0 {
+            return Err(invalid("alpha_per_m", p.alpha_per_m, "alpha must be > 0 (1/m; 1/cm values times 100)"));
+        }
+        let m = match p.m {
+            Some(m) => {
+                finite("m", m)?;
+                if !(m > 0.0 && m < 1.0) {
+                    return Err(invalid(
+                        "m",
+                        m,
+                        "m must lie in (0, 1) for the van Genuchten–Mualem model (eq. 3). If this is Table 1 of \
+                         Gu et al. (2022) (printed alpha, m, n = 1.76, 4.53, 0.22; 4.53 x 0.22 ~ 1, so one was \
+                         derived from the other), load one of its two consistent readings: A: n = 4.53, \
+                         m = 1 - 1/n = 0.779, or B: m = 0.22, n = 1/(1 - m) = 1.282 \
+                         (`VanGenuchtenParams::table1(Table1Reading::A | B)`)",
+                    ));
+                }
+                m
+            }
+            None => 1.0 - 1.0 / p.n,
+        };
+        if p.n <= 1.0 {
+            return Err(invalid(
+                "n",
+                p.n,
+                "n must be > 1 (retention needs m = 1 - 1/n > 0); for Table 1 of Gu et al. (2022) use reading \
+                 A (n = 4.53) or B (n = 1.282)",
+            ));
+        }
+        let mut soil = Self {
+            theta_r: p.theta_r,
+            theta_s: p.theta_s,
+            alpha_per_m: p.alpha_per_m,
+            n: p.n,
+            m,
+            ks_m_per_s: p.ks_m_per_s,
+            se_max: DEFAULT_SE_MAX,
+            suction_cap_m: DEFAULT_SUCTION_CAP_M,
+            se_min: 0.0,
+        };
+        soil.se_min = soil.se_of_suction(DEFAULT_SUCTION_CAP_M);
+        Ok(soil)
+    }
+
+    /// Sets the regularisation caps: derivatives are taken at Se ≤ `se_max` (in (0.5, 1)) and
+    /// suction is capped at `suction_cap_m` (> 0, m of water).
+    pub fn with_caps(mut self, se_max: f64, suction_cap_m: f64) -> Result<Self, HydroError> {
+        if !(se_max > 0.5 && se_max < 1.0) {
+            return Err(invalid("se_max", se_max, "the Se cap must lie in (0.5, 1); default 1 - 1e-6"));
+        }
+        if !(suction_cap_m > 0.0 && suction_cap_m.is_finite()) {
+            return Err(invalid("suction_cap_m", suction_cap_m, "the suction cap must be a finite positive head in m; default 1e4"));
+        }
+        self.se_max = se_max;
+        self.suction_cap_m = suction_cap_m;
+        self.se_min = self.se_of_suction(suction_cap_m);
+        if self.se_min >= se_max {
+            return Err(invalid("suction_cap_m", suction_cap_m, "suction cap so small that Se(cap) >= se_max; raise it"));
+        }
+        Ok(self)
+    }
+
+    fn se_of_suction(&self, suction_m: f64) -> f64 {
+        (1.0 + (self.alpha_per_m * suction_m).powf(self.n)).powf(-self.m)
+    }
+
+    /// Residual water content θr.
+    pub fn theta_r(&self) -> f64 {
+        self.theta_r
+    }
+    /// Saturated water content θs.
+    pub fn theta_s(&self) -> f64 {
+        self.theta_s
+    }
+    /// α, 1/m.
+    pub fn alpha_per_m(&self) -> f64 {
+        self.alpha_per_m
+    }
+    /// Shape exponent n.
+    pub fn n(&self) -> f64 {
+        self.n
+    }
+    /// Shape exponent m.
+    pub fn m(&self) -> f64 {
+        self.m
+    }
+    /// Saturated conductivity Ks, m/s.
+    pub fn ks_m_per_s(&self) -> f64 {
+        self.ks_m_per_s
+    }
+    /// Cap on Se for derivatives.
+    pub fn se_max(&self) -> f64 {
+        self.se_max
+    }
+    /// Cap on suction, m.
+    pub fn suction_cap_m(&self) -> f64 {
+        self.suction_cap_m
+    }
+    /// Se at the suction cap.
+    pub fn se_min(&self) -> f64 {
+        self.se_min
+    }
+
+    /// Effective saturation of θ, clamped to [0, 1].
+    #[inline]
+    pub fn effective_saturation(&self, theta: f64) -> f64 {
+        ((theta - self.theta_r) / (self.theta_s - self.theta_r)).clamp(0.0, 1.0)
+    }
+
+    /// Water content θ(h) of eq. 9 (h in m; θs for h ≥ 0; suction beyond the cap counts as
+    /// the cap).
+    #[inline]
+    pub fn theta_of_head(&self, h_m: f64) -> f64 {
+        if h_m >= 0.0 {
+            return self.theta_s;
+        }
+        let s = (-h_m).min(self.suction_cap_m);
+        self.theta_r + (self.theta_s - self.theta_r) * self.se_of_suction(s)
+    }
+
+    /// Pressure head h(θ), m: the inverse of eq. 9, 0 at θs, −`suction_cap_m` at and below
+    /// θ(−cap).
+    #[inline]
+    pub fn head_m(&self, theta: f64) -> f64 {
+        let se = self.effective_saturation(theta);
+        if se <= self.se_min {
+            return -self.suction_cap_m;
+        }
+        if se >= 1.0 {
+            return 0.0;
+        }
+        let x = se.powf(-1.0 / self.m);
+        -((x - 1.0).powf(1.0 / self.n) / self.alpha_per_m).min(self.suction_cap_m)
+    }
+
+    /// Mualem conductivity K(θ), m/s.
+    #[inline]
+    pub fn conductivity_m_per_s(&self, theta: f64) -> f64 {
+        let se = self.effective_saturation(theta);
+        if se <= 0.0 {
+            return 0.0;
+        }
+        let y = se.powf(1.0 / self.m);
+        let f = 1.0 - (1.0 - y).powf(self.m);
+        self.ks_m_per_s * se.sqrt() * f * f
+    }
+
+    /// dh/dθ, m, at Se clamped to [se_min, se_max] (finite and positive).
+    #[inline]
+    pub fn dh_dtheta_m(&self, theta: f64) -> f64 {
+        self.hydraulics(theta).dh_dtheta_m
+    }
+
+    /// Diffusivity D(θ) = K · dh/dθ, m²/s (regularised as in the module doc).
+    #[inline]
+    pub fn diffusivity_m2_per_s(&self, theta: f64) -> f64 {
+        let hy = self.hydraulics(theta);
+        if self.effective_saturation(theta) <= self.se_min {
+            // Head is flat below the cap: no head-driven flow.
+            return 0.0;
+        }
+        hy.k_m_per_s * hy.dh_dtheta_m
+    }
+
+    /// Eq. 3 of the paper evaluated literally at Se clamped to [se_min, se_max], m²/s. Valid
+    /// only for m = 1 − 1/n, where it equals [`Self::diffusivity_m2_per_s`].
+    pub fn diffusivity_eq3_m2_per_s(&self, theta: f64) -> f64 {
+        let se = self.effective_saturation(theta).clamp(self.se_min, self.se_max);
+        let m = self.m;
+        let y = 1.0 - se.powf(1.0 / m);
+        (1.0 - m) * self.ks_m_per_s / (self.alpha_per_m * m * (self.theta_s - self.theta_r))
+            * se.powf(0.5 - 1.0 / m)
+            * (y.powf(-m) + y.powf(m) - 2.0)
+    }
+
+    /// h, K, dh/dθ and dK/dθ at θ with shared powers (three `powf` and a `sqrt`).
+    #[inline]
+    pub fn hydraulics(&self, theta: f64) -> Hydraulics {
+        let dth = self.theta_s - self.theta_r;
+        let se_raw = ((theta - self.theta_r) / dth).clamp(0.0, 1.0);
+        let inv_m = 1.0 / self.m;
+        // Derivatives at clamped Se.
+        let se = se_raw.clamp(self.se_min, self.se_max);
+        let y = se.powf(inv_m); // Se^(1/m)
+        let x = 1.0 / y; // Se^(-1/m)
+        let xm1 = x - 1.0;
+        let p = xm1.powf(1.0 / self.n); // (x-1)^(1/n) = α|h|
+        let one_minus_y = 1.0 - y;
+        let q = one_minus_y.powf(self.m); // (1 - y)^m
+        let f = 1.0 - q;
+        let sq = se.sqrt();
+        let dh_dtheta_m = x * p / (xm1 * self.alpha_per_m * self.n * self.m * dth * se);
+        let dk_dse = self.ks_m_per_s * (0.5 * f * f / sq + 2.0 * f * sq * (q / one_minus_y) * y / se);
+        // Values at the raw Se.
+        let (h_m, k_m_per_s) = if se_raw >= 1.0 {
+            (0.0, self.ks_m_per_s)
+        } else if se_raw <= self.se_min {
+            (-self.suction_cap_m, self.conductivity_m_per_s(theta))
+        } else if se_raw == se {
+            (-(p / self.alpha_per_m).min(self.suction_cap_m), self.ks_m_per_s * sq * f * f)
+        } else {
+            (self.head_m(theta), self.conductivity_m_per_s(theta))
+        };
+        Hydraulics { h_m, k_m_per_s, dh_dtheta_m, dk_dtheta_m_per_s: dk_dse / dth }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn celia() -> VanGenuchten {
+        VanGenuchtenParams { theta_r: 0.102, theta_s: 0.368, alpha_per_m: 3.35, n: 2.0, m: None, ks_m_per_s: 9.22e-5 }
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn head_and_theta_are_inverse() {
+        let s = celia();
+        for &h in &[-0.01, -0.1, -0.75, -1.0, -10.0, -100.0] {
+            let th = s.theta_of_head(h);
+            let h2 = s.head_m(th);
+            assert!((h2 - h).abs() <= 1e-9 * h.abs(), "h {h} -> θ {th} -> h {h2}");
+        }
+        assert_eq!(s.head_m(s.theta_s()), 0.0);
+        assert_eq!(s.theta_of_head(0.5), s.theta_s());
+    }
+
+    #[test]
+    fn eq3_equals_k_dh_dtheta_when_mualem_constraint_holds() {
+        for soil in [
+            celia(),
+            VanGenuchtenParams::table1(Table1Reading::A).build().unwrap(),
+            VanGenuchtenParams::table1(Table1Reading::B).build().unwrap(),
+        ] {
+            for k in 1..20 {
+                let th = soil.theta_r() + (soil.theta_s() - soil.theta_r()) * (k as f64 / 20.0);
+                if soil.effective_saturation(th) <= soil.se_min() {
+                    // Below the suction cap D is 0 by construction (flat head); eq. 3 is not.
+                    assert_eq!(soil.diffusivity_m2_per_s(th), 0.0);
+                    continue;
+                }
+                let a = soil.diffusivity_m2_per_s(th);
+                let b = soil.diffusivity_eq3_m2_per_s(th);
+                // Two algebraically identical forms. Eq. 3 cancels in y^(-m) + y^m - 2 ≈ m²(1-y)²
+                // with 1 - y = Se^(1/m): a few ε of absolute round-off on O(1) terms, so a relative
+                // error ~ε/(m² Se^(2/m)); allow 8ε/(m² Se^(2/m)) on top of 1e-12 for the powers.
+                let se = soil.effective_saturation(th);
+                let m = soil.m();
+                let tol = 1e-12 + 8.0 * f64::EPSILON / (m * m * se.powf(2.0 / m));
+                assert!((a - b).abs() <= tol * a.abs(), "θ {th}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let s = celia();
+        for &th in &[0.15, 0.2, 0.3, 0.35] {
+            let e = 1e-7;
+            let hy = s.hydraulics(th);
+            let dh = (s.head_m(th + e) - s.head_m(th - e)) / (2.0 * e);
+            let dk = (s.conductivity_m_per_s(th + e) - s.conductivity_m_per_s(th - e)) / (2.0 * e);
+            // Central difference error ~ e² h''' ~ 1e-12 relative; 1e-6 covers round-off e_mach/e.
+            assert!((hy.dh_dtheta_m - dh).abs() < 1e-6 * dh.abs(), "{} vs {dh}", hy.dh_dtheta_m);
+            assert!((hy.dk_dtheta_m_per_s - dk).abs() < 1e-6 * dk.abs(), "{} vs {dk}", hy.dk_dtheta_m_per_s);
+            assert_eq!(hy.h_m, s.head_m(th));
+            assert!((hy.k_m_per_s - s.conductivity_m_per_s(th)).abs() <= 1e-15 * hy.k_m_per_s);
+        }
+    }
+
+    #[test]
+    fn table1_readings_load_and_printed_triple_is_refused() {
+        let a = VanGenuchtenParams::table1(Table1Reading::A).build().unwrap();
+        assert!((a.m() - 0.779).abs() < 5e-4);
+        let b = VanGenuchtenParams::table1(Table1Reading::B).build().unwrap();
+        assert!((b.n() - 1.282).abs() < 5e-4 && b.m() == 0.22);
+        let err = VanGenuchtenParams::table1_as_printed().build().unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("`m` = 4.53"), "{msg}");
+        assert!(msg.contains("must lie in (0, 1)"), "{msg}");
+        assert!(msg.contains("n = 4.53, m = 1 - 1/n = 0.779") && msg.contains("m = 0.22, n = 1/(1 - m) = 1.282"), "{msg}");
+    }
+
+    #[test]
+    fn validation_names_the_field() {
+        let good = VanGenuchtenParams { theta_r: 0.1, theta_s: 0.4, alpha_per_m: 1.0, n: 2.0, m: None, ks_m_per_s: 1e-5 };
+        let cases: [(VanGenuchtenParams, &str); 7] = [
+            (VanGenuchtenParams { theta_r: 0.5, ..good }, "`theta_r`"),
+            (VanGenuchtenParams { theta_s: 1.2, ..good }, "`theta_s`"),
+            (VanGenuchtenParams { ks_m_per_s: 0.0, ..good }, "`ks_m_per_s`"),
+            (VanGenuchtenParams { alpha_per_m: -1.0, ..good }, "`alpha_per_m`"),
+            (VanGenuchtenParams { n: 0.9, ..good }, "`n`"),
+            (VanGenuchtenParams { m: Some(1.0), ..good }, "`m`"),
+            (VanGenuchtenParams { theta_r: f64::NAN, ..good }, "`theta_r`"),
+        ];
+        for (p, field) in cases {
+            let msg = p.build().unwrap_err().to_string();
+            assert!(msg.contains(field), "{msg} should name {field}");
+        }
+    }
+
+    #[test]
+    fn singular_ends_are_regularised_and_finite() {
+        for soil in [celia(), VanGenuchtenParams::table1(Table1Reading::B).build().unwrap()] {
+            // Se = 1: h = 0, K = Ks, derivatives finite and equal to those at se_max.
+            let hs = soil.hydraulics(soil.theta_s());
+            assert_eq!(hs.h_m, 0.0);
+            assert_eq!(hs.k_m_per_s, soil.ks_m_per_s());
+            let th_cap = soil.theta_r() + soil.se_max() * (soil.theta_s() - soil.theta_r());
+            assert!(hs.dh_dtheta_m.is_finite() && hs.dh_dtheta_m > 0.0);
+            // θ_cap reproduces se_max only to round-off (1e-16), and dh/dθ ∝ (1 − Se)^(1/n − 1)
+            // amplifies that by 1/(1 − se_max) = 1e6: 1e-8 relative.
+            let at_cap = soil.hydraulics(th_cap).dh_dtheta_m;
+            assert!((hs.dh_dtheta_m - at_cap).abs() <= 1e-8 * at_cap);
+            assert!(soil.diffusivity_m2_per_s(soil.theta_s()).is_finite());
+            // Se = 0: head at the suction cap, K = 0, D = 0, derivatives finite.
+            let h0 = soil.hydraulics(soil.theta_r());
+            assert_eq!(h0.h_m, -DEFAULT_SUCTION_CAP_M);
+            assert_eq!(h0.k_m_per_s, 0.0);
+            assert!(h0.dh_dtheta_m.is_finite() && h0.dk_dtheta_m_per_s.is_finite());
+            assert_eq!(soil.diffusivity_m2_per_s(soil.theta_r()), 0.0);
+            // Just above the cap the head is the cap (continuity).
+            assert!((soil.head_m(soil.theta_of_head(-DEFAULT_SUCTION_CAP_M)) + DEFAULT_SUCTION_CAP_M).abs() < 1e-6 * DEFAULT_SUCTION_CAP_M);
+            // Beyond θs and below θr: clamped, no NaN.
+            for th in [-0.1, 0.0, 1.0, 2.0] {
+                let hy = soil.hydraulics(th);
+                assert!(hy.h_m.is_finite() && hy.k_m_per_s.is_finite() && hy.dh_dtheta_m.is_finite());
+            }
+        }
+        // A custom cap changes the regularised values.
+        let s = celia().with_caps(0.99, 100.0).unwrap();
+        assert_eq!(s.head_m(s.theta_r()), -100.0);
+        assert!(s.dh_dtheta_m(s.theta_s()) < celia().dh_dtheta_m(celia().theta_s()));
+        assert!(celia().with_caps(1.0, 100.0).is_err());
+        assert!(celia().with_caps(0.99, -1.0).is_err());
+    }
+
+    #[test]
+    fn conductivity_is_monotone() {
+        let s = celia();
+        let mut prev = 0.0;
+        for k in 0..=100 {
+            let th = s.theta_r() + (s.theta_s() - s.theta_r()) * k as f64 / 100.0;
+            let kk = s.conductivity_m_per_s(th);
+            assert!(kk >= prev);
+            prev = kk;
+        }
+        assert_eq!(prev, s.ks_m_per_s());
+    }
+}

@@ -1,0 +1,1 @@
+//! hydro integration tests.
