@@ -15,6 +15,8 @@
 //! 5. [`inversion`] — the [`ShearStrengthOracle`] seam that the DEM direct shear test will
 //!    implement, the bracketed root finder for μ, and [`calibrate`]: lab table → μ per
 //!    water content → fitted law + chart data ([`fit_chart`]).
+//! 6. [`tabulated_oracle`] — τ_f(μ, σₙ) sampled once on a μ grid and interpolated, so the
+//!    DEM runs a fixed, small number of tests for all water contents.
 //!
 //! ## How the DEM half plugs in
 //!
@@ -56,6 +58,7 @@ pub mod inversion;
 pub mod lab_table;
 pub mod mohr_coulomb;
 pub mod polyfit;
+pub mod tabulated_oracle;
 
 pub use fit_chart::{sample_law, FitChart};
 pub use friction_law::{
@@ -69,3 +72,4 @@ pub use inversion::{
 pub use lab_table::{LabGroup, LabTable, LabTableError, LabTest};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulombError, MohrCoulombFit};
 pub use polyfit::{polyfit, PolyFit, PolyFitError};
+pub use tabulated_oracle::TabulatedOracle;

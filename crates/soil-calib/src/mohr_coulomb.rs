@@ -12,6 +12,11 @@
 use crate::polyfit::{polyfit, PolyFitError};
 use serde::{Deserialize, Serialize};
 
+/// Cohesion of the paper's calibrated DEM soil, Pa (sect. 3.3: c = 1 kPa).
+pub const GU2022_C_PA: f64 = 1e3;
+/// Friction angle of the paper's calibrated DEM soil, degrees (sect. 3.3: Φ = 20°).
+pub const GU2022_PHI_DEG: f64 = 20.0;
+
 /// c, φ and the quality of the fit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MohrCoulombFit {
@@ -139,9 +144,9 @@ mod tests {
 
     #[test]
     fn recovers_the_papers_c_1_kpa_phi_20_deg_from_exact_points() {
-        let tan20 = 20f64.to_radians().tan();
+        let tan20 = GU2022_PHI_DEG.to_radians().tan();
         let sigma = [50e3, 100e3, 200e3];
-        let tau: Vec<f64> = sigma.iter().map(|s| 1e3 + s * tan20).collect();
+        let tau: Vec<f64> = sigma.iter().map(|s| GU2022_C_PA + s * tan20).collect();
         let fit = fit_mohr_coulomb(&sigma, &tau).unwrap();
         assert!((fit.c_pa - 1e3).abs() < 1e-7, "c = {}", fit.c_pa);
         assert!((fit.phi_deg - 20.0).abs() < 1e-10, "φ = {}", fit.phi_deg);

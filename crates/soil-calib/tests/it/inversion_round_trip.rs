@@ -3,6 +3,7 @@
 
 use soil_calib::friction_law::GU2022_EQ10_COEFFICIENTS;
 use soil_calib::inversion::OutsideSide;
+use soil_calib::TabulatedOracle;
 use soil_calib::{
     calibrate, CalibrationError, CalibrationSettings, FrictionLaw, FrictionLawSpec, GroupTarget,
     InversionError, InversionSettings, LabTable, LabTest, ShearStrengthOracle,
@@ -190,4 +191,56 @@ fn an_unreachable_lab_strength_names_the_file_line_and_water_content() {
         msg.ends_with("are both above it; lower mu_min, or check the lab value"),
         "{msg}"
     );
+}
+
+#[test]
+fn a_tabulated_oracle_inverts_within_its_interpolation_bound() {
+    let h = 0.05;
+    let grid: Vec<f64> = (1..=30).map(|j| h * j as f64).collect();
+    let mut dem = AnalyticBox::new();
+    let mut tab = TabulatedOracle::sample(&mut dem, &grid, &SIGMA_PA).unwrap();
+    assert_eq!(dem.calls, 90);
+    let (mu_min, mu_max) = tab.bracket();
+    let settings = CalibrationSettings {
+        inversion: InversionSettings {
+            mu_min,
+            mu_max,
+            ..tight().inversion
+        },
+        ..tight()
+    };
+    let cal = calibrate(&table_from_eq10(), &mut tab, &settings).unwrap();
+    // Bound: |Δμ| ≤ (h²/8)·max|τ''| / min τ' over the grid (mean value theorem on the
+    // chord), with τ = c + σ·tan u, u = k·atan μ + φ₀; τ'/σ and τ''/σ are σ-free. The max
+    // and min are taken on a 1e-4 grid and widened by 1 %.
+    let b = AnalyticBox::new();
+    let (mut d2_max, mut d1_min) = (0.0_f64, f64::INFINITY);
+    let mut mu = mu_min;
+    while mu <= mu_max {
+        let u = b.k * mu.atan() + b.phi0_rad;
+        let (du, d2u) = (
+            b.k / (1.0 + mu * mu),
+            -2.0 * b.k * mu / (1.0 + mu * mu).powi(2),
+        );
+        let sec2 = 1.0 / u.cos().powi(2);
+        d1_min = d1_min.min(sec2 * du);
+        d2_max = d2_max.max((2.0 * sec2 * u.tan() * du * du + sec2 * d2u).abs());
+        mu += 1e-4;
+    }
+    let bound = 1.01 * h * h / 8.0 * d2_max / d1_min;
+    let mut worst = 0.0_f64;
+    for g in &cal.groups {
+        for t in &g.tests {
+            let err = (t.inversion.mu - eq10(g.water_content_pct)).abs();
+            worst = worst.max(err);
+            assert!(
+                err <= bound,
+                "w = {}: |Δμ| = {err} > {bound}",
+                g.water_content_pct
+            );
+        }
+    }
+    // The bound is not vacuous: interpolation does move μ, by less than the bound.
+    assert!(worst > 0.0 && bound < 1e-3, "worst {worst}, bound {bound}");
+    assert!(tab.decreasing_segments().is_empty());
 }
