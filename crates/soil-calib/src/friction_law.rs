@@ -343,8 +343,7 @@ pub struct TablePoint {
 pub enum FrictionLawSpec {
     /// Gu et al. (2022) eq. 10, range 5–40 %.
     Gu2022Eq10,
-    /// μ = Σ coefficients[k]·wᵏ with w in %, valid on `w_min_pct..=w_max_pct`.
-    #[serde(rename_all = "snake_case")]
+    /// μ = Σ `coefficients[k]`·wᵏ with w in %, valid on `w_min_pct..=w_max_pct`.
     Polynomial {
         /// Coefficients, lowest degree first (c0, c1, c2, …), w in %.
         coefficients: Vec<f64>,

@@ -10,7 +10,7 @@
 //! ```
 //!
 //! then, per water-content group, averages the μ found at each σₙ, and fits μ(w) with
-//! [`crate::polyfit`] (degree 2 gave the paper's eq. 10).
+//! [`polyfit()`](crate::polyfit::polyfit) (degree 2 gave the paper's eq. 10).
 //!
 //! ## The seam for the DEM
 //!

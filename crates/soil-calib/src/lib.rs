@@ -9,7 +9,7 @@
 //!    (eq. 10, polynomial, table, constant) as RON data ([`FrictionLawSpec`]), clamping
 //!    outside the calibrated range with a visible flag ([`Clamp`], [`ClampRecord`]), and
 //!    the slope helpers that show eq. 10 is not monotonic.
-//! 2. [`polyfit`] — least-squares polynomial fit by Householder QR, with R² and residuals.
+//! 2. [`mod@polyfit`] — least-squares polynomial fit by Householder QR, with R² and residuals.
 //! 3. [`mohr_coulomb`] — τ = c + σ·tan φ fitted over normal stresses.
 //! 4. [`lab_table`] — the lab CSV `water_content_pct,normal_stress_kpa,shear_strength_kpa`.
 //! 5. [`inversion`] — the [`ShearStrengthOracle`] seam that the DEM direct shear test will

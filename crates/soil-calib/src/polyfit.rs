@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 /// Only reached for near-coincident abscissae; exactly repeated ones are caught earlier.
 pub const RANK_TOLERANCE: f64 = 1e-12;
 
-/// Result of [`polyfit`].
+/// Result of [`polyfit()`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PolyFit {
     /// Coefficients in x, lowest degree first: p(x) = Σ aₖ·xᵏ.
