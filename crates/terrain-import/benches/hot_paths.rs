@@ -1,0 +1,2 @@
+//! Benchmarks of the hot paths (filled in below).
+fn main() {}

@@ -1,0 +1,143 @@
+//! The crate-boundary error type.
+//!
+//! Every variant names the file (or the in-memory source name given to
+//! [`crate::import_bytes`]), the record or line where the problem is, what is wrong and
+//! what to do about it. Readers never panic on malformed input: anything they cannot
+//! make sense of ends up here.
+
+use std::path::PathBuf;
+
+/// Why a terrain file could not be imported, or why an operation on terrain geometry
+/// was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum ImportError {
+    /// The file could not be opened or read from disk.
+    #[error("{path}: cannot read the file: {source}; check that the path exists and is readable")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+
+    /// The file extension is none of the supported formats.
+    #[error(
+        "{path}: unknown terrain format {extension:?}; use .stl, .obj, .ply or .asc (ESRI ASCII grid)"
+    )]
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+        /// The extension found (empty if none).
+        extension: String,
+    },
+
+    /// The file does not follow its format: truncated, garbled, a bad number, an index
+    /// out of range.
+    #[error("{path}: {location}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// Where: `line 12`, `facet 3 (byte 234)`, `header`, ...
+        location: String,
+        /// What is wrong and what to do.
+        message: String,
+    },
+
+    /// A coordinate or grid value is NaN or infinite.
+    #[error(
+        "{path}: {location}: coordinate {value} is not a finite number; \
+         re-export the geometry without invalid points (a NaN cannot be repaired safely)"
+    )]
+    NonFinite {
+        /// The file.
+        path: PathBuf,
+        /// Where: the record or line holding the value.
+        location: String,
+        /// The offending value as read.
+        value: f64,
+    },
+
+    /// After removing degenerate and duplicate triangles nothing is left.
+    #[error("{path}: the file holds no usable triangle ({detail}); export the surface as a triangle mesh")]
+    Empty {
+        /// The file.
+        path: PathBuf,
+        /// What was found instead.
+        detail: String,
+    },
+
+    /// An edge is shared by more than two triangles: the surface branches and cannot be
+    /// used as a wall without deciding which sheet is meant.
+    #[error(
+        "{path}: non-manifold edge between vertices {a} and {b} ({a_xyz_m:?} -> {b_xyz_m:?} m) \
+         is shared by {count} triangles (records {records}); remove the extra sheet in the mesh editor"
+    )]
+    NonManifoldEdge {
+        /// The file.
+        path: PathBuf,
+        /// First vertex index of the edge (0-based, after welding).
+        a: u32,
+        /// Second vertex index of the edge.
+        b: u32,
+        /// Position of `a` in metres.
+        a_xyz_m: [f64; 3],
+        /// Position of `b` in metres.
+        b_xyz_m: [f64; 3],
+        /// How many triangles share the edge.
+        count: usize,
+        /// The triangle records (0-based, in file order) sharing the edge, comma separated.
+        records: String,
+    },
+
+    /// A connected piece of the surface cannot be oriented consistently (a Möbius-like
+    /// patch), so no safe flip exists.
+    #[error(
+        "{path}: triangle record {record} cannot be oriented consistently with its neighbours \
+         (the surface is non-orientable); rebuild that part of the mesh"
+    )]
+    NonOrientable {
+        /// The file.
+        path: PathBuf,
+        /// A triangle record (0-based) on the conflicting loop.
+        record: usize,
+    },
+
+    /// An option or parameter is out of its valid range.
+    #[error("invalid parameter {name} = {value}: {message}")]
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// Its value as given.
+        value: String,
+        /// The valid range and what to do.
+        message: String,
+    },
+}
+
+impl ImportError {
+    /// Builds a [`ImportError::Parse`].
+    pub(crate) fn parse(
+        path: &std::path::Path,
+        location: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        ImportError::Parse {
+            path: path.to_path_buf(),
+            location: location.into(),
+            message: message.into(),
+        }
+    }
+
+    /// Builds a [`ImportError::InvalidParameter`].
+    pub(crate) fn param(
+        name: &'static str,
+        value: impl std::fmt::Display,
+        message: impl Into<String>,
+    ) -> Self {
+        ImportError::InvalidParameter {
+            name,
+            value: value.to_string(),
+            message: message.into(),
+        }
+    }
+}

@@ -1,0 +1,32 @@
+//! terrain-import: slope geometry into raindem.
+//!
+//! What a scenario calls:
+//! - [`import`] / [`import_bytes`]: read an STL (binary or ASCII), OBJ, PLY (ASCII or
+//!   binary) or ESRI ASCII grid into one [`TriMesh`] (metres, Z up), checked and
+//!   safely repaired, with a [`RepairReport`] of what was changed;
+//! - [`nanping::NanpingSlope`]: the deterministic reconstruction of the paper's
+//!   Nanping slope (bed, retaining wall, road, ground surface);
+//! - [`sphere_fill::fill_body`]: non-overlapping spheres between a bed and a ground
+//!   surface, ready to be settled by dem-core;
+//! - [`rain_surface::rain_catchment`]: the true rain surface by vertical ray casting
+//!   (per-particle catchment area), and [`rain_surface::contact_count_surface`], the
+//!   paper's heuristic kept for comparison.
+//!
+//! The crate does not depend on dem-core: spheres go out as plain positions and radii.
+
+pub mod error;
+pub mod esri_grid;
+pub mod height_field;
+pub mod mesh;
+pub mod mesh_check;
+pub mod nanping;
+mod obj;
+mod ply;
+pub mod rain_surface;
+pub mod rng;
+pub mod sphere_fill;
+pub mod stl;
+
+pub use error::ImportError;
+pub use mesh::{import, import_bytes, ImportOptions, Imported, MeshFormat, TriMesh, UpAxis};
+pub use mesh_check::RepairReport;
