@@ -1,0 +1,189 @@
+//! Sphere–sphere contact force: the linear model with incremental shear
+//! displacement and a Coulomb limit.
+//!
+//! For spheres i and j with centres xᵢ, xⱼ and radii rᵢ, rⱼ, n = (xⱼ − xᵢ)/|xⱼ − xᵢ|
+//! points from i to j and the overlap is δ = rᵢ + rⱼ − |xⱼ − xᵢ|. The contact point is
+//! where PFC puts it, at the middle of the overlap: c = xᵢ + L_ic·n with
+//! L_ic = rᵢ − δ/2 and L_jc = rⱼ − δ/2 (the branch lengths the moisture model uses in
+//! its eq. 4).
+//!
+//! ```text
+//! v_rel = (vⱼ + ωⱼ × (−L_jc n)) − (vᵢ + ωᵢ × (L_ic n))      velocity of j's surface past i's
+//! v_n   = v_rel · n,   v_t = v_rel − v_n n
+//! F_n   = k_n δ − c_n v_n                                 (c_n = 2ζ√(m_eff k_n))
+//! u_s   ← |u_s| · P(u_s)/|P(u_s)| + v_t Δt                P: projection on the new tangent plane
+//! if k_s|u_s| > μ max(F_n, 0):  u_s ← u_s · μ max(F_n,0)/(k_s|u_s|)   (sliding)
+//! Fᵢ    = −F_n n + k_s u_s,          Fⱼ = −Fᵢ
+//! Tᵢ    = L_ic n × Fᵢ,               Tⱼ = L_jc n × Fᵢ
+//! ```
+//!
+//! The projection with the length kept is the "rotate the shear history with the
+//! contact frame" step of LAMMPS' `hooke/history` and PFC's linear model, to first
+//! order in the rotation of n over one step.
+
+use glam::DVec3;
+
+/// Constants of the pair law for one step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PairLaw {
+    pub kn: f64,
+    pub ks: f64,
+    /// 2ζ√k_n, or 0 without viscous damping; c_n = this · √m_eff.
+    pub damping: f64,
+    pub dt: f64,
+}
+
+/// Force on i, moment on i and moment on j of one touching pair.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PairForce {
+    pub f_i: DVec3,
+    pub t_i: DVec3,
+    pub t_j: DVec3,
+}
+
+/// Rotates a stored shear displacement onto the tangent plane of `n`, keeping its
+/// length.
+#[inline(always)]
+pub(crate) fn rotate_shear(u: DVec3, n: DVec3) -> DVec3 {
+    let len2 = u.length_squared();
+    if len2 == 0.0 {
+        return u;
+    }
+    let p = u - u.dot(n) * n;
+    let p2 = p.length_squared();
+    if p2 > 0.0 {
+        p * (len2 / p2).sqrt()
+    } else {
+        DVec3::ZERO
+    }
+}
+
+/// The pair law. `shear` is the contact's stored displacement; it is updated, or
+/// reset to zero when the spheres do not touch (then `None`).
+#[inline(always)]
+pub(crate) fn pair_force(
+    law: &PairLaw,
+    xi: DVec3,
+    xj: DVec3,
+    ri: f64,
+    rj: f64,
+    vi: DVec3,
+    vj: DVec3,
+    wi: DVec3,
+    wj: DVec3,
+    mu: f64,
+    m_eff: impl FnOnce() -> f64,
+    shear: &mut DVec3,
+) -> Option<PairForce> {
+    let d = xj - xi;
+    let dist2 = d.length_squared();
+    let rsum = ri + rj;
+    if dist2 >= rsum * rsum {
+        *shear = DVec3::ZERO;
+        return None;
+    }
+    let dist = dist2.sqrt();
+    if dist == 0.0 {
+        // Coincident centres: no normal can be defined; the pair is skipped (a
+        // packing that puts two centres on one point is a broken input).
+        *shear = DVec3::ZERO;
+        return None;
+    }
+    let n = d / dist;
+    let delta = rsum - dist;
+    let lic = ri - 0.5 * delta;
+    let ljc = rj - 0.5 * delta;
+    let v_rel = vj - vi - (wj * ljc + wi * lic).cross(n);
+    let vn = v_rel.dot(n);
+    let vt = v_rel - vn * n;
+    let mut fn_mag = law.kn * delta;
+    if law.damping != 0.0 {
+        fn_mag -= law.damping * m_eff().sqrt() * vn;
+    }
+    let mut u = rotate_shear(*shear, n) + vt * law.dt;
+    let limit = mu * fn_mag.max(0.0);
+    let fs2 = law.ks * law.ks * u.length_squared();
+    if fs2 > limit * limit {
+        u *= limit / fs2.sqrt();
+    }
+    *shear = u;
+    let fs = law.ks * u;
+    let f_i = fs - fn_mag * n;
+    let nxf = n.cross(fs);
+    Some(PairForce {
+        f_i,
+        t_i: lic * nxf,
+        t_j: ljc * nxf,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LAW: PairLaw = PairLaw {
+        kn: 1e6,
+        ks: 5e5,
+        damping: 0.0,
+        dt: 1e-4,
+    };
+
+    #[test]
+    fn normal_force_is_kn_times_overlap_and_repulsive() {
+        let mut u = DVec3::ZERO;
+        let f = pair_force(
+            &LAW,
+            DVec3::ZERO,
+            DVec3::new(0.99, 0.0, 0.0),
+            0.5,
+            0.5,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            DVec3::ZERO,
+            0.5,
+            || 1.0,
+            &mut u,
+        )
+        .unwrap();
+        assert!((f.f_i.x + 1e6 * 0.01).abs() < 1e-6);
+        assert_eq!(f.t_i, DVec3::ZERO);
+    }
+
+    #[test]
+    fn shear_force_is_capped_at_coulomb_and_drags_i_along_j() {
+        let mut u = DVec3::ZERO;
+        let mut last = None;
+        for _ in 0..1000 {
+            last = pair_force(
+                &LAW,
+                DVec3::ZERO,
+                DVec3::new(0.0, 0.0, 0.99),
+                0.5,
+                0.5,
+                DVec3::ZERO,
+                DVec3::new(1.0, 0.0, 0.0),
+                DVec3::ZERO,
+                DVec3::ZERO,
+                0.3,
+                || 1.0,
+                &mut u,
+            );
+        }
+        let f = last.unwrap();
+        let fnorm = 1e6 * 0.01;
+        assert!((f.f_i.x - 0.3 * fnorm).abs() < 1e-6 * fnorm, "{:?}", f.f_i);
+        assert!((f.f_i.z + fnorm).abs() < 1e-6 * fnorm);
+        // Moment on i: L_ic n × F = 0.495 ẑ × (0.3 Fn x̂) = 0.495·0.3·Fn ŷ.
+        assert!((f.t_i.y - 0.495 * 0.3 * fnorm).abs() < 1e-6 * fnorm);
+    }
+
+    #[test]
+    fn rotated_shear_keeps_length_and_lies_in_the_plane() {
+        let u = DVec3::new(1.0, 0.2, 0.0);
+        let n = DVec3::new(0.1, 0.0, 1.0).normalize();
+        let r = rotate_shear(u, n);
+        assert!((r.length() - u.length()).abs() < 1e-14);
+        assert!(r.dot(n).abs() < 1e-14);
+    }
+}

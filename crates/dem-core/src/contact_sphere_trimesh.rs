@@ -1,0 +1,354 @@
+//! Sphere–triangle-mesh contacts: one touch counted once, and its force.
+//!
+//! **Detection.** For each sphere, the facets listed as candidates at the last
+//! neighbour rebuild are tested: the closest point q of each facet
+//! (`closest_point_triangle.rs`) is a hit when |x − q| < r. Where facets meet, one
+//! touch shows up on several facets — a sphere over the shared edge of a flat
+//! two-triangle floor is "on an edge" of both, and a sphere near that edge over one
+//! face is also within r of the other facet's edge. The rule, per wall (after
+//! Hu et al.'s and LIGGGHTS' treatment of mesh walls):
+//!
+//! 1. every face hit counts (a face's closest point is a local minimum of the
+//!    distance to the mesh);
+//! 2. an edge or vertex hit counts only where it is a local minimum too: no facet
+//!    that contains the edge (both its vertices) or the vertex holds a strictly
+//!    closer point (else the sphere's deepest point is elsewhere on that facet, and
+//!    this hit is only the rim of that same touch);
+//! 3. a feature reported by several facets (the shared edge of a ridge, a vertex)
+//!    counts once, and so do hits whose points coincide to 1e-4·r (one touch right
+//!    over an edge or vertex, seen as face, edge or vertex by round-off): the face
+//!    is kept over the edge over the vertex.
+//!
+//! On a flat or tessellated floor the sphere then feels one contact wherever it is;
+//! on a convex ridge one edge contact; in a concave crease both faces, as it should.
+//!
+//! **Force.** With n = (x − q)/|x − q| (from the wall to the centre) and δ = r − |x − q|:
+//!
+//! ```text
+//! v_c = v + ω × (q − x) − v_wall,  v_n = v_c·n,  v_t = v_c − v_n n
+//! F_n = k_n δ − c_n v_n,   c_n = 2ζ√(m k_n)
+//! u_s ← R(u_s) + v_t Δt,   F_s = −k_s u_s,  |F_s| ≤ μ max(F_n, 0)
+//! F = F_n n + F_s,   T = (q − x) × F,   force on the wall: −F
+//! ```
+//!
+//! **History.** A contact keeps its shear displacement while it stays on the same
+//! facet; when it moves to another facet of the same wall whose normal differs by less
+//! than about 18° (n·n' > 0.95: rolling across a tessellated surface), it inherits the
+//! displacement of the contact it replaces.
+
+use crate::closest_point_triangle::{closest_point_on_triangle, TriangleFeature};
+use crate::contact_sphere_sphere::rotate_shear;
+use crate::params::FrictionRule;
+use crate::wall::TriMeshWall;
+use glam::DVec3;
+
+/// One sphere–wall contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WallContact {
+    pub particle: u32,
+    pub wall: u16,
+    pub tri: u32,
+    pub feature: TriangleFeature,
+    /// Contact point on the wall, m.
+    pub point: DVec3,
+    /// Unit normal from the wall to the sphere centre.
+    pub normal: DVec3,
+    /// Overlap δ, m.
+    pub overlap: f64,
+    /// Shear displacement, m.
+    pub shear: DVec3,
+    /// Force on the particle in the last step, N.
+    pub force: DVec3,
+}
+
+/// A raw hit before the feature rule.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Hit {
+    wall: u16,
+    tri: u32,
+    feature: TriangleFeature,
+    point: DVec3,
+    dist2: f64,
+}
+
+fn feature_vertices(wall: &TriMeshWall, tri: u32, f: TriangleFeature) -> (u32, u32) {
+    let t = wall.triangles[tri as usize];
+    match f {
+        TriangleFeature::Face => (u32::MAX, u32::MAX),
+        TriangleFeature::Edge(k) => {
+            let (a, b) = (t[k as usize], t[(k as usize + 1) % 3]);
+            (a.min(b), a.max(b))
+        }
+        TriangleFeature::Vertex(k) => (t[k as usize], t[k as usize]),
+    }
+}
+
+/// Face over edge over vertex (higher is better).
+fn rank(f: TriangleFeature) -> u8 {
+    match f {
+        TriangleFeature::Face => 2,
+        TriangleFeature::Edge(_) => 1,
+        TriangleFeature::Vertex(_) => 0,
+    }
+}
+
+fn tri_has(wall: &TriMeshWall, tri: u32, v: u32) -> bool {
+    wall.triangles[tri as usize].contains(&v)
+}
+
+/// Detects the contacts of sphere `i` and appends them to `out`, carrying histories
+/// over from `prev` (the sphere's contacts of the last step).
+pub(crate) fn detect(
+    i: usize,
+    x: DVec3,
+    r: f64,
+    candidates: &[(u16, u32)],
+    walls: &[TriMeshWall],
+    prev: &[WallContact],
+    hits: &mut Vec<Hit>,
+    keep: &mut Vec<bool>,
+    out: &mut Vec<WallContact>,
+) {
+    hits.clear();
+    for &(w, t) in candidates {
+        let wall = &walls[w as usize];
+        let [a, b, c] = wall.corners(t);
+        let (q, feature) = closest_point_on_triangle(x, a, b, c);
+        let dist2 = (x - q).length_squared();
+        if dist2 < r * r {
+            hits.push(Hit {
+                wall: w,
+                tri: t,
+                feature,
+                point: q,
+                dist2,
+            });
+        }
+    }
+    if hits.is_empty() {
+        return;
+    }
+    let first_out = out.len();
+    // Rule 2: drop rims (edge or vertex hits that a facet containing the feature
+    // beats by a clear margin); rule 3: one hit per reported feature.
+    keep.clear();
+    for k in 0..hits.len() {
+        let h = hits[k];
+        let wall = &walls[h.wall as usize];
+        keep.push(match h.feature {
+            TriangleFeature::Face => true,
+            _ => {
+                let (a, b) = feature_vertices(wall, h.tri, h.feature);
+                let contains = |o: &Hit| tri_has(wall, o.tri, a) && tri_has(wall, o.tri, b);
+                let closer = h.dist2 * (1.0 - 1e-9);
+                let dominated = hits
+                    .iter()
+                    .any(|o| o.wall == h.wall && o.dist2 < closer && contains(o));
+                let duplicate = hits[..k].iter().any(|o| {
+                    o.wall == h.wall
+                        && o.feature != TriangleFeature::Face
+                        && feature_vertices(wall, o.tri, o.feature) == (a, b)
+                });
+                !dominated && !duplicate
+            }
+        });
+    }
+    // Near-ties: hits whose points coincide to 1e-4·r are one touch seen from
+    // several facets (a sphere right over a vertex or an edge of a flat mesh); keep
+    // the best (face over edge over vertex, then the closest, then the lowest facet).
+    let tie2 = (1e-4 * r) * (1e-4 * r);
+    let better =
+        |o: &Hit, h: &Hit| (rank(h.feature), o.dist2, o.tri) < (rank(o.feature), h.dist2, h.tri);
+    for k in 0..hits.len() {
+        if !keep[k] {
+            continue;
+        }
+        let h = hits[k];
+        let beaten = hits.iter().enumerate().any(|(m, o)| {
+            m != k
+                && keep[m]
+                && o.wall == h.wall
+                && (o.point - h.point).length_squared() < tie2
+                && better(o, &h)
+        });
+        if beaten {
+            keep[k] = false;
+        }
+    }
+    for k in 0..hits.len() {
+        if !keep[k] {
+            continue;
+        }
+        let h = hits[k];
+        let wall = &walls[h.wall as usize];
+        let dist = h.dist2.sqrt();
+        let normal = if dist > 0.0 {
+            (x - h.point) / dist
+        } else {
+            // Centre exactly on the facet: use the facet normal, on the side the
+            // contact was on last step if it existed.
+            let [a, b, c] = wall.corners(h.tri);
+            let fnorm = (b - a).cross(c - a).normalize();
+            match prev.iter().find(|p| p.wall == h.wall && p.tri == h.tri) {
+                Some(p) if p.normal.dot(fnorm) < 0.0 => -fnorm,
+                _ => fnorm,
+            }
+        };
+        out.push(WallContact {
+            particle: i as u32,
+            wall: h.wall,
+            tri: h.tri,
+            feature: h.feature,
+            point: h.point,
+            normal,
+            overlap: r - dist,
+            shear: DVec3::ZERO,
+            force: DVec3::ZERO,
+        });
+    }
+    // Histories: same facet first, then the closest-normal unused contact of the
+    // same wall.
+    let mut used = [false; 64];
+    let new = &mut out[first_out..];
+    for c in new.iter_mut() {
+        if let Some(k) = prev.iter().position(|p| p.wall == c.wall && p.tri == c.tri) {
+            if k < used.len() && !used[k] {
+                used[k] = true;
+                c.shear = prev[k].shear;
+            }
+        }
+    }
+    for c in new.iter_mut() {
+        if c.shear != DVec3::ZERO || prev.iter().any(|p| p.wall == c.wall && p.tri == c.tri) {
+            continue;
+        }
+        let mut best = None;
+        let mut best_dot = 0.95;
+        for (k, p) in prev.iter().enumerate().take(used.len()) {
+            let d = p.normal.dot(c.normal);
+            if !used[k] && p.wall == c.wall && d > best_dot {
+                best = Some(k);
+                best_dot = d;
+            }
+        }
+        if let Some(k) = best {
+            used[k] = true;
+            c.shear = prev[k].shear;
+        }
+    }
+}
+
+/// Force and moment on the sphere from one wall contact; updates the contact's shear
+/// displacement and stores the force in it.
+#[inline]
+pub(crate) fn wall_force(
+    c: &mut WallContact,
+    x: DVec3,
+    v: DVec3,
+    w: DVec3,
+    mass: f64,
+    mu_particle: f64,
+    wall: &TriMeshWall,
+    rule: FrictionRule,
+    dt: f64,
+) -> (DVec3, DVec3) {
+    let n = c.normal;
+    let lever = c.point - x;
+    let v_c = v + w.cross(lever) - wall.velocity;
+    let vn = v_c.dot(n);
+    let vt = v_c - vn * n;
+    let m = &wall.material;
+    let mut fn_mag = m.kn_n_per_m * c.overlap;
+    if m.normal_damping_ratio != 0.0 {
+        fn_mag -= 2.0 * m.normal_damping_ratio * (mass * m.kn_n_per_m).sqrt() * vn;
+    }
+    let mu = rule.combine(mu_particle, m.friction);
+    let mut u = rotate_shear(c.shear, n) + vt * dt;
+    let limit = mu * fn_mag.max(0.0);
+    let fs2 = m.ks_n_per_m * m.ks_n_per_m * u.length_squared();
+    if fs2 > limit * limit {
+        u *= limit / fs2.sqrt();
+    }
+    c.shear = u;
+    let f = fn_mag * n - m.ks_n_per_m * u;
+    c.force = f;
+    (f, lever.cross(f))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::WallMaterial;
+
+    fn floor() -> TriMeshWall {
+        TriMeshWall::quad(
+            "floor",
+            DVec3::new(-1.0, -1.0, 0.0),
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(0.0, 2.0, 0.0),
+            WallMaterial {
+                kn_n_per_m: 1e6,
+                ks_n_per_m: 1e6,
+                friction: 0.5,
+                normal_damping_ratio: 0.0,
+            },
+        )
+        .unwrap()
+    }
+
+    fn contacts_at(walls: &[TriMeshWall], x: DVec3, r: f64) -> Vec<WallContact> {
+        let cands: Vec<(u16, u32)> = (0..walls[0].triangle_count() as u32)
+            .map(|t| (0, t))
+            .collect();
+        let (mut hits, mut keep, mut out) = (Vec::new(), Vec::new(), Vec::new());
+        detect(0, x, r, &cands, walls, &[], &mut hits, &mut keep, &mut out);
+        out
+    }
+
+    #[test]
+    fn one_contact_over_the_shared_diagonal_of_a_two_triangle_floor() {
+        let w = [floor()];
+        // Exactly over the diagonal (0,0): both facets report the edge.
+        assert_eq!(contacts_at(&w, DVec3::new(0.0, 0.0, 0.09), 0.1).len(), 1);
+        // Near the diagonal over one face: the other facet's edge hit is dropped.
+        for dx in [-0.05, -0.01, 0.01, 0.05] {
+            let c = contacts_at(&w, DVec3::new(dx, 0.0, 0.09), 0.1);
+            assert_eq!(c.len(), 1, "dx={dx}: {c:?}");
+            assert!((c[0].overlap - 0.01).abs() < 1e-12);
+            assert!((c[0].normal - DVec3::Z).length() < 1e-12);
+        }
+        // Over the shared corner vertex (-1,-1) region but inside: one contact.
+        assert_eq!(
+            contacts_at(&w, DVec3::new(-0.99, -0.99, 0.09), 0.1).len(),
+            1
+        );
+    }
+
+    #[test]
+    fn a_convex_ridge_gives_one_edge_contact_and_a_crease_two_faces() {
+        let mat = floor().material;
+        // A roof: two facets meeting along the x axis at z = 0, sloping down.
+        let v = vec![
+            DVec3::new(-1.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, -0.5),
+            DVec3::new(-1.0, 1.0, -0.5),
+            DVec3::new(1.0, -1.0, -0.5),
+            DVec3::new(-1.0, -1.0, -0.5),
+        ];
+        let t = vec![[0, 1, 2], [0, 2, 3], [1, 0, 5], [1, 5, 4]];
+        let roof = [TriMeshWall::new("roof", v.clone(), t.clone(), None, mat).unwrap()];
+        let c = contacts_at(&roof, DVec3::new(0.0, 0.0, 0.09), 0.1);
+        assert_eq!(c.len(), 1, "{c:?}");
+        assert!(matches!(c[0].feature, TriangleFeature::Edge(_)));
+        // Flip it into a valley: a sphere resting in the crease touches both faces.
+        let v2: Vec<DVec3> = v.iter().map(|p| DVec3::new(p.x, p.y, -p.z)).collect();
+        let valley = [TriMeshWall::new("valley", v2, t, None, mat).unwrap()];
+        let s = 0.5f64.atan2(1.0); // slope angle
+        let r = 0.1;
+        let z = r / s.cos() - 0.001; // slightly overlapping both faces
+        let c = contacts_at(&valley, DVec3::new(0.0, 0.0, z), r);
+        assert_eq!(c.len(), 2, "{c:?}");
+        assert!(c.iter().all(|c| c.feature == TriangleFeature::Face));
+    }
+}

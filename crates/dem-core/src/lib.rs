@@ -1,0 +1,36 @@
+//! dem-core: sphere discrete element engine with triangle-mesh walls.
+//!
+//! See `docs/ARCHITECTURE.md` for the place of this crate in raindem. In short: a
+//! [`World`] holds a struct-of-arrays [`ParticleSet`], triangle-mesh walls
+//! ([`TriMeshWall`]), the linear [`ContactModel`] and the [`IntegrationParameters`];
+//! [`World::step`] runs the ordered pipeline of `pipeline.rs` (neighbours → contacts →
+//! forces → integration), each stage timed in [`Counters`]. dem-core does no I/O and
+//! knows nothing of water: per-particle friction, mass and external force are the
+//! only hooks a coupled model needs, and [`World::contacts`] is the read-only view of
+//! the contact network.
+
+pub mod closest_point_triangle;
+mod contact_sphere_sphere;
+mod contact_sphere_trimesh;
+mod counters;
+mod equilibrium;
+mod error;
+mod integrate;
+mod neighbour_list;
+mod params;
+mod particles;
+mod pipeline;
+mod view;
+mod wall;
+mod world;
+
+pub use counters::Counters;
+pub use equilibrium::{RelaxOutcome, RelaxStop, UnbalancedForce};
+pub use error::{DemError, StepError};
+pub use params::{ContactModel, FrictionRule, IntegrationParameters, WallMaterial};
+pub use particles::{Fixity, ParticleSet, ParticleSpec};
+pub use view::{ContactInfo, Energy, WallContactInfo};
+pub use wall::{TriMeshWall, WallId};
+pub use world::World;
+
+pub use glam::DVec3;

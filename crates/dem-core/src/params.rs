@@ -1,0 +1,243 @@
+//! Contact and integration parameters, with their defaults and units.
+//!
+//! One object ([`IntegrationParameters`]) owns the time step; the critical estimate
+//! it is checked against is computed by [`crate::World::critical_time_step`]:
+//!
+//! ```text
+//! dt_crit = min_i min( sqrt(m_i / k_max), sqrt(I_i / (k_s r_i^2)) ),   k_max = max(k_n, k_s)
+//! ```
+//!
+//! i.e. the period of the stiffest contact spring on the lightest particle divided by
+//! 2π, in translation and in rotation. A single linear contact is stable up to
+//! `2·sqrt(m_eff/k)`; several contacts on one particle lower that, so `sqrt(m/k)` is
+//! the limit and the recommended step is a safety factor times it.
+
+use crate::error::DemError;
+use glam::DVec3;
+
+/// How the friction coefficient of a contact is formed from the two particles'.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FrictionRule {
+    /// μ = min(μᵢ, μⱼ): PFC's rule, and the default. For a wall contact the wall's
+    /// own coefficient takes the place of μⱼ.
+    #[default]
+    Minimum,
+    /// μ = (μᵢ + μⱼ)/2.
+    Mean,
+}
+
+impl FrictionRule {
+    /// The contact coefficient for two particle (or particle and wall) coefficients.
+    #[inline(always)]
+    pub fn combine(self, a: f64, b: f64) -> f64 {
+        match self {
+            FrictionRule::Minimum => a.min(b),
+            FrictionRule::Mean => 0.5 * (a + b),
+        }
+    }
+}
+
+/// The linear contact law between two spheres (eq. numbers: the paper's section 2.2
+/// names kn, ks and μ as the micro-parameters).
+///
+/// ```text
+/// F_n = k_n δ − c_n v_n,      c_n = 2 ζ sqrt(m_eff k_n),  m_eff = mᵢmⱼ/(mᵢ+mⱼ)
+/// u_s ← R(u_s) + v_t Δt,      F_s = k_s u_s,  |F_s| ≤ μ max(F_n, 0)
+/// ```
+///
+/// δ is the overlap, v_n and v_t the normal and tangential relative velocity at the
+/// contact point, u_s the incremental shear displacement carried across steps and
+/// rotated (R) onto the current tangent plane with its length kept.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactModel {
+    /// Normal stiffness k_n, N/m. No default: the paper uses 5e7.
+    pub kn_n_per_m: f64,
+    /// Shear stiffness k_s, N/m. No default: the paper uses 5e7.
+    pub ks_n_per_m: f64,
+    /// Viscous normal damping ratio ζ (dimensionless, 0 ≤ ζ < 1). Default 0: none.
+    /// The coefficient of restitution of a binary impact is then
+    /// `e = exp(−ζπ/√(1−ζ²))`. The damped normal force is not clipped at zero
+    /// (as LAMMPS' hooke), so that relation holds exactly.
+    pub normal_damping_ratio: f64,
+    /// How μ of a contact is formed. Default [`FrictionRule::Minimum`].
+    pub friction_rule: FrictionRule,
+}
+
+impl ContactModel {
+    /// A linear model with the given stiffnesses (N/m), no viscous damping and PFC's
+    /// minimum friction rule.
+    pub fn linear(kn_n_per_m: f64, ks_n_per_m: f64) -> Self {
+        Self {
+            kn_n_per_m,
+            ks_n_per_m,
+            normal_damping_ratio: 0.0,
+            friction_rule: FrictionRule::Minimum,
+        }
+    }
+
+    /// Checks every field; the error names the field and what would be accepted.
+    pub fn validate(&self) -> Result<(), DemError> {
+        check_positive("kn_n_per_m", self.kn_n_per_m, ContactParam)?;
+        check_positive("ks_n_per_m", self.ks_n_per_m, ContactParam)?;
+        let z = self.normal_damping_ratio;
+        if !(z.is_finite() && (0.0..1.0).contains(&z)) {
+            return Err(DemError::InvalidContactParameter {
+                field: "normal_damping_ratio",
+                value: z,
+                expected: "a damping ratio in [0, 1)",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Material of a triangle-mesh wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallMaterial {
+    /// Normal stiffness of sphere–wall contacts, N/m.
+    pub kn_n_per_m: f64,
+    /// Shear stiffness of sphere–wall contacts, N/m.
+    pub ks_n_per_m: f64,
+    /// Wall friction coefficient; the contact uses the world's [`FrictionRule`] on it
+    /// and the particle's coefficient.
+    pub friction: f64,
+    /// Viscous normal damping ratio of sphere–wall contacts (m_eff = particle mass).
+    pub normal_damping_ratio: f64,
+}
+
+impl WallMaterial {
+    /// Checks every field.
+    pub fn validate(&self, wall: &str) -> Result<(), DemError> {
+        let as_wall = |e: DemError| DemError::InvalidWall {
+            wall: wall.to_string(),
+            reason: e.to_string(),
+        };
+        check_positive("kn_n_per_m", self.kn_n_per_m, ContactParam).map_err(as_wall)?;
+        check_positive("ks_n_per_m", self.ks_n_per_m, ContactParam).map_err(as_wall)?;
+        if !(self.friction.is_finite() && self.friction >= 0.0) {
+            return Err(DemError::InvalidFriction {
+                owner: format!("wall `{wall}`"),
+                value: self.friction,
+            });
+        }
+        let z = self.normal_damping_ratio;
+        if !(z.is_finite() && (0.0..1.0).contains(&z)) {
+            return Err(as_wall(DemError::InvalidContactParameter {
+                field: "normal_damping_ratio",
+                value: z,
+                expected: "a damping ratio in [0, 1)",
+            }));
+        }
+        Ok(())
+    }
+}
+
+/// Which kind of parameter a positivity check is for (selects the error variant).
+#[derive(Clone, Copy)]
+pub(crate) struct ContactParam;
+#[derive(Clone, Copy)]
+pub(crate) struct IntegrationParam;
+
+pub(crate) trait ParamKind {
+    fn error(field: &'static str, value: f64, expected: &'static str) -> DemError;
+}
+impl ParamKind for ContactParam {
+    fn error(field: &'static str, value: f64, expected: &'static str) -> DemError {
+        DemError::InvalidContactParameter {
+            field,
+            value,
+            expected,
+        }
+    }
+}
+impl ParamKind for IntegrationParam {
+    fn error(field: &'static str, value: f64, expected: &'static str) -> DemError {
+        DemError::InvalidIntegrationParameter {
+            field,
+            value,
+            expected,
+        }
+    }
+}
+
+pub(crate) fn check_positive<K: ParamKind>(
+    field: &'static str,
+    value: f64,
+    _kind: K,
+) -> Result<(), DemError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(K::error(field, value, "a finite number > 0"))
+    }
+}
+
+/// Time stepping and quasi-static control.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegrationParameters {
+    /// Time step Δt, s. Set it through [`crate::World::set_time_step`], which checks
+    /// it against the critical estimate. Default 1e-4 s.
+    pub dt_s: f64,
+    /// Gravity, m/s². Default (0, 0, −9.81).
+    pub gravity_m_per_s2: DVec3,
+    /// PFC-style local damping α (0 ≤ α < 1): each force and moment component is
+    /// reduced by α·|F|·sign(v). Default 0.7 (PFC's default, for quasi-static work);
+    /// set 0 for dynamics.
+    pub local_damping: f64,
+    /// Verlet skin, as a fraction of the smallest radius: pairs closer than
+    /// rᵢ + rⱼ + skin enter the neighbour list, rebuilt when anything has moved more
+    /// than skin/2. Default 0.4.
+    pub skin_fraction_of_min_radius: f64,
+    /// Safety factor on the critical step for [`crate::World::recommended_time_step`].
+    /// Default 0.2.
+    pub time_step_safety: f64,
+}
+
+impl Default for IntegrationParameters {
+    fn default() -> Self {
+        Self {
+            dt_s: 1e-4,
+            gravity_m_per_s2: DVec3::new(0.0, 0.0, -9.81),
+            local_damping: 0.7,
+            skin_fraction_of_min_radius: 0.4,
+            time_step_safety: 0.2,
+        }
+    }
+}
+
+impl IntegrationParameters {
+    /// Checks every field except the step's stability (the world does that).
+    pub fn validate(&self) -> Result<(), DemError> {
+        check_positive("dt_s", self.dt_s, IntegrationParam)?;
+        let g = self.gravity_m_per_s2;
+        if !g.is_finite() {
+            return Err(DemError::NonFiniteVector {
+                owner: "integration parameters".into(),
+                what: "gravity_m_per_s2",
+                value: g.to_array(),
+            });
+        }
+        let a = self.local_damping;
+        if !(a.is_finite() && (0.0..1.0).contains(&a)) {
+            return Err(DemError::InvalidIntegrationParameter {
+                field: "local_damping",
+                value: a,
+                expected: "a local damping coefficient in [0, 1)",
+            });
+        }
+        check_positive(
+            "skin_fraction_of_min_radius",
+            self.skin_fraction_of_min_radius,
+            IntegrationParam,
+        )?;
+        let s = self.time_step_safety;
+        if !(s.is_finite() && s > 0.0 && s <= 1.0) {
+            return Err(DemError::InvalidIntegrationParameter {
+                field: "time_step_safety",
+                value: s,
+                expected: "a safety factor in (0, 1]",
+            });
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,401 @@
+//! The time step: an explicit, ordered pipeline of stages over explicit data.
+//!
+//! [`World::step`] runs, in this order:
+//!
+//! 1. **neighbours** — if any particle or wall has moved more than half the skin
+//!    since the last build, rebuild the Verlet lists and the wall candidate lists
+//!    (`neighbour_list.rs`), carrying contact histories over;
+//! 2. **contacts** — detect sphere–wall contacts on the candidate facets with the
+//!    one-touch-once feature rule and carry their histories
+//!    (`contact_sphere_trimesh.rs`);
+//! 3. **forces** — sphere–sphere forces over the half list
+//!    (`contact_sphere_sphere.rs`; overlap detection is fused into this loop) and
+//!    sphere–wall forces; wall resultants per wall and per facet group;
+//! 4. **integration** — gravity, external forces, local damping, leapfrog update of
+//!    velocities and positions (`integrate.rs`), wall translation, and the checks:
+//!    a non-finite state or a particle that moved more than half the smallest radius
+//!    in one step is an instability and ends the step with a [`StepError`].
+//!
+//! Each stage is timed into [`crate::Counters`].
+//!
+//! **Parallelism and determinism.** Stages 1–4 run on rayon's current pool. The
+//! force loop is cut into chunks of the particle index range
+//! (`neighbour_list.rs`, a cut that depends on the list only): a chunk adds the forces
+//! of its pairs directly to its own particles and defers the reactions on particles of
+//! later chunks to per-target buckets, which are then added by target chunk in chunk
+//! order. Every sum is therefore taken in the same order whatever the number of
+//! threads: results are **bitwise identical on 1 and on N threads**.
+
+use crate::contact_sphere_sphere::{pair_force, PairLaw};
+use crate::contact_sphere_trimesh::{self, detect, Hit, WallContact};
+use crate::error::StepError;
+use crate::integrate::{integrate_block, BlockStats, IntegrateInput, BLOCK};
+use crate::world::{StepStats, World};
+use glam::DVec3;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// Reaction deferred to a particle of a later chunk: (particle, force, moment).
+type Deferred = (u32, DVec3, DVec3);
+
+/// Per-chunk scratch buffers, kept between steps to avoid allocation.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ChunkScratch {
+    /// Deferred reactions, bucketed by target chunk.
+    deferred: Vec<Vec<Deferred>>,
+    hits: Vec<Hit>,
+    keep: Vec<bool>,
+    wall_contacts: Vec<WallContact>,
+    force_sum: f64,
+    contacts: usize,
+}
+
+/// Scratch owned by the pipeline; the state is in [`World`].
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch {
+    chunks: Vec<ChunkScratch>,
+}
+
+/// Splits `data` into the consecutive pieces `bounds[c]..bounds[c+1]`.
+fn split_by<'a, T>(mut data: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
+    for w in bounds.windows(2) {
+        let (a, rest) = data.split_at_mut(w[1] - w[0]);
+        out.push(a);
+        data = rest;
+    }
+    out
+}
+
+impl World {
+    /// Advances the world by one time step. Returns an error, and leaves the state as
+    /// the failed step left it, when the step is unstable (or when the time step set
+    /// with [`World::set_time_step`] has become larger than the critical estimate,
+    /// e.g. after particles were added).
+    pub fn step(&mut self) -> Result<(), StepError> {
+        if self.dt_checked && !self.list.valid {
+            let limit = self.critical_time_step();
+            if self.params.dt_s > limit {
+                return Err(StepError::TimeStepAboveLimit {
+                    dt_s: self.params.dt_s,
+                    limit_s: limit,
+                });
+            }
+        }
+        let t0 = Instant::now();
+        self.stage_neighbours();
+        let t1 = Instant::now();
+        self.stage_contacts();
+        let t2 = Instant::now();
+        self.stage_forces();
+        let t3 = Instant::now();
+        let result = self.stage_integration();
+        let t4 = Instant::now();
+        let c = &mut self.counters;
+        c.neighbours += t1 - t0;
+        c.contacts += t2 - t1;
+        c.forces += t3 - t2;
+        c.integration += t4 - t3;
+        c.steps += 1;
+        self.step_count += 1;
+        self.time_s += self.params.dt_s;
+        result
+    }
+
+    /// Takes `n` steps, stopping at the first error.
+    pub fn run(&mut self, n: u64) -> Result<(), StepError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// The skin, m.
+    fn skin(&self) -> f64 {
+        if self.r_min.is_finite() {
+            self.params.skin_fraction_of_min_radius * self.r_min
+        } else {
+            0.0
+        }
+    }
+
+    fn stage_neighbours(&mut self) {
+        // The integration stage measured the largest displacement since the build.
+        let max_disp2 = self.scratch_max_disp2();
+        if self.list.needs_rebuild(max_disp2, &self.walls) {
+            let skin = self.skin();
+            let p = &self.particles;
+            self.list.rebuild(&p.position, &p.radius, &self.walls, skin);
+            self.counters.rebuilds += 1;
+            let chunks = self.list.chunk_count();
+            let sc = &mut self.scratch.chunks;
+            sc.resize_with(chunks, ChunkScratch::default);
+            for c in sc.iter_mut() {
+                c.deferred.resize_with(chunks, Vec::new);
+            }
+        }
+    }
+
+    fn scratch_max_disp2(&self) -> f64 {
+        if !self.list.valid || self.list.ref_pos.len() != self.particles.len() {
+            return f64::INFINITY;
+        }
+        self.last_max_disp2
+    }
+
+    fn stage_contacts(&mut self) {
+        let list = &self.list;
+        if list.wall_cand.is_empty() {
+            self.wall_contacts.clear();
+            return;
+        }
+        let p = &self.particles;
+        let walls = &self.walls;
+        let prev = &self.wall_contacts;
+        let bounds = &list.bounds;
+        self.scratch
+            .chunks
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, sc)| {
+                sc.wall_contacts.clear();
+                let (a, b) = (bounds[c] as usize, bounds[c + 1] as usize);
+                if list.wall_start[a] == list.wall_start[b] {
+                    return;
+                }
+                let mut pk = prev.partition_point(|w| (w.particle as usize) < a);
+                for i in a..b {
+                    let (w0, w1) = (list.wall_start[i] as usize, list.wall_start[i + 1] as usize);
+                    let p0 = pk;
+                    while pk < prev.len() && prev[pk].particle as usize == i {
+                        pk += 1;
+                    }
+                    if w0 == w1 {
+                        continue;
+                    }
+                    detect(
+                        i,
+                        p.position[i],
+                        p.radius[i],
+                        &list.wall_cand[w0..w1],
+                        walls,
+                        &prev[p0..pk],
+                        &mut sc.hits,
+                        &mut sc.keep,
+                        &mut sc.wall_contacts,
+                    );
+                }
+            });
+        self.wall_contacts.clear();
+        for sc in &self.scratch.chunks {
+            self.wall_contacts.extend_from_slice(&sc.wall_contacts);
+        }
+    }
+
+    fn stage_forces(&mut self) {
+        let law = PairLaw {
+            kn: self.model.kn_n_per_m,
+            ks: self.model.ks_n_per_m,
+            damping: 2.0 * self.model.normal_damping_ratio * self.model.kn_n_per_m.sqrt(),
+            dt: self.params.dt_s,
+        };
+        let rule = self.model.friction_rule;
+        let dt = self.params.dt_s;
+        let list = &mut self.list;
+        let p = &mut self.particles;
+        let walls = &self.walls;
+        let bounds: Vec<usize> = list.bounds.iter().map(|&b| b as usize).collect();
+        let entry_bounds: Vec<usize> = bounds.iter().map(|&b| list.start[b] as usize).collect();
+        let wall_bounds: Vec<usize> = bounds
+            .iter()
+            .map(|&b| {
+                self.wall_contacts
+                    .partition_point(|c| (c.particle as usize) < b)
+            })
+            .collect();
+        let forces = split_by(&mut p.force, &bounds);
+        let torques = split_by(&mut p.torque, &bounds);
+        let shears = split_by(&mut list.shear, &entry_bounds);
+        let wcs = split_by(&mut self.wall_contacts, &wall_bounds);
+        let (pos, vel, ang, rad, mass, fric) = (
+            &p.position,
+            &p.velocity,
+            &p.angular_velocity,
+            &p.radius,
+            &p.mass,
+            &p.friction,
+        );
+        let (start, jj, chunk_of) = (&list.start, &list.j, &list.chunk_of);
+        forces
+            .into_par_iter()
+            .zip(torques)
+            .zip(shears)
+            .zip(wcs)
+            .zip(self.scratch.chunks.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, ((((f, t), shear), wc), sc))| {
+                let (a, b) = (bounds[c], bounds[c + 1]);
+                f.fill(DVec3::ZERO);
+                t.fill(DVec3::ZERO);
+                for d in sc.deferred.iter_mut() {
+                    d.clear();
+                }
+                let mut force_sum = 0.0;
+                let mut contacts = 0usize;
+                // Sphere–wall.
+                for contact in wc.iter_mut() {
+                    let i = contact.particle as usize;
+                    let (fw, tw) = contact_sphere_trimesh::wall_force(
+                        contact,
+                        pos[i],
+                        vel[i],
+                        ang[i],
+                        mass[i],
+                        fric[i],
+                        &walls[contact.wall as usize],
+                        rule,
+                        dt,
+                    );
+                    f[i - a] += fw;
+                    t[i - a] += tw;
+                    force_sum += fw.length();
+                }
+                // Sphere–sphere.
+                let e_base = start[a] as usize;
+                for i in a..b {
+                    let (xi, vi, wi, ri, mui) = (pos[i], vel[i], ang[i], rad[i], fric[i]);
+                    let mut fi = DVec3::ZERO;
+                    let mut ti = DVec3::ZERO;
+                    for e in start[i] as usize..start[i + 1] as usize {
+                        let j = jj[e] as usize;
+                        let Some(pf) = pair_force(
+                            &law,
+                            xi,
+                            pos[j],
+                            ri,
+                            rad[j],
+                            vi,
+                            vel[j],
+                            wi,
+                            ang[j],
+                            rule.combine(mui, fric[j]),
+                            || mass[i] * mass[j] / (mass[i] + mass[j]),
+                            &mut shear[e - e_base],
+                        ) else {
+                            continue;
+                        };
+                        fi += pf.f_i;
+                        ti += pf.t_i;
+                        force_sum += pf.f_i.length();
+                        contacts += 1;
+                        if j < b {
+                            f[j - a] -= pf.f_i;
+                            t[j - a] += pf.t_j;
+                        } else {
+                            sc.deferred[chunk_of[j] as usize].push((j as u32, -pf.f_i, pf.t_j));
+                        }
+                    }
+                    f[i - a] += fi;
+                    t[i - a] += ti;
+                }
+                sc.force_sum = force_sum;
+                sc.contacts = contacts;
+            });
+        // Deferred reactions, by target chunk, taken in source-chunk order.
+        let forces = split_by(&mut p.force, &bounds);
+        let torques = split_by(&mut p.torque, &bounds);
+        let scratch = &self.scratch.chunks;
+        forces
+            .into_par_iter()
+            .zip(torques)
+            .enumerate()
+            .for_each(|(k, (f, t))| {
+                let a = bounds[k];
+                for sc in scratch.iter().take(k) {
+                    for &(j, fj, tj) in &sc.deferred[k] {
+                        f[j as usize - a] += fj;
+                        t[j as usize - a] += tj;
+                    }
+                }
+            });
+        // Wall resultants, in contact order.
+        for w in self.walls.iter_mut() {
+            w.force = DVec3::ZERO;
+            w.group_force.iter_mut().for_each(|g| *g = DVec3::ZERO);
+        }
+        for c in &self.wall_contacts {
+            let w = &mut self.walls[c.wall as usize];
+            w.force -= c.force;
+            let g = w.groups[c.tri as usize] as usize;
+            w.group_force[g] -= c.force;
+        }
+        let mut stats = StepStats {
+            wall_contact_count: self.wall_contacts.len(),
+            ..StepStats::default()
+        };
+        for sc in &self.scratch.chunks {
+            stats.contact_force_sum += sc.force_sum;
+            stats.contact_count += sc.contacts;
+        }
+        self.stats = stats;
+    }
+
+    fn stage_integration(&mut self) -> Result<(), StepError> {
+        let dt = self.params.dt_s;
+        let p = &mut self.particles;
+        let input = IntegrateInput {
+            force: &p.force,
+            torque: &p.torque,
+            external: &p.external_force,
+            mass: &p.mass,
+            inertia: &p.inertia,
+            fixity: &p.fixity,
+            ref_pos: &self.list.ref_pos,
+            gravity: self.params.gravity_m_per_s2,
+            alpha: self.params.local_damping,
+            dt,
+        };
+        let blocks: Vec<BlockStats> = p
+            .position
+            .par_chunks_mut(BLOCK)
+            .zip(p.velocity.par_chunks_mut(BLOCK))
+            .zip(p.angular_velocity.par_chunks_mut(BLOCK))
+            .enumerate()
+            .map(|(b, ((x, v), w))| integrate_block(b * BLOCK, &input, x, v, w))
+            .collect();
+        let s = blocks
+            .into_iter()
+            .fold(BlockStats::default(), BlockStats::combine);
+        for w in self.walls.iter_mut() {
+            w.offset += w.velocity * dt;
+        }
+        self.last_max_disp2 = s.max_disp2_since_build;
+        self.stats.unbalanced_sum = s.unbalanced_sum;
+        self.stats.unbalanced_max = s.unbalanced_max;
+        self.stats.free_count = s.free_count;
+        if let Some(i) = s.first_non_finite {
+            self.last_max_disp2 = f64::INFINITY;
+            return Err(StepError::NonFinite {
+                step: self.step_count,
+                particle: i,
+                what: if self.particles.position[i].is_finite() {
+                    "angular velocity"
+                } else {
+                    "position"
+                },
+            });
+        }
+        let limit = 0.5 * self.r_min;
+        if s.max_step_disp2 > limit * limit {
+            return Err(StepError::Runaway {
+                step: self.step_count,
+                particle: s.max_step_particle,
+                moved_m: s.max_step_disp2.sqrt(),
+                limit_m: limit,
+                dt_s: dt,
+                dt_crit_s: self.critical_time_step(),
+            });
+        }
+        Ok(())
+    }
+}

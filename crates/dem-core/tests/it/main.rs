@@ -1,0 +1,14 @@
+//! dem-core's integration tests: physics against analytic results, properties against
+//! brute force, bad input against the exact error.
+
+mod bad_input;
+mod common;
+mod energy;
+mod equilibrium;
+mod impact;
+mod incline;
+mod mesh_walls;
+mod properties;
+mod sliding;
+mod threads;
+mod time_step;
