@@ -6,10 +6,12 @@
 //! - `bench-settle --spheres FILE --steps N --threads T [--damping local|viscous]`:
 //!   drops the spheres into an open box and times two phases, printing one JSON line
 //!   per phase.
+//! - `tidy`: checks that the docs name only paths that exist.
 
 mod bench_settle;
 mod gen_spheres;
 mod rng;
+mod tidy;
 
 fn main() -> anyhow::Result<()> {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
@@ -25,6 +27,7 @@ fn main() -> anyhow::Result<()> {
         }
         "gen-spheres" => gen_spheres::run(&args),
         "bench-settle" => bench_settle::run(&args),
+        "tidy" => tidy::run(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }
@@ -38,7 +41,8 @@ fn print_help() {
          (default target/bench/spheres-19683.csv)\n  \
          bench-settle --spheres FILE --steps N [--threads T] [--damping local|viscous]\n               \
          [--alpha 0.7] [--zeta 0.3] [--box L]\n               \
-         drops the spheres into an open box; prints one JSON line per phase"
+         drops the spheres into an open box; prints one JSON line per phase\n  \
+         tidy         checks that every path docs/ARCHITECTURE.md names exists"
     );
 }
 
