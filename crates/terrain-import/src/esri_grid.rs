@@ -155,14 +155,16 @@ impl EsriGrid {
                     cellsize = Some(c);
                 }
                 "nodata_value" => nodata = number("NODATA_value")?,
-                _ => return Err(ImportError::parse(
-                    path,
-                    format!("line {line}"),
-                    format!(
+                _ => {
+                    return Err(ImportError::parse(
+                        path,
+                        format!("line {line}"),
+                        format!(
                         "unknown header key {word:?}; an ESRI ASCII grid header has ncols, nrows, \
                              xllcorner|xllcenter, yllcorner|yllcenter, cellsize, NODATA_value"
                     ),
-                )),
+                    ))
+                }
             }
         }
         let missing =

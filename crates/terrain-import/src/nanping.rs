@@ -497,19 +497,29 @@ impl NanpingSlope {
     /// Calibrates the shape (always on the full resolution, so every build has the
     /// same geometry) and meshes it at `resolution`.
     pub fn generate(resolution: NanpingResolution) -> NanpingSlope {
+        Self::generate_for_volume(resolution, Self::target_body_volume_m3())
+    }
+
+    /// As [`NanpingSlope::generate`], with the body thickness calibrated to
+    /// `body_volume_m3` instead of the paper-derived target (for studies of a thicker
+    /// or thinner body; the rest of the shape is unchanged).
+    pub fn generate_for_volume(resolution: NanpingResolution, body_volume_m3: f64) -> NanpingSlope {
         let full = NanpingResolution::full();
         let mut shape = NanpingShape::uncalibrated();
         // Gradient targets: fixed-point steps on the tangents of the two angles.
-        for _ in 0..12 {
+        for _ in 0..40 {
             let ground = grid_mesh(&ground_grid(&shape, full.ground_cell_m));
             let (lo, hi) = face_gradient_range_deg(&ground, &shape);
             let step =
                 |tan: f64, have: f64, want: f64| (tan.atan() + (want - have).to_radians()).tan();
             shape.tan_min = step(shape.tan_min, lo, GRADIENT_MIN_DEG);
             shape.tan_top = step(shape.tan_top, hi, GRADIENT_MAX_DEG);
+            if (lo - GRADIENT_MIN_DEG).abs() < 5e-3 && (hi - GRADIENT_MAX_DEG).abs() < 5e-3 {
+                break;
+            }
         }
         // Volume target: the volume is nearly linear in T_body.
-        let target = Self::target_body_volume_m3();
+        let target = body_volume_m3;
         let ground = grid_mesh(&ground_grid(&shape, full.ground_cell_m));
         let mut prev: Option<(f64, f64)> = None;
         for _ in 0..8 {

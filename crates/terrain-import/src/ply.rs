@@ -53,6 +53,17 @@ fn as_index_list(p: &Property) -> Option<Vec<i64>> {
     })
 }
 
+/// The first line of a ply-rs error (the rest is parser internals: token sets and
+/// nested I/O errors).
+fn first_line(e: &dyn std::fmt::Display) -> String {
+    e.to_string()
+        .lines()
+        .next()
+        .unwrap_or("")
+        .trim_end()
+        .to_string()
+}
+
 /// Reads a PLY held in `bytes`.
 pub(crate) fn read_ply(bytes: &[u8], path: &Path) -> Result<RawMesh, ImportError> {
     let parser = Parser::<DefaultElement>::new();
@@ -62,7 +73,7 @@ pub(crate) fn read_ply(bytes: &[u8], path: &Path) -> Result<RawMesh, ImportError
             path,
             e.line()
                 .map_or("header".to_string(), |l| format!("header line {l}")),
-            format!("not a readable PLY header: {e}"),
+            format!("not a readable PLY header: {}", first_line(&e)),
         )
     })?;
     let consumed = reader.get_ref().position();
@@ -106,10 +117,14 @@ pub(crate) fn read_ply(bytes: &[u8], path: &Path) -> Result<RawMesh, ImportError
     let payload = parser.read_payload(&mut reader, &header).map_err(|e| {
         let location = match (e.line(), binary) {
             (Some(l), false) => format!("line {l}"),
-            (Some(l), true) => format!("binary payload, record counter {l}"),
+            (Some(l), true) => format!("binary payload, record {l} counting the header lines"),
             (None, _) => "payload".to_string(),
         };
-        ImportError::parse(path, location, format!("PLY payload unreadable: {e}"))
+        ImportError::parse(
+            path,
+            location,
+            format!("PLY payload unreadable: {}", first_line(&e)),
+        )
     })?;
 
     let empty = Vec::new();

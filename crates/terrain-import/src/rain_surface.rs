@@ -163,14 +163,29 @@ impl PlanBuckets {
         }
     }
 
-    fn at(&self, x: f64, y: f64) -> &[u32] {
+    /// Bucket coordinates of (x, y) (may lie outside the grid).
+    fn cell_of(&self, x: f64, y: f64) -> (i64, i64) {
         let u = ((x - self.origin.x) / self.cell).floor();
         let v = ((y - self.origin.y) / self.cell).floor();
-        if !(u >= 0.0 && v >= 0.0 && u < self.nx as f64 && v < self.ny as f64) {
+        // Saturating casts: NaN and huge values land outside the grid.
+        (
+            u.clamp(-1.0, self.nx as f64) as i64,
+            v.clamp(-1.0, self.ny as f64) as i64,
+        )
+    }
+
+    /// The spheres of bucket (i, j); empty outside the grid.
+    fn bucket(&self, i: i64, j: i64) -> &[u32] {
+        if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
             return &[];
         }
-        let k = v as usize * self.nx + u as usize;
+        let k = j as usize * self.nx + i as usize;
         &self.items[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+
+    fn at(&self, x: f64, y: f64) -> &[u32] {
+        let (i, j) = self.cell_of(x, y);
+        self.bucket(i, j)
     }
 }
 
@@ -248,8 +263,10 @@ pub fn rain_catchment(
     } else {
         params.cell_fraction * r_min
     };
-    let nx = ((hi.x - lo.x) / h).ceil() as usize;
-    let ny = ((hi.y - lo.y) / h).ceil() as usize;
+    // A rectangle that is a whole number of cells (up to round-off) is not given an
+    // extra sliver of cells.
+    let nx = ((hi.x - lo.x) / h * (1.0 - 1e-12)).ceil().max(1.0) as usize;
+    let ny = ((hi.y - lo.y) / h * (1.0 - 1e-12)).ceil().max(1.0) as usize;
     if nx.saturating_mul(ny) > 2_000_000_000 {
         return Err(ImportError::param("cell_fraction", params.cell_fraction, format!("{nx} × {ny} rays is too many; use a larger cell fraction or a smaller plan rectangle")));
     }
@@ -393,11 +410,10 @@ pub fn contact_count_surface(
             let c = centers[i];
             let mut contacts = 0;
             let mut top = c.z + radii[i];
+            let (ci, cj) = buckets.cell_of(c.x, c.y);
             for dj in -1i64..=1 {
                 for di in -1i64..=1 {
-                    let x = c.x + di as f64 * reach;
-                    let y = c.y + dj as f64 * reach;
-                    for &j in buckets.at(x, y) {
+                    for &j in buckets.bucket(ci + di, cj + dj) {
                         let j = j as usize;
                         let q = centers[j];
                         let plan = (q.truncate() - c.truncate()).length();

@@ -1,0 +1,147 @@
+//! Sphere filling between a bed and a ground surface.
+
+use glam::DVec3;
+use terrain_import::sphere_fill::{fill_body, FillParams, SpherePacking};
+use terrain_import::TriMesh;
+
+/// A rectangle [0, a] × [0, b] as two triangles on the plane z = z0 + x·tan(tilt).
+pub fn plane(a: f64, b: f64, z0: f64, slope: f64) -> TriMesh {
+    let z = |x: f64| z0 + x * slope;
+    TriMesh {
+        vertices: vec![
+            DVec3::new(0.0, 0.0, z(0.0)),
+            DVec3::new(a, 0.0, z(a)),
+            DVec3::new(a, b, z(a)),
+            DVec3::new(0.0, b, z(0.0)),
+        ],
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+        groups: None,
+    }
+}
+
+fn assert_no_overlap(p: &SpherePacking) {
+    for i in 0..p.len() {
+        for j in i + 1..p.len() {
+            let d = (p.centers[i] - p.centers[j]).length();
+            assert!(
+                d >= p.radii[i] + p.radii[j],
+                "spheres {i} and {j} overlap by {}",
+                p.radii[i] + p.radii[j] - d
+            );
+        }
+    }
+}
+
+#[test]
+fn flat_box_fill_is_inside_non_overlapping_and_its_porosity_is_its_volume_ratio() {
+    let bed = plane(4.0, 4.0, 0.0, 0.0);
+    let ground = plane(4.0, 4.0, 2.0, 0.0);
+    let (p, r) = fill_body(&bed, &ground, &FillParams::default()).unwrap();
+    // Body volume of a 4 x 4 x 2 box, exact for the midpoint rule on flat faces.
+    assert!(
+        (r.body_volume_m3 - 32.0).abs() < 1e-9,
+        "{}",
+        r.body_volume_m3
+    );
+    assert_eq!(r.count, p.len());
+    assert!(r.count > 0);
+    assert_eq!(r.count + r.pruned + r.removed, r.placed);
+    let solid: f64 = p
+        .radii
+        .iter()
+        .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+        .sum();
+    assert!((r.porosity - (1.0 - solid / 32.0)).abs() < 1e-12);
+    for (c, &rad) in p.centers.iter().zip(&p.radii) {
+        assert!((0.25..=0.40).contains(&rad));
+        assert!(c.z - rad >= 0.0 && c.z + rad <= 2.0, "{c:?} r {rad}");
+        assert!(
+            c.x - rad >= 0.0 && c.x + rad <= 4.0 && c.y - rad >= 0.0 && c.y + rad <= 4.0,
+            "{c:?} r {rad}"
+        );
+    }
+    assert_no_overlap(&p);
+}
+
+#[test]
+fn tilted_slab_fill_keeps_every_sphere_clear_of_both_planes() {
+    // Bed z = 0.5 x, ground 1.6 m above it vertically: the normal thickness is
+    // 1.6 cos(atan 0.5) = 1.431 m.
+    let slope = 0.5;
+    let bed = plane(5.0, 4.0, 0.0, slope);
+    let ground = plane(5.0, 4.0, 1.6, slope);
+    let (p, r) = fill_body(
+        &bed,
+        &ground,
+        &FillParams {
+            seed: 3,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(r.count > 0);
+    assert!((r.body_volume_m3 - 5.0 * 4.0 * 1.6).abs() < 1e-9);
+    let n = DVec3::new(-slope, 0.0, 1.0).normalize();
+    for (c, &rad) in p.centers.iter().zip(&p.radii) {
+        let above_bed = c.dot(n);
+        let below_ground = (DVec3::new(0.0, 0.0, 1.6) - *c).dot(n);
+        assert!(
+            above_bed >= rad && below_ground >= rad,
+            "{c:?} r {rad}: {above_bed} {below_ground}"
+        );
+    }
+    assert_no_overlap(&p);
+}
+
+#[test]
+fn a_seed_fixes_the_fill_whatever_the_thread_count() {
+    let bed = plane(3.0, 3.0, 0.0, 0.2);
+    let ground = plane(3.0, 3.0, 1.5, 0.2);
+    let params = FillParams {
+        seed: 11,
+        ..Default::default()
+    };
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| fill_body(&bed, &ground, &params).unwrap())
+    };
+    let (a, ra) = run(1);
+    let (b, rb) = run(2);
+    assert_eq!(a, b);
+    assert_eq!(ra, rb);
+    let (c, _) = fill_body(
+        &bed,
+        &ground,
+        &FillParams {
+            seed: 12,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_ne!(a, c);
+}
+
+#[test]
+fn bad_parameters_are_refused() {
+    let bed = plane(1.0, 1.0, 0.0, 0.0);
+    let ground = plane(1.0, 1.0, 1.0, 0.0);
+    let e = fill_body(
+        &bed,
+        &ground,
+        &FillParams {
+            radius_max_m: 0.1,
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "invalid parameter radius_max_m = 0.1: must be finite and ≥ radius_min_m (metres)"
+    );
+    let thin = plane(1.0, 1.0, 0.01, 0.0);
+    let e = fill_body(&bed, &thin, &FillParams::default()).unwrap_err();
+    assert!(e.to_string().contains("too thin to hold one sphere"), "{e}");
+}

@@ -1,0 +1,114 @@
+//! The mesh checks on hand-built meshes.
+
+use std::path::Path;
+
+use glam::DVec3;
+use terrain_import::mesh_check::check_and_repair;
+use terrain_import::{import_bytes, ImportError, ImportOptions, MeshFormat, TriMesh};
+
+fn grid_square(n: usize) -> TriMesh {
+    // An n x n unit-cell grid, two triangles per cell, all counter-clockwise from above.
+    let mut m = TriMesh::default();
+    for j in 0..=n {
+        for i in 0..=n {
+            m.vertices.push(DVec3::new(i as f64, j as f64, 0.0));
+        }
+    }
+    let v = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    for j in 0..n {
+        for i in 0..n {
+            m.triangles.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]);
+            m.triangles.push([v(i, j), v(i + 1, j + 1), v(i, j + 1)]);
+        }
+    }
+    m
+}
+
+#[test]
+fn a_minority_of_flipped_triangles_is_turned_back() {
+    let mut m = grid_square(4);
+    for t in [3, 8, 9, 20] {
+        m.triangles[t].swap(0, 1);
+    }
+    let (fixed, report) = check_and_repair(m, Path::new("grid")).unwrap();
+    assert_eq!(report.flipped, vec![3, 8, 9, 20]);
+    assert!((0..fixed.triangles.len()).all(|t| fixed.area_normal(t).z > 0.0));
+}
+
+#[test]
+fn a_majority_of_flipped_triangles_keeps_the_majority_orientation() {
+    // 30 of 32 triangles point down: the two that point up are the ones flipped.
+    let mut m = grid_square(4);
+    for t in 0..30 {
+        m.triangles[t].swap(0, 1);
+    }
+    let (fixed, report) = check_and_repair(m, Path::new("grid")).unwrap();
+    assert_eq!(report.flipped, vec![30, 31]);
+    assert!((0..fixed.triangles.len()).all(|t| fixed.area_normal(t).z < 0.0));
+}
+
+#[test]
+fn a_moebius_strip_is_refused_as_non_orientable() {
+    // A strip of 6 quads around a circle with a half twist: its ends join flipped.
+    let n = 6;
+    let mut m = TriMesh::default();
+    for k in 0..n {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        let twist = 0.5 * a;
+        let (c, s) = (a.cos(), a.sin());
+        let w = DVec3::new(c * twist.cos(), s * twist.cos(), twist.sin()) * 0.3;
+        let centre = DVec3::new(c, s, 0.0);
+        m.vertices.push(centre - w);
+        m.vertices.push(centre + w);
+    }
+    for k in 0..n {
+        let (a0, a1) = (2 * k as u32, 2 * k as u32 + 1);
+        // The last quad joins the first pair swapped: the half twist.
+        let (b0, b1) = if k + 1 == n { (1, 0) } else { (a0 + 2, a1 + 2) };
+        m.triangles.push([a0, b0, b1]);
+        m.triangles.push([a0, b1, a1]);
+    }
+    let err = check_and_repair(m, Path::new("moebius")).unwrap_err();
+    assert!(matches!(err, ImportError::NonOrientable { .. }), "{err}");
+}
+
+#[test]
+fn out_of_range_indices_and_nan_vertices_are_refused() {
+    let mut m = grid_square(1);
+    m.triangles.push([0, 1, 9]);
+    let e = check_and_repair(m, Path::new("m")).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "m: triangle record 2: refers to vertex 9, but the mesh has 4 vertices"
+    );
+    let mut m = grid_square(1);
+    m.vertices[2].y = f64::NAN;
+    let e = check_and_repair(m, Path::new("m")).unwrap_err().to_string();
+    assert!(
+        e.starts_with("m: vertex 2: coordinate NaN is not a finite number"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unit_scale_must_be_positive() {
+    let opts = ImportOptions {
+        unit_scale_m: 0.0,
+        ..Default::default()
+    };
+    let e = import_bytes(b"", MeshFormat::Stl, Path::new("x.stl"), &opts)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "invalid parameter unit_scale_m = 0: metres per file unit must be finite and > 0 (1 for metres, 0.001 for millimetres)"
+    );
+}
+
+#[test]
+fn an_open_grid_has_its_outline_as_boundary() {
+    let (_, report) = check_and_repair(grid_square(3), Path::new("g")).unwrap();
+    assert!(report.is_clean());
+    assert_eq!(report.boundary_edges, 12);
+    assert_eq!(report.pieces, 1);
+}
