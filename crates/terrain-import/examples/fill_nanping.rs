@@ -2,8 +2,8 @@
 //! spheres and computes the rain surface both ways, printing counts and timings.
 //!
 //! `cargo run --release -p terrain-import --example fill_nanping -- data/nanping [seed]`
-//! (environment `FILL_POROSITY`, `FILL_SWEEPS` override the fill's target porosity and
-//! sweep limit).
+//! (environment `FILL_POROSITY`, `FILL_SWEEPS`, `FILL_LIFT` override the fill's target
+//! porosity, sweep limit and top lift in metres).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -41,6 +41,10 @@ fn main() -> anyhow::Result<()> {
                 .ok()
                 .and_then(|v| v.parse().ok())
                 .unwrap_or(600),
+            top_lift_m: std::env::var("FILL_LIFT")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(0.0),
             ..Default::default()
         },
     )?;

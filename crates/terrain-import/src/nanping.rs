@@ -576,7 +576,17 @@ impl NanpingSlope {
         let n = self.measure();
         let s = &self.shape;
         let vbar = mean_sphere_volume_m3(RADIUS_MIN_M, RADIUS_MAX_M);
-        format!(
+        let variant = if self.resolution == NanpingResolution::full() {
+            String::new()
+        } else {
+            format!(
+                "> **Quick CI variant**: the same calibrated shape meshed coarser ({} × {} bed cells, \
+                 {} m ground grid), so its measured numbers differ from the paper's by the \
+                 discretisation; the paper-sized build is in the parent directory.\n\n",
+                self.resolution.bed_cells_x, self.resolution.bed_cells_y, self.resolution.ground_cell_m
+            )
+        };
+        let body = format!(
             include_str!("nanping_readme.md"),
             bed_x = self.resolution.bed_cells_x,
             bed_y = self.resolution.bed_cells_y,
@@ -601,7 +611,11 @@ impl NanpingSlope {
             wall_t = WALL_THICKNESS_M,
             road = ROAD_WIDTH_M,
             band = STEEP_BAND_M,
-        )
+        );
+        match body.split_once("\n\n") {
+            Some((title, rest)) => format!("{title}\n\n{variant}{rest}"),
+            None => body,
+        }
     }
 }
 

@@ -21,7 +21,9 @@
 //!    triangle at least its radius, centre between them, no overlap with any sphere kept
 //!    before it — and removed if it fails. The report says how many were removed.
 //!
-//! The porosity reported is 1 − Σ(4/3)π r³ / V.
+//! The porosity reported is 1 − Σ(4/3)π r³ / V. With `top_lift_m` > 0 the region
+//! filled reaches that far above the ground (for a loose fill that settles into the
+//! body), and V is that region's volume.
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -60,6 +62,11 @@ pub struct FillParams {
     pub gap_m: f64,
     /// Spacing of the height rasters used while relaxing, metres. Default 0.25.
     pub raster_cell_m: f64,
+    /// Height by which the top of the filled region is raised above the ground
+    /// surface, metres. Default 0. A loose fill in a taller region settles down into
+    /// the body: this is how a settling stage can reach a count that the body's own
+    /// volume holds only when packed densely.
+    pub top_lift_m: f64,
 }
 
 impl Default for FillParams {
@@ -72,6 +79,7 @@ impl Default for FillParams {
             max_sweeps: 600,
             gap_m: 0.002,
             raster_cell_m: 0.25,
+            top_lift_m: 0.0,
         }
     }
 }
@@ -122,9 +130,12 @@ pub struct FillReport {
     pub max_overlap_m: f64,
     /// Body volume between bed and ground, m³.
     pub body_volume_m3: f64,
+    /// Volume of the filled region (bed to ground + `top_lift_m`), m³; equal to
+    /// `body_volume_m3` without lift.
+    pub fill_volume_m3: f64,
     /// Total sphere volume, m³.
     pub solid_volume_m3: f64,
-    /// 1 − solid / body volume.
+    /// 1 − solid / fill volume.
     pub porosity: f64,
 }
 
@@ -228,6 +239,13 @@ fn check_params(p: &FillParams) -> Result<(), ImportError> {
             "must be ≥ 0 and smaller than radius_min_m (metres)",
         ));
     }
+    if !(p.top_lift_m.is_finite() && p.top_lift_m >= 0.0) {
+        return Err(ImportError::param(
+            "top_lift_m",
+            p.top_lift_m,
+            "must be finite and ≥ 0 (metres)",
+        ));
+    }
     if !(p.raster_cell_m.is_finite() && p.raster_cell_m > 0.0) {
         return Err(ImportError::param(
             "raster_cell_m",
@@ -272,9 +290,25 @@ pub fn fill_body(
         ));
     }
     let body_volume = volume_between_m3(bed, ground, 0.5 * params.raster_cell_m);
+    let lifted;
+    let ground = if params.top_lift_m > 0.0 {
+        let mut g = ground.clone();
+        for v in &mut g.vertices {
+            v.z += params.top_lift_m;
+        }
+        lifted = g;
+        &lifted
+    } else {
+        ground
+    };
+    let fill_volume = if params.top_lift_m > 0.0 {
+        volume_between_m3(bed, ground, 0.5 * params.raster_cell_m)
+    } else {
+        body_volume
+    };
     let (a, b) = (params.radius_min_m, params.radius_max_m);
     let vbar = mean_sphere_volume_m3(a, b);
-    let n = ((1.0 - params.target_porosity) * body_volume / vbar).round() as usize;
+    let n = ((1.0 - params.target_porosity) * fill_volume / vbar).round() as usize;
     if n == 0 {
         return Err(ImportError::param(
             "bed/ground",
@@ -531,8 +565,9 @@ pub fn fill_body(
         sweeps,
         max_overlap_m: max_overlap,
         body_volume_m3: body_volume,
+        fill_volume_m3: fill_volume,
         solid_volume_m3: solid,
-        porosity: 1.0 - solid / body_volume,
+        porosity: 1.0 - solid / fill_volume,
     };
     Ok((out, report))
 }

@@ -145,3 +145,27 @@ fn bad_parameters_are_refused() {
     let e = fill_body(&bed, &thin, &FillParams::default()).unwrap_err();
     assert!(e.to_string().contains("too thin to hold one sphere"), "{e}");
 }
+
+#[test]
+fn a_top_lift_fills_above_the_ground_and_reports_both_volumes() {
+    let bed = plane(3.0, 3.0, 0.0, 0.0);
+    let ground = plane(3.0, 3.0, 1.0, 0.0);
+    let params = FillParams {
+        top_lift_m: 1.0,
+        ..Default::default()
+    };
+    let (p, r) = fill_body(&bed, &ground, &params).unwrap();
+    assert!((r.body_volume_m3 - 9.0).abs() < 1e-9);
+    assert!((r.fill_volume_m3 - 18.0).abs() < 1e-9);
+    assert!((r.porosity - (1.0 - p.solid_volume_m3() / 18.0)).abs() < 1e-12);
+    assert!(p
+        .centers
+        .iter()
+        .zip(&p.radii)
+        .all(|(c, r)| c.z + r <= 2.0 && c.z - r >= 0.0));
+    assert!(
+        p.centers.iter().any(|c| c.z > 1.0),
+        "some spheres sit in the lifted part"
+    );
+    assert_no_overlap(&p);
+}
