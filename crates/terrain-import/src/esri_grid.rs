@@ -44,10 +44,14 @@ pub struct EsriGrid {
 }
 
 impl EsriGrid {
-    /// The value at column `col` (from west) and row `row_from_south`, `None` if NODATA.
+    /// The value at column `col` (from west) and row `row_from_south`; `None` if
+    /// NODATA or outside the grid.
     pub fn value(&self, col: usize, row_from_south: usize) -> Option<f64> {
+        if col >= self.ncols || row_from_south >= self.nrows {
+            return None;
+        }
         let row = self.nrows - 1 - row_from_south;
-        let v = self.values[row * self.ncols + col];
+        let v = *self.values.get(row * self.ncols + col)?;
         (v != self.nodata).then_some(v)
     }
 

@@ -273,9 +273,21 @@ pub struct HeightRaster {
 impl HeightRaster {
     /// Samples the top surface of `index` on nodes spaced `cell_m` metres over the plan
     /// rectangle `lo..=hi`.
+    /// A non-positive or non-finite `cell_m`, or one that would need more than 10⁸
+    /// nodes, is replaced by the smallest spacing within that budget.
     pub fn sample(index: &PlanIndex, lo: DVec2, hi: DVec2, cell_m: f64) -> HeightRaster {
-        let nx = ((hi.x - lo.x) / cell_m).round().max(1.0) as usize + 1;
-        let ny = ((hi.y - lo.y) / cell_m).round().max(1.0) as usize + 1;
+        let extent = (hi - lo).abs();
+        let floor = (extent.x * extent.y / 1e8)
+            .sqrt()
+            .max(extent.max_element() / 1e4)
+            .max(1e-9);
+        let cell_m = if cell_m.is_finite() && cell_m > 0.0 {
+            cell_m.max(floor)
+        } else {
+            floor.max(extent.max_element() / 64.0)
+        };
+        let nx = (extent.x / cell_m).round().clamp(1.0, 1e8) as usize + 1;
+        let ny = (extent.y / cell_m).round().clamp(1.0, 1e8) as usize + 1;
         let mut z = vec![f64::NAN; nx * ny];
         for j in 0..ny {
             for i in 0..nx {

@@ -116,6 +116,47 @@ impl TriMesh {
         self.groups = Some(groups);
     }
 
+    /// Checks that every index refers to a vertex, every coordinate is finite and the
+    /// group list (if any) has one id per triangle. `name` names the mesh in the error.
+    /// Meshes from [`import`] always pass; call this on meshes built by hand before
+    /// handing them to the fill or the rain surface (which call it themselves).
+    pub fn validate(&self, name: &str) -> Result<(), ImportError> {
+        let path = Path::new(name);
+        for (i, v) in self.vertices.iter().enumerate() {
+            if let Some(c) = v.to_array().into_iter().find(|c| !c.is_finite()) {
+                return Err(ImportError::NonFinite {
+                    path: path.to_path_buf(),
+                    location: format!("vertex {i}"),
+                    value: c,
+                });
+            }
+        }
+        let nv = self.vertices.len();
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if let Some(&i) = tri.iter().find(|&&i| i as usize >= nv) {
+                return Err(ImportError::parse(
+                    path,
+                    format!("triangle record {t}"),
+                    format!("refers to vertex {i}, but the mesh has {nv} vertices"),
+                ));
+            }
+        }
+        if let Some(g) = &self.groups {
+            if g.len() != self.triangles.len() {
+                return Err(ImportError::parse(
+                    path,
+                    "facet groups",
+                    format!(
+                        "{} group ids for {} triangles",
+                        g.len(),
+                        self.triangles.len()
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Total area of the triangles in m².
     pub fn area_m2(&self) -> f64 {
         (0..self.triangles.len())

@@ -219,6 +219,7 @@ pub fn rain_catchment(
     params: &RainParams,
 ) -> Result<RainCatchment, ImportError> {
     let r_min = check_spheres(centers, radii)?;
+    bed.validate("bed mesh")?;
     if !(params.cell_fraction.is_finite()
         && params.cell_fraction > 0.0
         && params.cell_fraction <= 1.0)

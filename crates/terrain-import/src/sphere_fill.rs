@@ -278,6 +278,8 @@ pub fn fill_body(
     params: &FillParams,
 ) -> Result<(SpherePacking, FillReport), ImportError> {
     check_params(params)?;
+    bed.validate("bed mesh")?;
+    ground.validate("ground mesh")?;
     let (glo, ghi) = ground.bounds().ok_or_else(|| {
         ImportError::param("ground", "empty mesh", "the ground surface has no vertices")
     })?;

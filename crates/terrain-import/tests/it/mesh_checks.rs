@@ -112,3 +112,43 @@ fn an_open_grid_has_its_outline_as_boundary() {
     assert_eq!(report.boundary_edges, 12);
     assert_eq!(report.pieces, 1);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn small_mesh() -> impl Strategy<Value = TriMesh> {
+        // Vertices on a coarse integer lattice so that duplicates, shared edges and
+        // degenerate triangles are frequent.
+        (3usize..9).prop_flat_map(|nv| {
+            (
+                prop::collection::vec((0i32..3, 0i32..3, 0i32..2), nv),
+                prop::collection::vec([0..nv as u32, 0..nv as u32, 0..nv as u32], 1..14),
+            )
+                .prop_map(|(vs, ts)| TriMesh {
+                    vertices: vs
+                        .into_iter()
+                        .map(|(x, y, z)| DVec3::new(x as f64, y as f64, z as f64))
+                        .collect(),
+                    triangles: ts,
+                    groups: None,
+                })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+
+        /// Whatever the mesh, the check returns; when it repairs, the result is clean
+        /// (no degenerate, duplicate or wrongly wound triangle) and a second check has
+        /// nothing left to do.
+        #[test]
+        fn repair_is_clean_and_idempotent(mesh in small_mesh()) {
+            if let Ok((fixed, _)) = check_and_repair(mesh, Path::new("p")) {
+                let (again, report) = check_and_repair(fixed.clone(), Path::new("p")).unwrap();
+                prop_assert!(report.is_clean(), "{:?}", report);
+                prop_assert_eq!(again, fixed);
+            }
+        }
+    }
+}

@@ -165,3 +165,29 @@ fn rain_parameters_and_spheres_are_checked() {
         "{e}"
     );
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// For any spheres over a flat bed, particle, bare and missed areas add up to the
+        /// plan rectangle, and no particle catches more than its disc.
+        #[test]
+        fn areas_add_up_for_random_spheres(
+            spheres in prop::collection::vec((0.0f64..3.0, 0.0f64..2.0, 0.0f64..2.0, 0.1f64..0.5), 1..40),
+        ) {
+            let c: Vec<DVec3> = spheres.iter().map(|s| DVec3::new(s.0, s.1, s.2)).collect();
+            let r: Vec<f64> = spheres.iter().map(|s| s.3).collect();
+            let bed = plane(3.0, 2.0, 0.0, 0.0);
+            let rain = rain_catchment(&c, &r, &bed, &RainParams { cell_fraction: 0.2, plan_bounds: None }).unwrap();
+            let total: f64 = rain.area_m2.iter().sum::<f64>() + rain.bare_area_m2() + rain.missed_area_m2;
+            prop_assert!((total - rain.plan_area_m2()).abs() <= 1e-9 * rain.plan_area_m2());
+            for (a, &ri) in rain.area_m2.iter().zip(&r) {
+                prop_assert!(*a <= PI * ri * ri + disc_error_bound(ri, rain.cell_m));
+            }
+        }
+    }
+}
