@@ -12,7 +12,6 @@ use terrain_import::rain_surface::{
     contact_count_surface, rain_catchment, ContactCountParams, RainParams,
 };
 use terrain_import::sphere_fill::{fill_body, FillParams};
-use terrain_import::{import, ImportOptions};
 
 fn main() -> anyhow::Result<()> {
     let dir = PathBuf::from(
@@ -21,12 +20,8 @@ fn main() -> anyhow::Result<()> {
             .unwrap_or_else(|| "data/nanping".into()),
     );
     let seed: u64 = std::env::args().nth(2).map_or(Ok(1), |s| s.parse())?;
-    let opts = ImportOptions {
-        stl_attribute_is_group: true,
-        ..Default::default()
-    };
-    let bed = import(&dir.join("bed.stl"), &opts)?.mesh;
-    let ground = import(&dir.join("ground.asc"), &ImportOptions::default())?.mesh;
+    let (bed, ground) = terrain_import::nanping::load_files(&dir)?;
+    let (bed, ground) = (bed.mesh, ground.mesh);
     let t0 = Instant::now();
     let (packing, report) = fill_body(
         &bed,

@@ -37,9 +37,12 @@ use std::path::Path;
 
 use glam::{DVec2, DVec3};
 
+use crate::error::ImportError;
 use crate::esri_grid::EsriGrid;
 use crate::height_field::{volume_between_m3, PlanIndex};
-use crate::mesh::{TriMesh, GROUP_BED, GROUP_ROAD, GROUP_WALL, GROUP_WALL_FRONT};
+use crate::mesh::{
+    import, ImportOptions, Imported, TriMesh, GROUP_BED, GROUP_ROAD, GROUP_WALL, GROUP_WALL_FRONT,
+};
 
 /// Plan extent of the sliding body, west to east (x), metres (paper).
 pub const WIDTH_EW_M: f64 = 70.0;
@@ -75,7 +78,7 @@ pub const ROAD_WIDTH_M: f64 = 7.6;
 pub const STEEP_BAND_M: f64 = 6.0;
 
 /// Mean volume of a sphere whose radius is uniform on [a, b], m³:
-/// (4/3)π E[r³] with E[r³] = (b⁴ − a⁴) / (4 (b − a)).
+/// (4/3)π E(r³) with E(r³) = (b⁴ − a⁴) / (4 (b − a)).
 pub fn mean_sphere_volume_m3(a: f64, b: f64) -> f64 {
     let er3 = if b > a {
         (b.powi(4) - a.powi(4)) / (4.0 * (b - a))
@@ -617,6 +620,19 @@ impl NanpingSlope {
             None => body,
         }
     }
+}
+
+/// Loads a written slope (`bed.stl` with its facet groups, `ground.asc`) from `dir`
+/// through the importers, exactly as a user's own slope would be loaded. Returns
+/// (bed, ground).
+pub fn load_files(dir: &Path) -> Result<(Imported, Imported), ImportError> {
+    let bed_opts = ImportOptions {
+        stl_attribute_is_group: true,
+        ..Default::default()
+    };
+    let bed = import(&dir.join("bed.stl"), &bed_opts)?;
+    let ground = import(&dir.join("ground.asc"), &ImportOptions::default())?;
+    Ok((bed, ground))
 }
 
 /// Measures the paper's numbers on a bed (with groups) and a ground mesh.

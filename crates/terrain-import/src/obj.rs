@@ -158,6 +158,24 @@ fn prescan(text: &str, path: &Path) -> Result<(), ImportError> {
                     ));
                 }
             }
+            Some("l") | Some("p") => {
+                // Lines and points are ignored, but `tobj` still does index arithmetic
+                // on them.
+                for w in words {
+                    for part in w.split('/').filter(|p| !p.is_empty()) {
+                        if !part
+                            .parse::<i64>()
+                            .is_ok_and(|x| x.unsigned_abs() < 1 << 40)
+                        {
+                            return Err(ImportError::parse(
+                                path,
+                                at(),
+                                format!("index {part:?} is not a usable integer"),
+                            ));
+                        }
+                    }
+                }
+            }
             _ => {}
         }
     }

@@ -149,6 +149,19 @@ fn huge_announced_counts_are_refused_without_looping() {
             .contains("face refers to vertex -9223372036854775808"),
         "{e}"
     );
+    let line = b"v 0 0 0\nl 1 -9223372036854775808\np -9223372036854775808\n";
+    let e = import_bytes(
+        line,
+        MeshFormat::Obj,
+        Path::new("l.obj"),
+        &ImportOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("line 2: index \"-9223372036854775808\" is not a usable integer"),
+        "{e}"
+    );
     let ply0 = b"ply\nformat binary_little_endian 1.0\nelement empty 99999999999\nend_header\n";
     let e = import_bytes(
         ply0,

@@ -21,6 +21,9 @@ fn load(dir: &str) -> (TriMesh, TriMesh) {
     .unwrap();
     assert!(bed.report.is_clean(), "{:?}", bed.report.summary());
     assert!(ground.report.is_clean(), "{:?}", ground.report.summary());
+    // The convenience loader reads the same files the same way.
+    let (b2, g2) = nanping::load_files(&workspace(dir)).unwrap();
+    assert!(b2.mesh == bed.mesh && g2.mesh == ground.mesh);
     (bed.mesh, ground.mesh)
 }
 
