@@ -140,26 +140,41 @@ pub struct ColumnOutput {
 impl ColumnConfig {
     /// Parses the RON text; `path` names the source in errors.
     pub fn parse(text: &str, path: &str) -> Result<Self, HydroError> {
-        ron::from_str(text).map_err(|e| HydroError::InvalidColumn { path: path.to_string(), reason: e.to_string() })
+        ron::from_str(text).map_err(|e| HydroError::InvalidColumn {
+            path: path.to_string(),
+            reason: e.to_string(),
+        })
     }
 
     /// Reads and parses a RON file.
     pub fn load(path: &Path) -> Result<Self, HydroError> {
-        let text = std::fs::read_to_string(path).map_err(|e| HydroError::Io { path: path.to_path_buf(), reason: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| HydroError::Io {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
         Self::parse(&text, &path.display().to_string())
     }
 
     fn err(&self, reason: String) -> HydroError {
-        HydroError::InvalidColumn { path: "(column)".into(), reason }
+        HydroError::InvalidColumn {
+            path: "(column)".into(),
+            reason,
+        }
     }
 
     /// Number of nodes L/Δz.
     pub fn node_count(&self) -> Result<usize, HydroError> {
         if !(self.length_m > 0.0 && self.length_m.is_finite()) {
-            return Err(self.err(format!("length_m = {} must be finite and > 0", self.length_m)));
+            return Err(self.err(format!(
+                "length_m = {} must be finite and > 0",
+                self.length_m
+            )));
         }
         if !(self.spacing_m > 0.0 && self.spacing_m <= self.length_m) {
-            return Err(self.err(format!("spacing_m = {} must lie in (0, length_m]", self.spacing_m)));
+            return Err(self.err(format!(
+                "spacing_m = {} must lie in (0, length_m]",
+                self.spacing_m
+            )));
         }
         let n = (self.length_m / self.spacing_m).round();
         if (n * self.spacing_m - self.length_m).abs() > 1e-9 * self.length_m {
@@ -192,7 +207,9 @@ impl ColumnConfig {
         };
         let mut config = HydroConfig {
             flux_law: match self.flux_law {
-                ColumnFluxLaw::Richards => FluxLaw::Richards { mean: self.conductivity_mean },
+                ColumnFluxLaw::Richards => FluxLaw::Richards {
+                    mean: self.conductivity_mean,
+                },
                 ColumnFluxLaw::Paper => FluxLaw::Paper,
             },
             ..Default::default()
@@ -210,7 +227,9 @@ impl ColumnConfig {
                 distance_m: 0.5 * dz,
                 face_height_m: self.length_m,
             })?,
-            ColumnTop::Flux(steps) => model.set_rain(&[(n - 1, 1.0)], Hyetograph::from_steps(steps)?)?,
+            ColumnTop::Flux(steps) => {
+                model.set_rain(&[(n - 1, 1.0)], Hyetograph::from_steps(steps)?)?
+            }
             ColumnTop::Impermeable => {}
         }
         match self.bottom {
@@ -238,7 +257,9 @@ impl ColumnConfig {
         let mut prev = 0.0;
         for &t in &self.output_times_s {
             if !(t.is_finite() && t >= prev) {
-                return Err(self.err(format!("output_times_s must be finite, >= 0 and increasing; {t} follows {prev}")));
+                return Err(self.err(format!(
+                    "output_times_s must be finite, >= 0 and increasing; {t} follows {prev}"
+                )));
             }
             prev = t;
         }
@@ -250,10 +271,20 @@ impl ColumnConfig {
             steps += rep.steps;
             let h = model.head_m();
             for (k, (&th, &hh)) in model.theta().iter().zip(&h).enumerate() {
-                rows.push(ColumnRow { time_s: t, z_m: model.height_m()[k], theta: th, h_m: hh });
+                rows.push(ColumnRow {
+                    time_s: t,
+                    z_m: model.height_m()[k],
+                    theta: th,
+                    h_m: hh,
+                });
             }
         }
-        Ok(ColumnOutput { rows, mass_balance: model.mass_balance(), first_runoff_s: model.first_runoff_s(), steps })
+        Ok(ColumnOutput {
+            rows,
+            mass_balance: model.mass_balance(),
+            first_runoff_s: model.first_runoff_s(),
+            steps,
+        })
     }
 }
 
@@ -291,7 +322,10 @@ mod tests {
         let alt = ISSUE_RON
             .replace("m: None", "m: Some(0.5)")
             .replace("Head(-10.0)", "Theta(0.2)")
-            .replace("top: Head(-0.75)", "top: Flux([(0.0, 1.157e-5), (3600.0, 0.0)])")
+            .replace(
+                "top: Head(-0.75)",
+                "top: Flux([(0.0, 1.157e-5), (3600.0, 0.0)])",
+            )
             .replace("bottom: Impermeable", "bottom: FreeDrainage")
             .replace("flux_law: Richards", "flux_law: Paper")
             .replace("scheme: Implicit", "scheme: Explicit");
@@ -299,18 +333,40 @@ mod tests {
         assert_eq!(c.soil.m, Some(0.5));
         assert_eq!(c.initial, ColumnInitial::Theta(0.2));
         assert_eq!(c.top, ColumnTop::Flux(vec![(0.0, 1.157e-5), (3600.0, 0.0)]));
-        assert_eq!((c.bottom, c.flux_law, c.scheme), (ColumnBottom::FreeDrainage, ColumnFluxLaw::Paper, Scheme::Explicit));
-        let c = ColumnConfig::parse(&ISSUE_RON.replace("Impermeable", "Head(0.0)"), "b.ron").unwrap();
+        assert_eq!(
+            (c.bottom, c.flux_law, c.scheme),
+            (
+                ColumnBottom::FreeDrainage,
+                ColumnFluxLaw::Paper,
+                Scheme::Explicit
+            )
+        );
+        let c =
+            ColumnConfig::parse(&ISSUE_RON.replace("Impermeable", "Head(0.0)"), "b.ron").unwrap();
         assert_eq!(c.bottom, ColumnBottom::Head(0.0));
     }
 
     #[test]
     fn bad_files_say_what_is_wrong() {
-        let e = ColumnConfig::parse(&ISSUE_RON.replace("alpha_per_m", "alpha"), "bad.ron").unwrap_err().to_string();
-        assert!(e.starts_with("column file bad.ron:") && e.contains("alpha"), "{e}");
-        let c = ColumnConfig::parse(&ISSUE_RON.replace("spacing_m: 0.01", "spacing_m: 0.03"), "b.ron").unwrap();
-        assert!(c.build().unwrap_err().to_string().contains("does not divide"));
-        let c = ColumnConfig::parse(&ISSUE_RON.replace("m: None", "m: Some(4.53)"), "b.ron").unwrap();
+        let e = ColumnConfig::parse(&ISSUE_RON.replace("alpha_per_m", "alpha"), "bad.ron")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("column file bad.ron:") && e.contains("alpha"),
+            "{e}"
+        );
+        let c = ColumnConfig::parse(
+            &ISSUE_RON.replace("spacing_m: 0.01", "spacing_m: 0.03"),
+            "b.ron",
+        )
+        .unwrap();
+        assert!(c
+            .build()
+            .unwrap_err()
+            .to_string()
+            .contains("does not divide"));
+        let c =
+            ColumnConfig::parse(&ISSUE_RON.replace("m: None", "m: Some(4.53)"), "b.ron").unwrap();
         assert!(c.build().unwrap_err().to_string().contains("`m` = 4.53"));
     }
 }

@@ -31,7 +31,11 @@ impl HydroModel {
         check_dt(dt_s)?;
         let lim = self.evaluate_current();
         if dt_s > lim.stability_s {
-            return Err(HydroError::UnstableStep { requested_s: dt_s, limit_s: lim.stability_s, node: lim.stability_node });
+            return Err(HydroError::UnstableStep {
+                requested_s: dt_s,
+                limit_s: lim.stability_s,
+                node: lim.stability_node,
+            });
         }
         self.apply(dt_s);
         Ok(lim)
@@ -49,7 +53,11 @@ impl HydroModel {
 
     /// Advances the model by `interval_s` with the given scheme, sub-stepping
     /// automatically (explicit: stable step; implicit: adaptive step).
-    pub fn advance(&mut self, interval_s: f64, scheme: Scheme) -> Result<AdvanceReport, HydroError> {
+    pub fn advance(
+        &mut self,
+        interval_s: f64,
+        scheme: Scheme,
+    ) -> Result<AdvanceReport, HydroError> {
         if !(interval_s >= 0.0 && interval_s.is_finite()) {
             return Err(HydroError::InvalidParameter {
                 field: "interval_s",
@@ -69,7 +77,10 @@ impl HydroModel {
     /// Length of the next step toward `t_end`, cut at the next hyetograph change; the
     /// second value is the time to land on exactly when the step reaches the cut.
     pub(crate) fn cut_step(&self, dt: f64, t_end: f64) -> (f64, Option<f64>) {
-        let target = self.hyetograph.next_change_after(self.time_s).map_or(t_end, |tc| tc.min(t_end));
+        let target = self
+            .hyetograph
+            .next_change_after(self.time_s)
+            .map_or(t_end, |tc| tc.min(t_end));
         let remaining = target - self.time_s;
         if dt >= remaining {
             (remaining, Some(target))
@@ -81,12 +92,15 @@ impl HydroModel {
     fn advance_explicit(&mut self, interval_s: f64) -> Result<AdvanceReport, HydroError> {
         let t_end = self.time_s + interval_s;
         let settings = self.config.explicit;
-        let mut rep = AdvanceReport { min_dt_s: f64::INFINITY, ..Default::default() };
+        let mut rep = AdvanceReport {
+            min_dt_s: f64::INFINITY,
+            ..Default::default()
+        };
         while self.time_s < t_end {
             let lim = self.evaluate_current();
             let auto = settings.safety * lim.stability_s.min(lim.rain_s);
             let (dt, landing) = self.cut_step(auto, t_end);
-            if rep.steps >= settings.max_substeps || !(dt > 0.0) {
+            if rep.steps >= settings.max_substeps || dt.is_nan() || dt <= 0.0 {
                 return Err(HydroError::TooManySubsteps {
                     interval_s,
                     max_substeps: settings.max_substeps,
@@ -114,6 +128,10 @@ pub(crate) fn check_dt(dt_s: f64) -> Result<(), HydroError> {
     if dt_s > 0.0 && dt_s.is_finite() {
         Ok(())
     } else {
-        Err(HydroError::InvalidParameter { field: "dt_s", value: dt_s, reason: "the step must be finite and > 0".into() })
+        Err(HydroError::InvalidParameter {
+            field: "dt_s",
+            value: dt_s,
+            reason: "the step must be finite and > 0".into(),
+        })
     }
 }

@@ -85,7 +85,9 @@ pub enum FluxLaw {
 
 impl Default for FluxLaw {
     fn default() -> Self {
-        Self::Richards { mean: ConductivityMean::Arithmetic }
+        Self::Richards {
+            mean: ConductivityMean::Arithmetic,
+        }
     }
 }
 
@@ -113,7 +115,10 @@ mod tests {
         assert!(ar > ge && ge > ha);
         assert_eq!(ConductivityMean::Harmonic.combine(a, 0.0, 0.0, 0.0), 0.0);
         assert_eq!(ConductivityMean::Geometric.combine(a, 0.0, 0.0, 0.0), 0.0);
-        assert_eq!(ConductivityMean::Arithmetic.combine(a, 0.0, 0.0, 0.0), 0.5 * a);
+        assert_eq!(
+            ConductivityMean::Arithmetic.combine(a, 0.0, 0.0, 0.0),
+            0.5 * a
+        );
         assert_eq!(ConductivityMean::Upstream.combine(a, b, 1.0, 0.0), a);
         assert_eq!(ConductivityMean::Upstream.combine(a, b, 0.0, 1.0), b);
         assert_eq!(harmonic_mean(0.0, 0.0), 0.0);

@@ -38,11 +38,19 @@ impl Hyetograph {
         Self::build(steps, "(in code)", None)
     }
 
-    fn build(steps: &[(f64, f64)], source: &str, lines: Option<&[usize]>) -> Result<Self, HydroError> {
+    fn build(
+        steps: &[(f64, f64)],
+        source: &str,
+        lines: Option<&[usize]>,
+    ) -> Result<Self, HydroError> {
         let err = |k: usize, reason: String| HydroError::InvalidHyetograph {
             source_name: source.to_string(),
             line: lines.map(|l| l[k]),
-            reason: if lines.is_some() { reason } else { format!("step {k}: {reason}") },
+            reason: if lines.is_some() {
+                reason
+            } else {
+                format!("step {k}: {reason}")
+            },
         };
         for (k, &(t, i)) in steps.iter().enumerate() {
             if !t.is_finite() {
@@ -52,10 +60,19 @@ impl Hyetograph {
                 return Err(err(k, format!("intensity {i} m/s must be finite and >= 0")));
             }
             if k > 0 && t <= steps[k - 1].0 {
-                return Err(err(k, format!("start time {t} s must be after the previous one, {} s", steps[k - 1].0)));
+                return Err(err(
+                    k,
+                    format!(
+                        "start time {t} s must be after the previous one, {} s",
+                        steps[k - 1].0
+                    ),
+                ));
             }
         }
-        Ok(Self { start_s: steps.iter().map(|s| s.0).collect(), intensity_m_per_s: steps.iter().map(|s| s.1).collect() })
+        Ok(Self {
+            start_s: steps.iter().map(|s| s.0).collect(),
+            intensity_m_per_s: steps.iter().map(|s| s.1).collect(),
+        })
     }
 
     /// Parses the CSV form; `source_name` names the file in errors.
@@ -76,19 +93,28 @@ impl Hyetograph {
             if !header_seen {
                 let cols: Vec<&str> = line.split(',').map(str::trim).collect();
                 if cols != ["time_s", "intensity_m_per_s"] {
-                    return Err(err(format!("header must be `time_s,intensity_m_per_s`, found `{line}`")));
+                    return Err(err(format!(
+                        "header must be `time_s,intensity_m_per_s`, found `{line}`"
+                    )));
                 }
                 header_seen = true;
                 continue;
             }
             let cols: Vec<&str> = line.split(',').map(str::trim).collect();
             if cols.len() != 2 {
-                return Err(err(format!("expected 2 columns `time_s,intensity_m_per_s`, found {}", cols.len())));
+                return Err(err(format!(
+                    "expected 2 columns `time_s,intensity_m_per_s`, found {}",
+                    cols.len()
+                )));
             }
             let parse = |s: &str, what: &str| {
-                s.parse::<f64>().map_err(|_| err(format!("{what} `{s}` is not a number")))
+                s.parse::<f64>()
+                    .map_err(|_| err(format!("{what} `{s}` is not a number")))
             };
-            steps.push((parse(cols[0], "time_s")?, parse(cols[1], "intensity_m_per_s")?));
+            steps.push((
+                parse(cols[0], "time_s")?,
+                parse(cols[1], "intensity_m_per_s")?,
+            ));
             lines.push(k + 1);
         }
         if !header_seen {
@@ -103,14 +129,19 @@ impl Hyetograph {
 
     /// Reads the CSV form from a file.
     pub fn from_csv_path(path: &Path) -> Result<Self, HydroError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| HydroError::Io { path: path.to_path_buf(), reason: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| HydroError::Io {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
         Self::from_csv_str(&text, &path.display().to_string())
     }
 
     /// The steps (start_s, intensity_m_per_s).
     pub fn steps(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
-        self.start_s.iter().copied().zip(self.intensity_m_per_s.iter().copied())
+        self.start_s
+            .iter()
+            .copied()
+            .zip(self.intensity_m_per_s.iter().copied())
     }
 
     /// Intensity at time t, m/s (right-continuous).
@@ -134,7 +165,12 @@ impl Hyetograph {
         let mut depth = 0.0;
         for k in 0..self.start_s.len() {
             let a = self.start_s[k].max(t0_s);
-            let b = self.start_s.get(k + 1).copied().unwrap_or(f64::INFINITY).min(t1_s);
+            let b = self
+                .start_s
+                .get(k + 1)
+                .copied()
+                .unwrap_or(f64::INFINITY)
+                .min(t1_s);
             if b > a {
                 depth += (b - a) * self.intensity_m_per_s[k];
             }
@@ -149,7 +185,11 @@ mod tests {
 
     #[test]
     fn csv_round_trip_and_integral() {
-        let h = Hyetograph::from_csv_str("time_s,intensity_m_per_s\n# 21 mm in 4 h\n0,1.4583e-6\n14400,0\n", "rain.csv").unwrap();
+        let h = Hyetograph::from_csv_str(
+            "time_s,intensity_m_per_s\n# 21 mm in 4 h\n0,1.4583e-6\n14400,0\n",
+            "rain.csv",
+        )
+        .unwrap();
         assert_eq!(h.intensity_at(-1.0), 0.0);
         assert_eq!(h.intensity_at(0.0), 1.4583e-6);
         assert_eq!(h.intensity_at(14400.0), 0.0);
@@ -160,13 +200,27 @@ mod tests {
 
     #[test]
     fn bad_csv_names_file_and_line() {
-        let e = Hyetograph::from_csv_str("time_s,intensity_m_per_s\n0,1e-6\n10,x\n", "r.csv").unwrap_err();
-        assert_eq!(e.to_string(), "hyetograph r.csv line 3: intensity_m_per_s `x` is not a number");
+        let e = Hyetograph::from_csv_str("time_s,intensity_m_per_s\n0,1e-6\n10,x\n", "r.csv")
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "hyetograph r.csv line 3: intensity_m_per_s `x` is not a number"
+        );
         let e = Hyetograph::from_csv_str("t,i\n", "r.csv").unwrap_err();
-        assert_eq!(e.to_string(), "hyetograph r.csv line 1: header must be `time_s,intensity_m_per_s`, found `t,i`");
-        let e = Hyetograph::from_csv_str("time_s,intensity_m_per_s\n10,1e-6\n5,0\n", "r.csv").unwrap_err();
-        assert_eq!(e.to_string(), "hyetograph r.csv line 3: start time 5 s must be after the previous one, 10 s");
+        assert_eq!(
+            e.to_string(),
+            "hyetograph r.csv line 1: header must be `time_s,intensity_m_per_s`, found `t,i`"
+        );
+        let e = Hyetograph::from_csv_str("time_s,intensity_m_per_s\n10,1e-6\n5,0\n", "r.csv")
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "hyetograph r.csv line 3: start time 5 s must be after the previous one, 10 s"
+        );
         let e = Hyetograph::from_steps(&[(0.0, -1.0)]).unwrap_err();
-        assert_eq!(e.to_string(), "hyetograph (in code): step 0: intensity -1 m/s must be finite and >= 0");
+        assert_eq!(
+            e.to_string(),
+            "hyetograph (in code): step 0: intensity -1 m/s must be finite and >= 0"
+        );
     }
 }

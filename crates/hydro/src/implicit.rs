@@ -16,8 +16,11 @@
 //!   the θ-form (hence mass-conservative);
 //! - diffusion laws: unknown δθ, `Vᵢ·δθᵢ + Δt·Σⱼ c_ij (δθᵢ − δθⱼ) + Δt·c_b δθᵢ = −Rᵢ`.
 //!
-//! Iterates are clamped to [θr, θs]. A node at θs whose residual asks for more water (or at
-//! θr asking for less) counts as converged: the excess becomes overflow, the deficit is
+//! Near saturation (Se ≥ [`SWITCH_SE`]) the update switches to the water-content increment
+//! `Cᵢ·δhᵢ` (Cᵢ regularised as in [`crate::van_genuchten`]): at θs the retention curve is
+//! flat (C → 0), so the head increment would either overshoot or, for a small δh, round to
+//! no change at all. Iterates are clamped to [θr, θs]. A node on the saturated segment (Se ≥ se_max) whose
+//! residual asks for more water (or at θr asking for less) counts as converged: the excess becomes overflow, the deficit is
 //! caught by the outflow limiter. Convergence is `maxᵢ |Rᵢ|/Vᵢ ≤ tolerance_theta`.
 //!
 //! Exact conservation: once converged, the step is *applied* in flux form with the fluxes
@@ -37,6 +40,12 @@ use crate::explicit::check_dt;
 use crate::flux_law::{harmonic_mean, FluxLaw};
 use crate::model::{AdvanceReport, HydroModel};
 
+/// Effective saturation above which the Picard update switches from the head increment
+/// θ(h + δh) − θ(h) to the linear water-content increment C·δh (primary variable switching
+/// in the manner of Forsyth, Wu & Pruess 1995): near θs, C = dθ/dh → 0 and the head update
+/// overshoots or stalls.
+pub const SWITCH_SE: f64 = 0.95;
+
 impl HydroModel {
     /// One backward-Euler step of `dt_s`; returns the Picard iterations used. On failure
     /// the state is unchanged.
@@ -51,39 +60,83 @@ impl HydroModel {
         let mut coef = vec![0.0; self.geo.edge_i.len()];
         let mut x = vec![0.0; n];
         let mut worst = f64::INFINITY;
+        let mut previous = f64::INFINITY;
+        let mut relax = 1.0f64;
         for it in 0..settings.max_iterations {
             self.evaluate(&iterate);
             worst = 0.0;
             for i in 0..n {
-                let mut r = self.geo.volume_m3[i] * (iterate[i] - theta_n[i]) - dt_s * self.scratch.sum[i].net;
-                if (iterate[i] >= self.geo.theta_s[i] && r < 0.0) || (iterate[i] <= self.geo.theta_r[i] && r > 0.0) {
+                let mut r = self.geo.volume_m3[i] * (iterate[i] - theta_n[i])
+                    - dt_s * self.scratch.sum[i].net;
+                let sat_band =
+                    (1.0 - self.soil(i).se_max()) * (self.geo.theta_s[i] - self.geo.theta_r[i]);
+                if (iterate[i] >= self.geo.theta_s[i] - sat_band && r < 0.0)
+                    || (iterate[i] <= self.geo.theta_r[i] && r > 0.0)
+                {
                     r = 0.0;
                 }
                 residual[i] = -r;
                 worst = f64::max(worst, r.abs() / self.geo.volume_m3[i]);
+            }
+            if std::env::var_os("HYDRO_DEBUG").is_some() && it > 30 {
+                let (wi, _) = (0..n)
+                    .map(|i| (i, residual[i].abs() / self.geo.volume_m3[i]))
+                    .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+                eprintln!("t {} it {it} dt {dt_s} worst {worst:.3e} node {wi} θ {} θn {} net {:.3e} h {:.3e} dh {:.3e} x {:.3e} relax {relax}", self.time_s, iterate[wi], theta_n[wi], self.scratch.sum[wi].net, self.scratch.node[wi].h, self.scratch.node[wi].dh, x[wi]);
             }
             if worst <= settings.tolerance_theta {
                 // Fluxes in the scratch are those at θ*: apply them conservatively.
                 self.apply(dt_s);
                 return Ok(it + 1);
             }
+            // Frozen-K Picard can cycle near saturation (K and the complementarity at θs
+            // switch between iterates): halve the update whenever the residual grows.
+            if worst > previous {
+                relax = (0.5 * relax).max(1.0 / 16.0);
+            } else if worst < 0.9 * previous {
+                relax = (2.0 * relax).min(1.0);
+            }
+            previous = worst;
             self.assemble(dt_s, &mut diag, &mut coef);
             x.iter_mut().for_each(|v| *v = 0.0);
-            pcg(&diag, &self.geo.edge_i, &self.geo.edge_j, &coef, &residual, &mut x, 1e-12, 4 * n + 100);
+            pcg(
+                &diag,
+                &self.geo.edge_i,
+                &self.geo.edge_j,
+                &coef,
+                &residual,
+                &mut x,
+                1e-12,
+                4 * n + 100,
+            );
             let richards = matches!(self.config.flux_law, FluxLaw::Richards { .. });
             for i in 0..n {
                 let soil = self.soil(i);
                 let dtheta = if richards {
-                    let h = self.scratch.node[i].h;
-                    soil.theta_of_head(h + x[i]) - soil.theta_of_head(h)
+                    let nh = &self.scratch.node[i];
+                    if soil.effective_saturation(iterate[i]) >= SWITCH_SE {
+                        // Near saturation θ is the better primary variable: the linear step
+                        // C·δh (the head curve is flat at θs, so θ(h + δh) − θ(h) stalls).
+                        x[i] / nh.dh
+                    } else {
+                        soil.theta_of_head(nh.h + x[i]) - soil.theta_of_head(nh.h)
+                    }
                 } else {
                     x[i]
                 };
-                let t = iterate[i] + dtheta;
-                iterate[i] = if t.is_finite() { t.clamp(self.geo.theta_r[i], self.geo.theta_s[i]) } else { iterate[i] };
+                let t = iterate[i] + relax * dtheta;
+                iterate[i] = if t.is_finite() {
+                    t.clamp(self.geo.theta_r[i], self.geo.theta_s[i])
+                } else {
+                    iterate[i]
+                };
             }
         }
-        Err(HydroError::ImplicitNotConverged { time_s: self.time_s, dt_s, residual: worst })
+        Err(HydroError::ImplicitNotConverged {
+            time_s: self.time_s,
+            dt_s,
+            residual: worst,
+        })
     }
 
     /// Diagonal and edge coefficients of the Picard system at the last evaluation.
@@ -98,7 +151,9 @@ impl HydroModel {
                 for e in 0..coef.len() {
                     let (i, j) = (geo.edge_i[e] as usize, geo.edge_j[e] as usize);
                     let (ni, nj) = (&sc.node[i], &sc.node[j]);
-                    coef[e] = dt * mean.combine(ni.k, nj.k, ni.h, nj.h + geo.edge_dz_m[e]) * geo.edge_g_m[e];
+                    coef[e] = dt
+                        * mean.combine(ni.k, nj.k, ni.h, nj.h + geo.edge_dz_m[e])
+                        * geo.edge_g_m[e];
                 }
                 for link in &self.links {
                     if let BoundaryKind::FixedHead { h_m } = link.kind {
@@ -125,7 +180,11 @@ impl HydroModel {
                             FluxLaw::ConstantDiffusivity { d_m2_per_s } => d_m2_per_s,
                             _ => soil.diffusivity_m2_per_s(tb),
                         };
-                        let di = if geo.w_m2[i] > 0.0 { sc.node[i].dw / geo.w_m2[i] } else { 0.0 };
+                        let di = if geo.w_m2[i] > 0.0 {
+                            sc.node[i].dw / geo.w_m2[i]
+                        } else {
+                            0.0
+                        };
                         diag[i] += dt * harmonic_mean(db, di) * link.area_m2 / link.distance_m;
                     }
                 }
@@ -133,10 +192,16 @@ impl HydroModel {
         }
     }
 
-    pub(crate) fn advance_implicit(&mut self, interval_s: f64) -> Result<AdvanceReport, HydroError> {
+    pub(crate) fn advance_implicit(
+        &mut self,
+        interval_s: f64,
+    ) -> Result<AdvanceReport, HydroError> {
         let t_end = self.time_s + interval_s;
         let s = self.config.implicit;
-        let mut rep = AdvanceReport { min_dt_s: f64::INFINITY, ..Default::default() };
+        let mut rep = AdvanceReport {
+            min_dt_s: f64::INFINITY,
+            ..Default::default()
+        };
         self.implicit_dt_s = self.implicit_dt_s.clamp(s.min_dt_s, s.max_dt_s);
         while self.time_s < t_end {
             let (dt, landing) = self.cut_step(self.implicit_dt_s, t_end);
@@ -173,7 +238,16 @@ impl HydroModel {
 /// `(A x)ᵢ = diagᵢ xᵢ + Σ_e coef_e (xᵢ − x_other)` (symmetric positive definite when
 /// diag > 0). Sequential; returns the iterations used.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pcg(diag: &[f64], ei: &[u32], ej: &[u32], coef: &[f64], b: &[f64], x: &mut [f64], rel_tol: f64, max_it: usize) -> usize {
+pub(crate) fn pcg(
+    diag: &[f64],
+    ei: &[u32],
+    ej: &[u32],
+    coef: &[f64],
+    b: &[f64],
+    x: &mut [f64],
+    rel_tol: f64,
+    max_it: usize,
+) -> usize {
     let n = diag.len();
     let apply = |v: &[f64], out: &mut [f64]| {
         for i in 0..n {
@@ -210,7 +284,7 @@ pub(crate) fn pcg(diag: &[f64], ei: &[u32], ej: &[u32], coef: &[f64], b: &[f64],
     for it in 0..max_it {
         apply(&p, &mut ap);
         let pap: f64 = p.iter().zip(&ap).map(|(a, b)| a * b).sum();
-        if !(pap > 0.0) {
+        if pap.is_nan() || pap <= 0.0 {
             return it;
         }
         let alpha = rz / pap;
@@ -247,7 +321,11 @@ mod tests {
         let b = [1.0, 2.0, 3.0];
         let mut x = [0.0; 3];
         pcg(&diag, &ei, &ej, &c, &b, &mut x, 1e-14, 50);
-        let ax = [3.0 * x[0] - 2.0 * x[1], -2.0 * x[0] + 5.0 * x[1] - 2.0 * x[2], -2.0 * x[1] + 3.0 * x[2]];
+        let ax = [
+            3.0 * x[0] - 2.0 * x[1],
+            -2.0 * x[0] + 5.0 * x[1] - 2.0 * x[2],
+            -2.0 * x[1] + 3.0 * x[2],
+        ];
         for k in 0..3 {
             assert!((ax[k] - b[k]).abs() < 1e-12, "{ax:?}");
         }

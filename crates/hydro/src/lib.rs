@@ -41,7 +41,10 @@ pub use error::HydroError;
 pub use flux_law::{ConductivityMean, FluxLaw};
 pub use hyetograph::Hyetograph;
 pub use mass_balance::MassBalance;
-pub use model::{AdvanceReport, ExplicitSettings, HydroConfig, HydroModel, ImplicitSettings, OverflowPolicy, Scheme, StepLimit};
+pub use model::{
+    AdvanceReport, ExplicitSettings, HydroConfig, HydroModel, ImplicitSettings, OverflowPolicy,
+    Scheme, StepLimit,
+};
 pub use network::{Edge, Network, OwnedNetwork};
 pub use seepage::{SeepageDirection, GAMMA_W_N_PER_M3};
 pub use van_genuchten::{Hydraulics, Table1Reading, VanGenuchten, VanGenuchtenParams};

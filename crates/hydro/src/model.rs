@@ -46,7 +46,9 @@ const CHUNK: usize = 2048;
 /// Each element is computed independently, so the result does not depend on the threads.
 pub(crate) fn for_chunks<T: Send, F: Fn(usize, &mut [T]) + Sync + Send>(data: &mut [T], f: F) {
     if data.len() >= PAR_MIN {
-        data.par_chunks_mut(CHUNK).enumerate().for_each(|(c, chunk)| f(c * CHUNK, chunk));
+        data.par_chunks_mut(CHUNK)
+            .enumerate()
+            .for_each(|(c, chunk)| f(c * CHUNK, chunk));
     } else {
         for (c, chunk) in data.chunks_mut(CHUNK).enumerate() {
             f(c * CHUNK, chunk);
@@ -79,7 +81,11 @@ pub struct ExplicitSettings {
 
 impl Default for ExplicitSettings {
     fn default() -> Self {
-        Self { safety: 0.8, rain_fill_fraction: 0.5, max_substeps: 10_000_000 }
+        Self {
+            safety: 0.8,
+            rain_fill_fraction: 0.5,
+            max_substeps: 10_000_000,
+        }
     }
 }
 
@@ -103,7 +109,14 @@ pub struct ImplicitSettings {
 
 impl Default for ImplicitSettings {
     fn default() -> Self {
-        Self { initial_dt_s: 60.0, max_dt_s: 3600.0, min_dt_s: 1e-3, max_iterations: 40, tolerance_theta: 1e-10, growth: 1.3 }
+        Self {
+            initial_dt_s: 60.0,
+            max_dt_s: 3600.0,
+            min_dt_s: 1e-3,
+            max_iterations: 40,
+            tolerance_theta: 1e-10,
+            growth: 1.3,
+        }
     }
 }
 
@@ -238,7 +251,12 @@ pub struct HydroModel {
 impl HydroModel {
     /// A model on `net` with one soil everywhere and initial water contents `theta0`
     /// (one per node, each in [θr, θs]).
-    pub fn new(net: &impl Network, soil: VanGenuchten, theta0: &[f64], config: HydroConfig) -> Result<Self, HydroError> {
+    pub fn new(
+        net: &impl Network,
+        soil: VanGenuchten,
+        theta0: &[f64],
+        config: HydroConfig,
+    ) -> Result<Self, HydroError> {
         Self::with_soils(net, vec![soil], vec![0; net.node_count()], theta0, config)
     }
 
@@ -252,7 +270,11 @@ impl HydroModel {
     ) -> Result<Self, HydroError> {
         validate_config(&config)?;
         if soils.is_empty() {
-            return Err(HydroError::InvalidParameter { field: "soils", value: 0.0, reason: "give at least one soil".into() });
+            return Err(HydroError::InvalidParameter {
+                field: "soils",
+                value: 0.0,
+                reason: "give at least one soil".into(),
+            });
         }
         let geo = build_geometry(net, soils, soil_of_node)?;
         let n = geo.volume_m3.len();
@@ -268,7 +290,10 @@ impl HydroModel {
                 return Err(HydroError::InvalidParameter {
                     field: "theta0",
                     value: t,
-                    reason: format!("node {i}: initial water content must lie in [theta_r, theta_s] = [{}, {}]", geo.theta_r[i], geo.theta_s[i]),
+                    reason: format!(
+                        "node {i}: initial water content must lie in [theta_r, theta_s] = [{}, {}]",
+                        geo.theta_r[i], geo.theta_s[i]
+                    ),
                 });
             }
         }
@@ -308,7 +333,11 @@ impl HydroModel {
         if net.node_count() != self.theta.len() {
             return Err(HydroError::InvalidNetwork {
                 what: "node_count".into(),
-                reason: format!("new network has {} nodes, the model {}; build a new model instead", net.node_count(), self.theta.len()),
+                reason: format!(
+                    "new network has {} nodes, the model {}; build a new model instead",
+                    net.node_count(),
+                    self.theta.len()
+                ),
             });
         }
         let geo = build_geometry(net, self.geo.soils.clone(), self.geo.soil_of_node.clone())?;
@@ -319,14 +348,26 @@ impl HydroModel {
 
     /// Sets the rain: surface nodes with their plan catchment areas (m²) and the hyetograph.
     /// Replaces any earlier rain.
-    pub fn set_rain(&mut self, surface: &[(usize, f64)], hyetograph: Hyetograph) -> Result<(), HydroError> {
+    pub fn set_rain(
+        &mut self,
+        surface: &[(usize, f64)],
+        hyetograph: Hyetograph,
+    ) -> Result<(), HydroError> {
         let n = self.theta.len();
         for &(i, a) in surface {
             if i >= n {
-                return Err(HydroError::InvalidParameter { field: "surface node", value: i as f64, reason: format!("node index must be below {n}") });
+                return Err(HydroError::InvalidParameter {
+                    field: "surface node",
+                    value: i as f64,
+                    reason: format!("node index must be below {n}"),
+                });
             }
             if !(a >= 0.0 && a.is_finite()) {
-                return Err(HydroError::InvalidParameter { field: "catchment area_m2", value: a, reason: format!("node {i}: area must be finite and >= 0") });
+                return Err(HydroError::InvalidParameter {
+                    field: "catchment area_m2",
+                    value: a,
+                    reason: format!("node {i}: area must be finite and >= 0"),
+                });
             }
         }
         self.rain_node = surface.iter().map(|s| s.0 as u32).collect();
@@ -345,17 +386,32 @@ impl HydroModel {
                 reason: format!("node index must be below {}", self.theta.len()),
             });
         }
-        for (field, v) in [("boundary area_m2", link.area_m2), ("boundary distance_m", link.distance_m)] {
+        for (field, v) in [
+            ("boundary area_m2", link.area_m2),
+            ("boundary distance_m", link.distance_m),
+        ] {
             if !(v > 0.0 && v.is_finite()) {
-                return Err(HydroError::InvalidParameter { field, value: v, reason: format!("node {}: must be finite and > 0", link.node) });
+                return Err(HydroError::InvalidParameter {
+                    field,
+                    value: v,
+                    reason: format!("node {}: must be finite and > 0", link.node),
+                });
             }
         }
         if !link.face_height_m.is_finite() {
-            return Err(HydroError::InvalidParameter { field: "boundary face_height_m", value: link.face_height_m, reason: "must be finite".into() });
+            return Err(HydroError::InvalidParameter {
+                field: "boundary face_height_m",
+                value: link.face_height_m,
+                reason: "must be finite".into(),
+            });
         }
         if let BoundaryKind::FixedHead { h_m } = link.kind {
             if !h_m.is_finite() {
-                return Err(HydroError::InvalidParameter { field: "boundary h_m", value: h_m, reason: "fixed head must be finite".into() });
+                return Err(HydroError::InvalidParameter {
+                    field: "boundary h_m",
+                    value: h_m,
+                    reason: "fixed head must be finite".into(),
+                });
             }
         }
         self.links.push(link);
@@ -387,12 +443,16 @@ impl HydroModel {
 
     /// Pressure head per node, m.
     pub fn head_m(&self) -> Vec<f64> {
-        (0..self.theta.len()).map(|i| self.soil(i).head_m(self.theta[i])).collect()
+        (0..self.theta.len())
+            .map(|i| self.soil(i).head_m(self.theta[i]))
+            .collect()
     }
 
     /// Total head H = z + h per node, m.
     pub fn total_head_m(&self) -> Vec<f64> {
-        (0..self.theta.len()).map(|i| self.geo.z_m[i] + self.soil(i).head_m(self.theta[i])).collect()
+        (0..self.theta.len())
+            .map(|i| self.geo.z_m[i] + self.soil(i).head_m(self.theta[i]))
+            .collect()
     }
 
     /// The soil of node i.
@@ -437,13 +497,21 @@ impl HydroModel {
 
     /// Σ Vᵢθᵢ, m³ (sequential sum, node order).
     pub fn storage_m3(&self) -> f64 {
-        self.theta.iter().zip(&self.geo.volume_m3).map(|(t, v)| t * v).sum()
+        self.theta
+            .iter()
+            .zip(&self.geo.volume_m3)
+            .map(|(t, v)| t * v)
+            .sum()
     }
 
     /// Restarts the mass balance from the current storage.
     pub fn reset_mass_balance(&mut self) {
         let s = self.storage_m3();
-        self.balance = MassBalance { initial_storage_m3: s, storage_m3: s, ..Default::default() };
+        self.balance = MassBalance {
+            initial_storage_m3: s,
+            storage_m3: s,
+            ..Default::default()
+        };
     }
 
     /// Per-edge flux Q_e from j into i (m³/s) at the current state, in edge order.
@@ -480,7 +548,9 @@ impl HydroModel {
                 let d = match law {
                     FluxLaw::ConstantDiffusivity { d_m2_per_s } => d_m2_per_s,
                     FluxLaw::Paper => {
-                        if theta[i] - soil.theta_r() <= soil.se_min() * (soil.theta_s() - soil.theta_r()) {
+                        if theta[i] - soil.theta_r()
+                            <= soil.se_min() * (soil.theta_s() - soil.theta_r())
+                        {
                             0.0
                         } else {
                             hy.k_m_per_s * hy.dh_dtheta_m
@@ -488,7 +558,13 @@ impl HydroModel {
                     }
                     FluxLaw::Richards { .. } => 0.0,
                 };
-                *out = NodeHyd { h: hy.h_m, k: hy.k_m_per_s, dh: hy.dh_dtheta_m, dk: hy.dk_dtheta_m_per_s, dw: d * geo.w_m2[i] };
+                *out = NodeHyd {
+                    h: hy.h_m,
+                    k: hy.k_m_per_s,
+                    dh: hy.dh_dtheta_m,
+                    dk: hy.dk_dtheta_m_per_s,
+                    dw: d * geo.w_m2[i],
+                };
             }
         });
         // 2. edges
@@ -510,8 +586,15 @@ impl HydroModel {
                         let dh = nj.h - ni.h;
                         let kij = mean.combine(ni.k, nj.k, ni.h, nj.h + dz);
                         let kg = kij * geo.edge_g_m[e];
-                        let slope = if dtheta.abs() > 1e-9 { (dh / dtheta).abs() } else { 0.5 * (ni.dh + nj.dh) };
-                        EdgeFlux { q: kg * (dh + dz), c: kg * slope }
+                        let slope = if dtheta.abs() > 1e-9 {
+                            (dh / dtheta).abs()
+                        } else {
+                            0.5 * (ni.dh + nj.dh)
+                        };
+                        EdgeFlux {
+                            q: kg * (dh + dz),
+                            c: kg * slope,
+                        }
                     }
                 };
             }
@@ -550,7 +633,11 @@ impl HydroModel {
                     let hi_total = ni.h + geo.z_m[i];
                     let kib = mean.combine(ni.k, kb, hi_total, hb_total);
                     let dtheta = tb - theta[i];
-                    let slope = if dtheta.abs() > 1e-9 { ((h_m.min(0.0) - ni.h) / dtheta).abs() } else { ni.dh };
+                    let slope = if dtheta.abs() > 1e-9 {
+                        ((h_m.min(0.0) - ni.h) / dtheta).abs()
+                    } else {
+                        ni.dh
+                    };
                     (kib * g * (hb_total - hi_total), kib * g * slope)
                 }
                 (BoundaryKind::FixedHead { h_m }, _) => {
@@ -559,11 +646,17 @@ impl HydroModel {
                         FluxLaw::ConstantDiffusivity { d_m2_per_s } => d_m2_per_s,
                         _ => soil.diffusivity_m2_per_s(tb),
                     };
-                    let di = if geo.w_m2[i] > 0.0 { ni.dw / geo.w_m2[i] } else { 0.0 };
+                    let di = if geo.w_m2[i] > 0.0 {
+                        ni.dw / geo.w_m2[i]
+                    } else {
+                        0.0
+                    };
                     let c = harmonic_mean(db, di) * g;
                     (c * (tb - theta[i]), c)
                 }
-                (BoundaryKind::FreeDrainage, FluxLaw::Richards { .. }) => (-ni.k * link.area_m2, ni.dk * link.area_m2),
+                (BoundaryKind::FreeDrainage, FluxLaw::Richards { .. }) => {
+                    (-ni.k * link.area_m2, ni.dk * link.area_m2)
+                }
                 (BoundaryKind::FreeDrainage, _) => (0.0, 0.0),
             };
             sc.link_q[l] = q;
@@ -580,12 +673,17 @@ impl HydroModel {
             sc.rain_q[r] = q;
             sc.sum[i].net += q;
             if q > 0.0 {
-                rain_s = rain_s.min(fill * geo.volume_m3[i] * (geo.theta_s[i] - geo.theta_r[i]) / q);
+                rain_s =
+                    rain_s.min(fill * geo.volume_m3[i] * (geo.theta_s[i] - geo.theta_r[i]) / q);
             }
         }
         // limit
         let (stability_s, stability_node) = min_limit(&sc.sum, &geo.volume_m3);
-        StepLimit { stability_s, stability_node, rain_s }
+        StepLimit {
+            stability_s,
+            stability_node,
+            rain_s,
+        }
     }
 
     /// Applies the fluxes of the last evaluation over `dt_s` with the outflow limiter and the
@@ -603,7 +701,15 @@ impl HydroModel {
         });
         let mut link_scale = vec![1.0; self.links.len()];
         if sc.theta_new.iter().zip(&geo.theta_r).any(|(t, r)| *t < *r) {
-            limit_outflows(geo, theta, dt_s, sc, &self.links, &self.rain_node, &mut link_scale);
+            limit_outflows(
+                geo,
+                theta,
+                dt_s,
+                sc,
+                &self.links,
+                &self.rain_node,
+                &mut link_scale,
+            );
         }
         // Mass balance of the boundary and rain terms.
         for (l, &q) in sc.link_q.iter().enumerate() {
@@ -625,7 +731,9 @@ impl HydroModel {
                 sc.theta_new[i] = geo.theta_s[i];
                 runoff += match self.config.overflow {
                     OverflowPolicy::Runoff => excess,
-                    OverflowPolicy::PassDownslope => pass_downslope(geo, &mut sc.theta_new, i, excess),
+                    OverflowPolicy::PassDownslope => {
+                        pass_downslope(geo, &mut sc.theta_new, i, excess)
+                    }
                 };
             }
         }
@@ -641,12 +749,29 @@ impl HydroModel {
 
 /// min over nodes of Vᵢ/denomᵢ with the smallest index on ties.
 fn min_limit(sum: &[NodeSum], volume: &[f64]) -> (f64, usize) {
-    let f = |i: usize| if sum[i].denom > 0.0 { volume[i] / sum[i].denom } else { f64::INFINITY };
-    let pick = |a: (f64, usize), b: (f64, usize)| if b.0 < a.0 || (b.0 == a.0 && b.1 < a.1) { b } else { a };
+    let f = |i: usize| {
+        if sum[i].denom > 0.0 {
+            volume[i] / sum[i].denom
+        } else {
+            f64::INFINITY
+        }
+    };
+    let pick = |a: (f64, usize), b: (f64, usize)| {
+        if b.0 < a.0 || (b.0 == a.0 && b.1 < a.1) {
+            b
+        } else {
+            a
+        }
+    };
     if sum.len() >= PAR_MIN {
-        (0..sum.len()).into_par_iter().map(|i| (f(i), i)).reduce(|| (f64::INFINITY, usize::MAX), pick)
+        (0..sum.len())
+            .into_par_iter()
+            .map(|i| (f(i), i))
+            .reduce(|| (f64::INFINITY, usize::MAX), pick)
     } else {
-        (0..sum.len()).map(|i| (f(i), i)).fold((f64::INFINITY, usize::MAX), pick)
+        (0..sum.len())
+            .map(|i| (f(i), i))
+            .fold((f64::INFINITY, usize::MAX), pick)
     }
 }
 
@@ -715,7 +840,11 @@ fn pass_downslope(geo: &Geometry, theta: &mut [f64], from: usize, mut excess: f6
         let mut best: Option<usize> = None;
         for p in a..b {
             let e = geo.adj_edge[p] as usize;
-            let other = if geo.edge_i[e] as usize == at { geo.edge_j[e] as usize } else { geo.edge_i[e] as usize };
+            let other = if geo.edge_i[e] as usize == at {
+                geo.edge_j[e] as usize
+            } else {
+                geo.edge_i[e] as usize
+            };
             if geo.z_m[other] < geo.z_m[at] && theta[other] < geo.theta_s[other] {
                 match best {
                     Some(bb) if geo.z_m[bb] <= geo.z_m[other] => {}
@@ -741,26 +870,79 @@ fn validate_config(c: &HydroConfig) -> Result<(), HydroError> {
         if ok {
             Ok(())
         } else {
-            Err(HydroError::InvalidParameter { field, value, reason: reason.into() })
+            Err(HydroError::InvalidParameter {
+                field,
+                value,
+                reason: reason.into(),
+            })
         }
     };
     let e = &c.explicit;
-    p("explicit.safety", e.safety, e.safety > 0.0 && e.safety <= 1.0, "must lie in (0, 1]; default 0.8")?;
-    p("explicit.rain_fill_fraction", e.rain_fill_fraction, e.rain_fill_fraction > 0.0 && e.rain_fill_fraction <= 1.0, "must lie in (0, 1]; default 0.5")?;
+    p(
+        "explicit.safety",
+        e.safety,
+        e.safety > 0.0 && e.safety <= 1.0,
+        "must lie in (0, 1]; default 0.8",
+    )?;
+    p(
+        "explicit.rain_fill_fraction",
+        e.rain_fill_fraction,
+        e.rain_fill_fraction > 0.0 && e.rain_fill_fraction <= 1.0,
+        "must lie in (0, 1]; default 0.5",
+    )?;
     let m = &c.implicit;
-    p("implicit.min_dt_s", m.min_dt_s, m.min_dt_s > 0.0 && m.min_dt_s.is_finite(), "must be finite and > 0; default 1e-3 s")?;
-    p("implicit.max_dt_s", m.max_dt_s, m.max_dt_s >= m.min_dt_s && m.max_dt_s.is_finite(), "must be finite and >= min_dt_s; default 3600 s")?;
-    p("implicit.initial_dt_s", m.initial_dt_s, m.initial_dt_s > 0.0 && m.initial_dt_s.is_finite(), "must be finite and > 0; default 60 s")?;
-    p("implicit.tolerance_theta", m.tolerance_theta, m.tolerance_theta > 0.0, "must be > 0; default 1e-10")?;
-    p("implicit.growth", m.growth, m.growth >= 1.0 && m.growth.is_finite(), "must be >= 1; default 1.3")?;
-    p("implicit.max_iterations", m.max_iterations as f64, m.max_iterations >= 1, "must be >= 1; default 40")?;
+    p(
+        "implicit.min_dt_s",
+        m.min_dt_s,
+        m.min_dt_s > 0.0 && m.min_dt_s.is_finite(),
+        "must be finite and > 0; default 1e-3 s",
+    )?;
+    p(
+        "implicit.max_dt_s",
+        m.max_dt_s,
+        m.max_dt_s >= m.min_dt_s && m.max_dt_s.is_finite(),
+        "must be finite and >= min_dt_s; default 3600 s",
+    )?;
+    p(
+        "implicit.initial_dt_s",
+        m.initial_dt_s,
+        m.initial_dt_s > 0.0 && m.initial_dt_s.is_finite(),
+        "must be finite and > 0; default 60 s",
+    )?;
+    p(
+        "implicit.tolerance_theta",
+        m.tolerance_theta,
+        m.tolerance_theta > 0.0,
+        "must be > 0; default 1e-10",
+    )?;
+    p(
+        "implicit.growth",
+        m.growth,
+        m.growth >= 1.0 && m.growth.is_finite(),
+        "must be >= 1; default 1.3",
+    )?;
+    p(
+        "implicit.max_iterations",
+        m.max_iterations as f64,
+        m.max_iterations >= 1,
+        "must be >= 1; default 40",
+    )?;
     if let FluxLaw::ConstantDiffusivity { d_m2_per_s } = c.flux_law {
-        p("flux_law.d_m2_per_s", d_m2_per_s, d_m2_per_s > 0.0 && d_m2_per_s.is_finite(), "must be finite and > 0")?;
+        p(
+            "flux_law.d_m2_per_s",
+            d_m2_per_s,
+            d_m2_per_s > 0.0 && d_m2_per_s.is_finite(),
+            "must be finite and > 0",
+        )?;
     }
     Ok(())
 }
 
-pub(crate) fn build_geometry(net: &impl Network, soils: Vec<VanGenuchten>, soil_of_node: Vec<u16>) -> Result<Geometry, HydroError> {
+pub(crate) fn build_geometry(
+    net: &impl Network,
+    soils: Vec<VanGenuchten>,
+    soil_of_node: Vec<u16>,
+) -> Result<Geometry, HydroError> {
     OwnedNetwork::validate(net)?;
     let n = net.node_count();
     if soil_of_node.len() != n {
@@ -770,7 +952,11 @@ pub(crate) fn build_geometry(net: &impl Network, soils: Vec<VanGenuchten>, soil_
             reason: format!("one soil index per node is needed ({n} nodes)"),
         });
     }
-    if let Some((i, &s)) = soil_of_node.iter().enumerate().find(|(_, &s)| s as usize >= soils.len()) {
+    if let Some((i, &s)) = soil_of_node
+        .iter()
+        .enumerate()
+        .find(|(_, &s)| s as usize >= soils.len())
+    {
         return Err(HydroError::InvalidParameter {
             field: "soil_of_node",
             value: s as f64,
@@ -802,7 +988,15 @@ pub(crate) fn build_geometry(net: &impl Network, soils: Vec<VanGenuchten>, soil_
         degree[ed.j] += 1;
     }
     // eq. 4 geometric weight w_i = k V_i / Σ_c L_ic (0 for an isolated node without walls).
-    let w_m2: Vec<f64> = (0..n).map(|i| if lsum[i] > 0.0 { k * volume_m3[i] / lsum[i] } else { 0.0 }).collect();
+    let w_m2: Vec<f64> = (0..n)
+        .map(|i| {
+            if lsum[i] > 0.0 {
+                k * volume_m3[i] / lsum[i]
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let edge_g_m: Vec<f64> = (0..m)
         .map(|e| harmonic_mean(w_m2[edge_i[e] as usize], w_m2[edge_j[e] as usize]) / edge_len_m[e])
         .collect();
@@ -823,8 +1017,14 @@ pub(crate) fn build_geometry(net: &impl Network, soils: Vec<VanGenuchten>, soil_
             grav_geo_m2[node] += edge_g_m[e] * edge_dz_m[e].abs();
         }
     }
-    let theta_r = soil_of_node.iter().map(|&s| soils[s as usize].theta_r()).collect();
-    let theta_s = soil_of_node.iter().map(|&s| soils[s as usize].theta_s()).collect();
+    let theta_r = soil_of_node
+        .iter()
+        .map(|&s| soils[s as usize].theta_r())
+        .collect();
+    let theta_s = soil_of_node
+        .iter()
+        .map(|&s| soils[s as usize].theta_s())
+        .collect();
     Ok(Geometry {
         soils,
         soil_of_node,

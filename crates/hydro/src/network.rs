@@ -82,7 +82,10 @@ pub struct OwnedNetwork {
 impl OwnedNetwork {
     /// An empty network of the given dimension.
     pub fn new(dimension: usize) -> Self {
-        Self { dimension, ..Default::default() }
+        Self {
+            dimension,
+            ..Default::default()
+        }
     }
 
     /// Adds a node and returns its index.
@@ -176,10 +179,16 @@ impl OwnedNetwork {
     pub fn validate(net: &impl Network) -> Result<(), HydroError> {
         let n = net.node_count();
         if n == 0 {
-            return Err(HydroError::InvalidNetwork { what: "node_count".into(), reason: "the network has no nodes".into() });
+            return Err(HydroError::InvalidNetwork {
+                what: "node_count".into(),
+                reason: "the network has no nodes".into(),
+            });
         }
         if n > u32::MAX as usize {
-            return Err(HydroError::InvalidNetwork { what: "node_count".into(), reason: "more than 2^32 - 1 nodes".into() });
+            return Err(HydroError::InvalidNetwork {
+                what: "node_count".into(),
+                reason: "more than 2^32 - 1 nodes".into(),
+            });
         }
         let k = net.dimension();
         if !(1..=3).contains(&k) {
@@ -198,7 +207,10 @@ impl OwnedNetwork {
             }
             let z = net.height_m(i);
             if !z.is_finite() {
-                return Err(HydroError::InvalidNetwork { what: format!("node {i} height_m"), reason: format!("height {z} must be finite") });
+                return Err(HydroError::InvalidNetwork {
+                    what: format!("node {i} height_m"),
+                    reason: format!("height {z} must be finite"),
+                });
             }
             let w = net.wall_contact_length_sum_m(i);
             if !(w >= 0.0 && w.is_finite()) {
@@ -213,7 +225,10 @@ impl OwnedNetwork {
             if ed.i >= n || ed.j >= n || ed.i == ed.j {
                 return Err(HydroError::InvalidNetwork {
                     what: format!("edge {e}"),
-                    reason: format!("nodes ({}, {}) must be distinct and below node_count {n}", ed.i, ed.j),
+                    reason: format!(
+                        "nodes ({}, {}) must be distinct and below node_count {n}",
+                        ed.i, ed.j
+                    ),
                 });
             }
             for (name, l) in [("l_ic_m", ed.l_ic_m), ("l_jc_m", ed.l_jc_m)] {
@@ -225,10 +240,13 @@ impl OwnedNetwork {
                 }
             }
             let len = ed.branch.length();
-            if !((len - 1.0).abs() < 1e-6) {
+            if len.is_nan() || (len - 1.0).abs() >= 1e-6 {
                 return Err(HydroError::InvalidNetwork {
                     what: format!("edge {e} branch"),
-                    reason: format!("branch vector {:?} must be a unit vector (length {len})", ed.branch),
+                    reason: format!(
+                        "branch vector {:?} must be a unit vector (length {len})",
+                        ed.branch
+                    ),
                 });
             }
         }
@@ -275,7 +293,7 @@ mod tests {
         let net = OwnedNetwork::cubic_lattice(4, 3, 2, 0.1);
         assert_eq!(net.node_count(), 24);
         assert_eq!(net.edge_count(), 3 * 3 * 2 + 4 * 2 * 2 + 4 * 3);
-        let mut sum = vec![0.0; 24];
+        let mut sum = [0.0; 24];
         for e in 0..net.edge_count() {
             let ed = net.edge(e);
             sum[ed.i] += ed.l_ic_m;
@@ -291,12 +309,21 @@ mod tests {
     fn validation_names_the_bad_item() {
         let mut net = OwnedNetwork::column(3, 0.1, 1.0);
         net.volume_m3[1] = 0.0;
-        assert!(OwnedNetwork::validate(&net).unwrap_err().to_string().contains("node 1 volume_m3"));
+        assert!(OwnedNetwork::validate(&net)
+            .unwrap_err()
+            .to_string()
+            .contains("node 1 volume_m3"));
         let mut net = OwnedNetwork::column(3, 0.1, 1.0);
         net.l_jc_m[1] = f64::NAN;
-        assert!(OwnedNetwork::validate(&net).unwrap_err().to_string().contains("edge 1 l_jc_m"));
+        assert!(OwnedNetwork::validate(&net)
+            .unwrap_err()
+            .to_string()
+            .contains("edge 1 l_jc_m"));
         let mut net = OwnedNetwork::column(3, 0.1, 1.0);
         net.branch[0] = DVec3::new(0.0, 0.0, 2.0);
-        assert!(OwnedNetwork::validate(&net).unwrap_err().to_string().contains("edge 0 branch"));
+        assert!(OwnedNetwork::validate(&net)
+            .unwrap_err()
+            .to_string()
+            .contains("edge 0 branch"));
     }
 }

@@ -97,7 +97,16 @@ mod tests {
 
     #[test]
     fn gradient_of_hydrostatic_column_is_zero_and_of_uniform_theta_is_ez() {
-        let soil = VanGenuchtenParams { theta_r: 0.1, theta_s: 0.4, alpha_per_m: 2.0, n: 2.0, m: None, ks_m_per_s: 1e-5 }.build().unwrap();
+        let soil = VanGenuchtenParams {
+            theta_r: 0.1,
+            theta_s: 0.4,
+            alpha_per_m: 2.0,
+            n: 2.0,
+            m: None,
+            ks_m_per_s: 1e-5,
+        }
+        .build()
+        .unwrap();
         let net = OwnedNetwork::column(10, 0.1, 1.0);
         // Uniform θ: H = z + const, ∇H = e_z, force along −e_z of γw·V.
         let model = HydroModel::new(&net, soil, &[0.25; 10], HydroConfig::default()).unwrap();
@@ -110,7 +119,9 @@ mod tests {
         let f = model.seepage_forces_n(SeepageDirection::Fixed(toe));
         assert!((f[3] - toe.normalize() * GAMMA_W_N_PER_M3 * 0.1).length() < 1e-6);
         // Hydrostatic: h = -z + c ⇒ H = c, no force.
-        let theta: Vec<f64> = (0..10).map(|k| soil.theta_of_head(-0.5 - (k as f64 + 0.5) * 0.1)).collect();
+        let theta: Vec<f64> = (0..10)
+            .map(|k| soil.theta_of_head(-0.5 - (k as f64 + 0.5) * 0.1))
+            .collect();
         let model = HydroModel::new(&net, soil, &theta, HydroConfig::default()).unwrap();
         for f in model.seepage_forces_n(SeepageDirection::AlongGradient) {
             assert!(f.length() < 1e-6, "{f}");

@@ -36,9 +36,12 @@
 //!
 //! # Regularisation of the singular ends
 //!
-//! - **Se → 1**: dh/dθ and D diverge. Derivatives (dh/dθ, D, dK/dθ) are evaluated at
-//!   Se clamped to at most `se_max` (default [`DEFAULT_SE_MAX`] = 1 − 1e-6), so they stay
-//!   finite; h and K themselves are exact up to Se = 1 (h = 0, K = Ks).
+//! - **Se → 1**: dh/dθ, dK/dθ and D diverge (h and K have infinite slope at θs, so a
+//!   tiny change of θ near θs changes the fluxes by a finite amount and no Newton or
+//!   Picard iteration can converge). Above `se_max` (default [`DEFAULT_SE_MAX`] = 1 − 1e-6)
+//!   h(Se) is replaced by the quadratic that matches h and dh/dSe at `se_max` and reaches
+//!   h = 0 at Se = 1 (so h is C¹, monotone, with finite slope), and K by the straight line
+//!   from K(se_max) to Ks. h(θ) and θ(h) stay exact inverses.
 //! - **Se → 0**: |h| → ∞ and D → 0. Suction is capped at `suction_cap_m` (default
 //!   [`DEFAULT_SUCTION_CAP_M`] = 1e4 m of water, HYDRUS's usual `hCritA` of 10⁶ cm); below
 //!   the matching saturation `se_min = Se(−suction_cap_m)` the head stays at −suction_cap_m
@@ -90,13 +93,27 @@ impl VanGenuchtenParams {
             Table1Reading::A => (4.53, None),
             Table1Reading::B => (1.0 / (1.0 - 0.22), Some(0.22)),
         };
-        Self { theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n, m, ks_m_per_s: 2.46e-6 }
+        Self {
+            theta_r: 0.008,
+            theta_s: 0.4,
+            alpha_per_m: 1.76,
+            n,
+            m,
+            ks_m_per_s: 2.46e-6,
+        }
     }
 
     /// The paper's Table 1 triple exactly as printed (m = 4.53, n = 0.22). [`Self::build`]
     /// refuses it; it exists so that the refusal can be shown and tested.
     pub fn table1_as_printed() -> Self {
-        Self { theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n: 0.22, m: Some(4.53), ks_m_per_s: 2.46e-6 }
+        Self {
+            theta_r: 0.008,
+            theta_s: 0.4,
+            alpha_per_m: 1.76,
+            n: 0.22,
+            m: Some(4.53),
+            ks_m_per_s: 2.46e-6,
+        }
     }
 
     /// Validates the parameters and builds the soil with default regularisation.
@@ -117,6 +134,14 @@ pub struct VanGenuchten {
     se_max: f64,
     suction_cap_m: f64,
     se_min: f64,
+    /// h at se_max, m (< 0).
+    h_at_se_max_m: f64,
+    /// dh/dSe at se_max, m.
+    dh_dse_at_se_max_m: f64,
+    /// Quadratic coefficient of the saturated segment, m.
+    seg_c_m: f64,
+    /// K at se_max, m/s.
+    k_at_se_max_m_per_s: f64,
 }
 
 /// Hydraulic state of one node: everything the flux laws and step limits need, computed
@@ -134,7 +159,11 @@ pub struct Hydraulics {
 }
 
 fn invalid(field: &'static str, value: f64, reason: impl Into<String>) -> HydroError {
-    HydroError::InvalidSoil { field, value, reason: reason.into() }
+    HydroError::InvalidSoil {
+        field,
+        value,
+        reason: reason.into(),
+    }
 }
 
 impl VanGenuchten {
@@ -154,23 +183,42 @@ impl VanGenuchten {
         finite("n", p.n)?;
         finite("ks_m_per_s", p.ks_m_per_s)?;
         if p.theta_r < 0.0 {
-            return Err(invalid("theta_r", p.theta_r, "residual water content must be >= 0"));
+            return Err(invalid(
+                "theta_r",
+                p.theta_r,
+                "residual water content must be >= 0",
+            ));
         }
         if p.theta_s > 1.0 || p.theta_s <= 0.0 {
-            return Err(invalid("theta_s", p.theta_s, "saturated water content must lie in (0, 1] (volumetric)"));
+            return Err(invalid(
+                "theta_s",
+                p.theta_s,
+                "saturated water content must lie in (0, 1] (volumetric)",
+            ));
         }
         if p.theta_r >= p.theta_s {
             return Err(invalid(
                 "theta_r",
                 p.theta_r,
-                format!("residual water content must be below theta_s = {}", p.theta_s),
+                format!(
+                    "residual water content must be below theta_s = {}",
+                    p.theta_s
+                ),
             ));
         }
         if p.ks_m_per_s <= 0.0 {
-            return Err(invalid("ks_m_per_s", p.ks_m_per_s, "saturated conductivity must be > 0 (m/s)"));
+            return Err(invalid(
+                "ks_m_per_s",
+                p.ks_m_per_s,
+                "saturated conductivity must be > 0 (m/s)",
+            ));
         }
         if p.alpha_per_m <= 0.0 {
-            return Err(invalid("alpha_per_m", p.alpha_per_m, "alpha must be > 0 (1/m; 1/cm values times 100)"));
+            return Err(invalid(
+                "alpha_per_m",
+                p.alpha_per_m,
+                "alpha must be > 0 (1/m; 1/cm values times 100)",
+            ));
         }
         let m = match p.m {
             Some(m) => {
@@ -208,27 +256,67 @@ impl VanGenuchten {
             se_max: DEFAULT_SE_MAX,
             suction_cap_m: DEFAULT_SUCTION_CAP_M,
             se_min: 0.0,
+            h_at_se_max_m: 0.0,
+            dh_dse_at_se_max_m: 0.0,
+            seg_c_m: 0.0,
+            k_at_se_max_m_per_s: 0.0,
         };
         soil.se_min = soil.se_of_suction(DEFAULT_SUCTION_CAP_M);
+        soil.set_saturated_segment();
         Ok(soil)
     }
 
-    /// Sets the regularisation caps: derivatives are taken at Se ≤ `se_max` (in (0.5, 1)) and
+    /// Sets the regularisation caps: h and K are straight lines above `se_max` (in (0.5, 1)) and
     /// suction is capped at `suction_cap_m` (> 0, m of water).
     pub fn with_caps(mut self, se_max: f64, suction_cap_m: f64) -> Result<Self, HydroError> {
         if !(se_max > 0.5 && se_max < 1.0) {
-            return Err(invalid("se_max", se_max, "the Se cap must lie in (0.5, 1); default 1 - 1e-6"));
+            return Err(invalid(
+                "se_max",
+                se_max,
+                "the Se cap must lie in (0.5, 1); default 1 - 1e-6",
+            ));
         }
         if !(suction_cap_m > 0.0 && suction_cap_m.is_finite()) {
-            return Err(invalid("suction_cap_m", suction_cap_m, "the suction cap must be a finite positive head in m; default 1e4"));
+            return Err(invalid(
+                "suction_cap_m",
+                suction_cap_m,
+                "the suction cap must be a finite positive head in m; default 1e4",
+            ));
         }
         self.se_max = se_max;
         self.suction_cap_m = suction_cap_m;
         self.se_min = self.se_of_suction(suction_cap_m);
+        self.set_saturated_segment();
         if self.se_min >= se_max {
-            return Err(invalid("suction_cap_m", suction_cap_m, "suction cap so small that Se(cap) >= se_max; raise it"));
+            return Err(invalid(
+                "suction_cap_m",
+                suction_cap_m,
+                "suction cap so small that Se(cap) >= se_max; raise it",
+            ));
         }
         Ok(self)
+    }
+
+    fn set_saturated_segment(&mut self) {
+        let s0 = self.se_max;
+        let y = s0.powf(1.0 / self.m);
+        let x = 1.0 / y;
+        let p = (x - 1.0).powf(1.0 / self.n);
+        self.h_at_se_max_m = -p / self.alpha_per_m;
+        // dh/dSe of the raw curve at se_max (> 0).
+        self.dh_dse_at_se_max_m = x * p / ((x - 1.0) * self.alpha_per_m * self.n * self.m * s0);
+        let w = 1.0 - s0;
+        // h(s0 + t) = h0 + h0'·t + c·t², h(1) = 0. c > 0 because the raw curve's chord to
+        // (1, 0) is steeper than its tangent; then dh/dSe = h0' + 2ct > 0 on the segment.
+        self.seg_c_m = ((-self.h_at_se_max_m - self.dh_dse_at_se_max_m * w) / (w * w)).max(0.0);
+        let f = 1.0 - (1.0 - y).powf(self.m);
+        self.k_at_se_max_m_per_s = self.ks_m_per_s * s0.sqrt() * f * f;
+    }
+
+    /// h on the saturated segment at t = Se − se_max, m.
+    #[inline]
+    fn segment_head_m(&self, t: f64) -> f64 {
+        (self.h_at_se_max_m + (self.dh_dse_at_se_max_m + self.seg_c_m * t) * t).min(0.0)
     }
 
     fn se_of_suction(&self, suction_m: f64) -> f64 {
@@ -285,6 +373,18 @@ impl VanGenuchten {
         if h_m >= 0.0 {
             return self.theta_s;
         }
+        if h_m > self.h_at_se_max_m {
+            // Saturated segment: solve c·t² + h0'·t + (h0 − h) = 0 for t ∈ [0, 1 − se_max].
+            let (b, c) = (self.dh_dse_at_se_max_m, self.seg_c_m);
+            let d = self.h_at_se_max_m - h_m; // < 0
+            let t = if c > 0.0 {
+                (2.0 * -d) / (b + (b * b - 4.0 * c * d).sqrt())
+            } else {
+                -d / b
+            };
+            let se = (self.se_max + t).min(1.0);
+            return self.theta_r + (self.theta_s - self.theta_r) * se;
+        }
         let s = (-h_m).min(self.suction_cap_m);
         self.theta_r + (self.theta_s - self.theta_r) * self.se_of_suction(s)
     }
@@ -297,8 +397,8 @@ impl VanGenuchten {
         if se <= self.se_min {
             return -self.suction_cap_m;
         }
-        if se >= 1.0 {
-            return 0.0;
+        if se >= self.se_max {
+            return self.segment_head_m(se - self.se_max);
         }
         let x = se.powf(-1.0 / self.m);
         -((x - 1.0).powf(1.0 / self.n) / self.alpha_per_m).min(self.suction_cap_m)
@@ -311,12 +411,16 @@ impl VanGenuchten {
         if se <= 0.0 {
             return 0.0;
         }
+        if se >= self.se_max {
+            let t = (se - self.se_max) / (1.0 - self.se_max);
+            return self.k_at_se_max_m_per_s + (self.ks_m_per_s - self.k_at_se_max_m_per_s) * t;
+        }
         let y = se.powf(1.0 / self.m);
         let f = 1.0 - (1.0 - y).powf(self.m);
         self.ks_m_per_s * se.sqrt() * f * f
     }
 
-    /// dh/dθ, m, at Se clamped to [se_min, se_max] (finite and positive).
+    /// dh/dθ, m (finite and positive; regularised as in the module doc).
     #[inline]
     pub fn dh_dtheta_m(&self, theta: f64) -> f64 {
         self.hydraulics(theta).dh_dtheta_m
@@ -336,7 +440,9 @@ impl VanGenuchten {
     /// Eq. 3 of the paper evaluated literally at Se clamped to [se_min, se_max], m²/s. Valid
     /// only for m = 1 − 1/n, where it equals [`Self::diffusivity_m2_per_s`].
     pub fn diffusivity_eq3_m2_per_s(&self, theta: f64) -> f64 {
-        let se = self.effective_saturation(theta).clamp(self.se_min, self.se_max);
+        let se = self
+            .effective_saturation(theta)
+            .clamp(self.se_min, self.se_max);
         let m = self.m;
         let y = 1.0 - se.powf(1.0 / m);
         (1.0 - m) * self.ks_m_per_s / (self.alpha_per_m * m * (self.theta_s - self.theta_r))
@@ -349,9 +455,21 @@ impl VanGenuchten {
     pub fn hydraulics(&self, theta: f64) -> Hydraulics {
         let dth = self.theta_s - self.theta_r;
         let se_raw = ((theta - self.theta_r) / dth).clamp(0.0, 1.0);
+        if se_raw >= self.se_max {
+            // Saturated segment: quadratic h, straight K, to (Se = 1, h = 0, K = Ks).
+            let w = 1.0 - self.se_max;
+            let t = se_raw - self.se_max;
+            return Hydraulics {
+                h_m: self.segment_head_m(t),
+                k_m_per_s: self.k_at_se_max_m_per_s
+                    + (self.ks_m_per_s - self.k_at_se_max_m_per_s) * (t / w),
+                dh_dtheta_m: (self.dh_dse_at_se_max_m + 2.0 * self.seg_c_m * t) / dth,
+                dk_dtheta_m_per_s: (self.ks_m_per_s - self.k_at_se_max_m_per_s) / (w * dth),
+            };
+        }
         let inv_m = 1.0 / self.m;
-        // Derivatives at clamped Se.
-        let se = se_raw.clamp(self.se_min, self.se_max);
+        // Derivatives at Se clamped to the suction cap.
+        let se = se_raw.max(self.se_min);
         let y = se.powf(inv_m); // Se^(1/m)
         let x = 1.0 / y; // Se^(-1/m)
         let xm1 = x - 1.0;
@@ -361,18 +479,22 @@ impl VanGenuchten {
         let f = 1.0 - q;
         let sq = se.sqrt();
         let dh_dtheta_m = x * p / (xm1 * self.alpha_per_m * self.n * self.m * dth * se);
-        let dk_dse = self.ks_m_per_s * (0.5 * f * f / sq + 2.0 * f * sq * (q / one_minus_y) * y / se);
-        // Values at the raw Se.
-        let (h_m, k_m_per_s) = if se_raw >= 1.0 {
-            (0.0, self.ks_m_per_s)
-        } else if se_raw <= self.se_min {
+        let dk_dse =
+            self.ks_m_per_s * (0.5 * f * f / sq + 2.0 * f * sq * (q / one_minus_y) * y / se);
+        let (h_m, k_m_per_s) = if se_raw <= self.se_min {
             (-self.suction_cap_m, self.conductivity_m_per_s(theta))
-        } else if se_raw == se {
-            (-(p / self.alpha_per_m).min(self.suction_cap_m), self.ks_m_per_s * sq * f * f)
         } else {
-            (self.head_m(theta), self.conductivity_m_per_s(theta))
+            (
+                -(p / self.alpha_per_m).min(self.suction_cap_m),
+                self.ks_m_per_s * sq * f * f,
+            )
         };
-        Hydraulics { h_m, k_m_per_s, dh_dtheta_m, dk_dtheta_m_per_s: dk_dse / dth }
+        Hydraulics {
+            h_m,
+            k_m_per_s,
+            dh_dtheta_m,
+            dk_dtheta_m_per_s: dk_dse / dth,
+        }
     }
 }
 
@@ -381,9 +503,16 @@ mod tests {
     use super::*;
 
     fn celia() -> VanGenuchten {
-        VanGenuchtenParams { theta_r: 0.102, theta_s: 0.368, alpha_per_m: 3.35, n: 2.0, m: None, ks_m_per_s: 9.22e-5 }
-            .build()
-            .unwrap()
+        VanGenuchtenParams {
+            theta_r: 0.102,
+            theta_s: 0.368,
+            alpha_per_m: 3.35,
+            n: 2.0,
+            m: None,
+            ks_m_per_s: 9.22e-5,
+        }
+        .build()
+        .unwrap()
     }
 
     #[test]
@@ -392,7 +521,10 @@ mod tests {
         for &h in &[-0.01, -0.1, -0.75, -1.0, -10.0, -100.0] {
             let th = s.theta_of_head(h);
             let h2 = s.head_m(th);
-            assert!((h2 - h).abs() <= 1e-9 * h.abs(), "h {h} -> θ {th} -> h {h2}");
+            assert!(
+                (h2 - h).abs() <= 1e-9 * h.abs(),
+                "h {h} -> θ {th} -> h {h2}"
+            );
         }
         assert_eq!(s.head_m(s.theta_s()), 0.0);
         assert_eq!(s.theta_of_head(0.5), s.theta_s());
@@ -402,8 +534,12 @@ mod tests {
     fn eq3_equals_k_dh_dtheta_when_mualem_constraint_holds() {
         for soil in [
             celia(),
-            VanGenuchtenParams::table1(Table1Reading::A).build().unwrap(),
-            VanGenuchtenParams::table1(Table1Reading::B).build().unwrap(),
+            VanGenuchtenParams::table1(Table1Reading::A)
+                .build()
+                .unwrap(),
+            VanGenuchtenParams::table1(Table1Reading::B)
+                .build()
+                .unwrap(),
         ] {
             for k in 1..20 {
                 let th = soil.theta_r() + (soil.theta_s() - soil.theta_r()) * (k as f64 / 20.0);
@@ -434,8 +570,16 @@ mod tests {
             let dh = (s.head_m(th + e) - s.head_m(th - e)) / (2.0 * e);
             let dk = (s.conductivity_m_per_s(th + e) - s.conductivity_m_per_s(th - e)) / (2.0 * e);
             // Central difference error ~ e² h''' ~ 1e-12 relative; 1e-6 covers round-off e_mach/e.
-            assert!((hy.dh_dtheta_m - dh).abs() < 1e-6 * dh.abs(), "{} vs {dh}", hy.dh_dtheta_m);
-            assert!((hy.dk_dtheta_m_per_s - dk).abs() < 1e-6 * dk.abs(), "{} vs {dk}", hy.dk_dtheta_m_per_s);
+            assert!(
+                (hy.dh_dtheta_m - dh).abs() < 1e-6 * dh.abs(),
+                "{} vs {dh}",
+                hy.dh_dtheta_m
+            );
+            assert!(
+                (hy.dk_dtheta_m_per_s - dk).abs() < 1e-6 * dk.abs(),
+                "{} vs {dk}",
+                hy.dk_dtheta_m_per_s
+            );
             assert_eq!(hy.h_m, s.head_m(th));
             assert!((hy.k_m_per_s - s.conductivity_m_per_s(th)).abs() <= 1e-15 * hy.k_m_per_s);
         }
@@ -443,28 +587,79 @@ mod tests {
 
     #[test]
     fn table1_readings_load_and_printed_triple_is_refused() {
-        let a = VanGenuchtenParams::table1(Table1Reading::A).build().unwrap();
+        let a = VanGenuchtenParams::table1(Table1Reading::A)
+            .build()
+            .unwrap();
         assert!((a.m() - 0.779).abs() < 5e-4);
-        let b = VanGenuchtenParams::table1(Table1Reading::B).build().unwrap();
+        let b = VanGenuchtenParams::table1(Table1Reading::B)
+            .build()
+            .unwrap();
         assert!((b.n() - 1.282).abs() < 5e-4 && b.m() == 0.22);
         let err = VanGenuchtenParams::table1_as_printed().build().unwrap_err();
         let msg = err.to_string();
         assert!(msg.contains("`m` = 4.53"), "{msg}");
         assert!(msg.contains("must lie in (0, 1)"), "{msg}");
-        assert!(msg.contains("n = 4.53, m = 1 - 1/n = 0.779") && msg.contains("m = 0.22, n = 1/(1 - m) = 1.282"), "{msg}");
+        assert!(
+            msg.contains("n = 4.53, m = 1 - 1/n = 0.779")
+                && msg.contains("m = 0.22, n = 1/(1 - m) = 1.282"),
+            "{msg}"
+        );
     }
 
     #[test]
     fn validation_names_the_field() {
-        let good = VanGenuchtenParams { theta_r: 0.1, theta_s: 0.4, alpha_per_m: 1.0, n: 2.0, m: None, ks_m_per_s: 1e-5 };
+        let good = VanGenuchtenParams {
+            theta_r: 0.1,
+            theta_s: 0.4,
+            alpha_per_m: 1.0,
+            n: 2.0,
+            m: None,
+            ks_m_per_s: 1e-5,
+        };
         let cases: [(VanGenuchtenParams, &str); 7] = [
-            (VanGenuchtenParams { theta_r: 0.5, ..good }, "`theta_r`"),
-            (VanGenuchtenParams { theta_s: 1.2, ..good }, "`theta_s`"),
-            (VanGenuchtenParams { ks_m_per_s: 0.0, ..good }, "`ks_m_per_s`"),
-            (VanGenuchtenParams { alpha_per_m: -1.0, ..good }, "`alpha_per_m`"),
+            (
+                VanGenuchtenParams {
+                    theta_r: 0.5,
+                    ..good
+                },
+                "`theta_r`",
+            ),
+            (
+                VanGenuchtenParams {
+                    theta_s: 1.2,
+                    ..good
+                },
+                "`theta_s`",
+            ),
+            (
+                VanGenuchtenParams {
+                    ks_m_per_s: 0.0,
+                    ..good
+                },
+                "`ks_m_per_s`",
+            ),
+            (
+                VanGenuchtenParams {
+                    alpha_per_m: -1.0,
+                    ..good
+                },
+                "`alpha_per_m`",
+            ),
             (VanGenuchtenParams { n: 0.9, ..good }, "`n`"),
-            (VanGenuchtenParams { m: Some(1.0), ..good }, "`m`"),
-            (VanGenuchtenParams { theta_r: f64::NAN, ..good }, "`theta_r`"),
+            (
+                VanGenuchtenParams {
+                    m: Some(1.0),
+                    ..good
+                },
+                "`m`",
+            ),
+            (
+                VanGenuchtenParams {
+                    theta_r: f64::NAN,
+                    ..good
+                },
+                "`theta_r`",
+            ),
         ];
         for (p, field) in cases {
             let msg = p.build().unwrap_err().to_string();
@@ -474,17 +669,47 @@ mod tests {
 
     #[test]
     fn singular_ends_are_regularised_and_finite() {
-        for soil in [celia(), VanGenuchtenParams::table1(Table1Reading::B).build().unwrap()] {
-            // Se = 1: h = 0, K = Ks, derivatives finite and equal to those at se_max.
+        for soil in [
+            celia(),
+            VanGenuchtenParams::table1(Table1Reading::B)
+                .build()
+                .unwrap(),
+        ] {
+            // Se = 1: h = 0, K = Ks, derivatives finite.
             let hs = soil.hydraulics(soil.theta_s());
             assert_eq!(hs.h_m, 0.0);
             assert_eq!(hs.k_m_per_s, soil.ks_m_per_s());
-            let th_cap = soil.theta_r() + soil.se_max() * (soil.theta_s() - soil.theta_r());
-            assert!(hs.dh_dtheta_m.is_finite() && hs.dh_dtheta_m > 0.0);
-            // θ_cap reproduces se_max only to round-off (1e-16), and dh/dθ ∝ (1 − Se)^(1/n − 1)
-            // amplifies that by 1/(1 − se_max) = 1e6: 1e-8 relative.
-            let at_cap = soil.hydraulics(th_cap).dh_dtheta_m;
-            assert!((hs.dh_dtheta_m - at_cap).abs() <= 1e-8 * at_cap);
+            let dth = soil.theta_s() - soil.theta_r();
+            let se_max = soil.se_max();
+            assert!(
+                hs.dh_dtheta_m.is_finite()
+                    && hs.dh_dtheta_m > 0.0
+                    && hs.dk_dtheta_m_per_s.is_finite()
+            );
+            // C¹ at se_max: h from both sides within 1e-12 in Se differs by the slope times
+            // the 2e-12 offset (allow 2x); dh/dθ agrees to 1e-3 relative.
+            let below = soil.hydraulics(soil.theta_r() + (se_max - 1e-12) * dth);
+            let above = soil.hydraulics(soil.theta_r() + (se_max + 1e-12) * dth);
+            let allowed = 2.0 * below.dh_dtheta_m * 2e-12 * dth + 1e-15;
+            assert!(
+                (below.h_m - above.h_m).abs() < allowed,
+                "{below:?} vs {above:?}"
+            );
+            assert!(
+                (below.dh_dtheta_m - above.dh_dtheta_m).abs() < 1e-3 * below.dh_dtheta_m,
+                "{below:?} vs {above:?}"
+            );
+            // Monotone on the segment.
+            let mut prev = below.h_m;
+            for k in 1..=10 {
+                let h =
+                    soil.head_m(soil.theta_r() + (se_max + (1.0 - se_max) * k as f64 / 10.0) * dth);
+                assert!(h >= prev);
+                prev = h;
+            }
+            // Inverse on the segment.
+            let th = soil.theta_r() + (1.0 - 0.3 * (1.0 - se_max)) * dth;
+            assert!((soil.theta_of_head(soil.head_m(th)) - th).abs() < 1e-15);
             assert!(soil.diffusivity_m2_per_s(soil.theta_s()).is_finite());
             // Se = 0: head at the suction cap, K = 0, D = 0, derivatives finite.
             let h0 = soil.hydraulics(soil.theta_r());
@@ -493,17 +718,24 @@ mod tests {
             assert!(h0.dh_dtheta_m.is_finite() && h0.dk_dtheta_m_per_s.is_finite());
             assert_eq!(soil.diffusivity_m2_per_s(soil.theta_r()), 0.0);
             // Just above the cap the head is the cap (continuity).
-            assert!((soil.head_m(soil.theta_of_head(-DEFAULT_SUCTION_CAP_M)) + DEFAULT_SUCTION_CAP_M).abs() < 1e-6 * DEFAULT_SUCTION_CAP_M);
+            assert!(
+                (soil.head_m(soil.theta_of_head(-DEFAULT_SUCTION_CAP_M)) + DEFAULT_SUCTION_CAP_M)
+                    .abs()
+                    < 1e-6 * DEFAULT_SUCTION_CAP_M
+            );
             // Beyond θs and below θr: clamped, no NaN.
             for th in [-0.1, 0.0, 1.0, 2.0] {
                 let hy = soil.hydraulics(th);
-                assert!(hy.h_m.is_finite() && hy.k_m_per_s.is_finite() && hy.dh_dtheta_m.is_finite());
+                assert!(
+                    hy.h_m.is_finite() && hy.k_m_per_s.is_finite() && hy.dh_dtheta_m.is_finite()
+                );
             }
         }
         // A custom cap changes the regularised values.
         let s = celia().with_caps(0.99, 100.0).unwrap();
         assert_eq!(s.head_m(s.theta_r()), -100.0);
         assert!(s.dh_dtheta_m(s.theta_s()) < celia().dh_dtheta_m(celia().theta_s()));
+        assert_eq!(s.head_m(s.theta_s()), 0.0);
         assert!(celia().with_caps(1.0, 100.0).is_err());
         assert!(celia().with_caps(0.99, -1.0).is_err());
     }

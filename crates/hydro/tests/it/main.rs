@@ -1,1 +1,11 @@
-//! hydro integration tests.
+//! hydro integration tests: physics against analytic solutions and an independent
+//! reference solver, property tests, stability and determinism.
+
+mod celia;
+mod column_tool;
+mod common;
+mod conservation;
+mod determinism;
+mod diffusion_erfc;
+mod rain_runoff;
+mod stability;

@@ -1,0 +1,207 @@
+//! Where each time-stepping method fails, and that the implicit one does not.
+
+use hydro::{
+    AdvanceReport, BoundaryKind, BoundaryLink, FluxLaw, HydroConfig, HydroError, HydroModel,
+    Hyetograph, MassBalance, OwnedNetwork, Scheme, Table1Reading, VanGenuchtenParams,
+};
+
+use crate::common::{celia_soil, erfc};
+
+/// Total variation Σ|θ_{k+1} − θ_k| of a column profile.
+fn tv(theta: &[f64]) -> f64 {
+    theta.windows(2).map(|w| (w[1] - w[0]).abs()).sum()
+}
+
+fn step_column(d: f64) -> (HydroModel, f64) {
+    let n = 40;
+    let net = OwnedNetwork::column(n, 0.01, 1.0);
+    let theta0: Vec<f64> = (0..n)
+        .map(|k| if k < n / 2 { 0.30 } else { 0.15 })
+        .collect();
+    let cfg = HydroConfig {
+        flux_law: FluxLaw::ConstantDiffusivity { d_m2_per_s: d },
+        ..Default::default()
+    };
+    (
+        HydroModel::new(&net, celia_soil(), &theta0, cfg).unwrap(),
+        0.15,
+    )
+}
+
+#[test]
+fn a_forced_step_above_the_limit_is_refused_and_leaves_the_state() {
+    let net = OwnedNetwork::column(20, 0.05, 1.0);
+    let s = celia_soil();
+    let theta0: Vec<f64> = (0..20).map(|k| 0.12 + 0.01 * k as f64).collect();
+    let mut m = HydroModel::new(&net, s, &theta0, HydroConfig::default()).unwrap();
+    let lim = m.step_limit();
+    let before = m.theta().to_vec();
+    match m.step_explicit(1.5 * lim.stability_s) {
+        Err(HydroError::UnstableStep {
+            requested_s,
+            limit_s,
+            node,
+        }) => {
+            assert_eq!(requested_s, 1.5 * lim.stability_s);
+            assert_eq!((limit_s, node), (lim.stability_s, lim.stability_node));
+        }
+        other => panic!("expected UnstableStep, got {other:?}"),
+    }
+    assert_eq!(m.theta(), &before[..]);
+    assert_eq!(m.time_s(), 0.0);
+    let msg = m
+        .step_explicit(2.0 * lim.stability_s)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("exceeds the stability limit") && msg.contains("implicit"),
+        "{msg}"
+    );
+    m.step_explicit(0.99 * lim.stability_s).unwrap();
+}
+
+#[test]
+fn explicit_above_the_limit_oscillates_implicit_at_the_same_step_does_not() {
+    let d = 1e-6;
+    let (mut unchecked, dth) = step_column(d);
+    let limit = unchecked.step_limit().stability_s;
+    // Column with walls counted: V/Σc = a²/(2D) = 50 s.
+    assert!((limit - 50.0).abs() < 1e-9, "limit {limit}");
+    let dt = 1.5 * limit;
+    for _ in 0..30 {
+        unchecked.step_explicit_unchecked(dt);
+    }
+    let (mut implicit, _) = step_column(d);
+    for _ in 0..30 {
+        implicit.step_implicit(dt).unwrap();
+    }
+    let (mut explicit, _) = step_column(d);
+    explicit.advance(30.0 * dt, Scheme::Explicit).unwrap();
+    // A monotone step has total variation Δθ; a stable monotone scheme keeps it.
+    let (tv_u, tv_i, tv_e) = (
+        tv(unchecked.theta()),
+        tv(implicit.theta()),
+        tv(explicit.theta()),
+    );
+    println!("TV after 30 steps at 1.5x the limit: unchecked explicit {tv_u:.3}, implicit {tv_i:.6}; auto explicit {tv_e:.6} (initial {dth})");
+    assert!(
+        tv_u > 10.0 * dth,
+        "unchecked explicit should oscillate, TV {tv_u}"
+    );
+    assert!(tv_i <= dth * (1.0 + 1e-9) && tv_e <= dth * (1.0 + 1e-9));
+    // Both stable methods agree with each other and with erfc (time 2250 s: 2√(Dt) = 9.5 a).
+    // Backward Euler at D·Δt/a² = 0.75 adds a time error ~ (DΔt/2)·|θ''''|·t ≈ 1e-2·Δθ, so
+    // the implicit result is held to 2e-2·Δθ, the explicit one (Δt ≤ 0.8 limit) to 4e-3·Δθ.
+    let t = 30.0 * dt;
+    let mut worst = (0.0f64, 0.0f64);
+    for k in 0..40 {
+        let z = (k as f64 + 0.5) * 0.01;
+        let exact = 0.15 + 0.5 * 0.15 * erfc((z - 0.2) / (2.0 * (d * t).sqrt()));
+        worst.0 = worst.0.max((explicit.theta()[k] - exact).abs());
+        worst.1 = worst.1.max((implicit.theta()[k] - exact).abs());
+    }
+    println!(
+        "vs erfc: explicit {:.2e}, implicit {:.2e}",
+        worst.0, worst.1
+    );
+    assert!(worst.0 < 4e-3 * dth && worst.1 < 2e-2 * dth, "{worst:?}");
+}
+
+fn near_saturated_column(rain_per_ks: f64, drained: bool) -> HydroModel {
+    // Reading A (sand-like, n = 4.53): near saturation D(θ) is huge. A nearly saturated 1 m
+    // column with 5 cm nodes under rain.
+    let s = VanGenuchtenParams::table1(Table1Reading::A)
+        .build()
+        .unwrap();
+    let n = 20;
+    let net = OwnedNetwork::column(n, 0.05, 1.0);
+    let theta0: Vec<f64> = (0..n)
+        .map(|k| s.theta_s() - 1e-4 - 1e-5 * k as f64)
+        .collect();
+    let mut cfg = HydroConfig::default();
+    cfg.explicit.max_substeps = 1000;
+    let mut m = HydroModel::new(&net, s, &theta0, cfg).unwrap();
+    m.set_rain(
+        &[(n - 1, 1.0)],
+        Hyetograph::constant(rain_per_ks * s.ks_m_per_s()).unwrap(),
+    )
+    .unwrap();
+    if drained {
+        m.add_boundary(BoundaryLink {
+            node: 0,
+            kind: BoundaryKind::FreeDrainage,
+            area_m2: 1.0,
+            distance_m: 0.025,
+            face_height_m: 0.0,
+        })
+        .unwrap();
+    }
+    m
+}
+
+fn run_implicit(
+    rain_per_ks: f64,
+    drained: bool,
+    max_dt: f64,
+    hours: f64,
+) -> (Vec<f64>, AdvanceReport, MassBalance) {
+    let mut m = near_saturated_column(rain_per_ks, drained);
+    m.config_mut().implicit.max_dt_s = max_dt;
+    m.config_mut().implicit.initial_dt_s = max_dt;
+    let rep = m.advance(hours * 3600.0, Scheme::Implicit).unwrap();
+    let mb = m.mass_balance();
+    assert!(mb.relative_residual().abs() < 1e-12, "{mb}");
+    for (i, &t) in m.theta().iter().enumerate() {
+        assert!(t >= m.soil(i).theta_r() && t <= m.soil(i).theta_s());
+    }
+    (m.theta().to_vec(), rep, mb)
+}
+
+#[test]
+fn near_saturation_explicit_runs_out_of_steps_implicit_takes_large_steps() {
+    // Rain at Ks through a nearly saturated, freely draining column: it saturates.
+    let mut ex = near_saturated_column(1.0, true);
+    let explicit_limit = ex.step_limit().stability_s;
+    match ex.advance(3600.0, Scheme::Explicit) {
+        Err(HydroError::TooManySubsteps { limit_s, .. }) => println!(
+            "explicit near saturation: limit {limit_s:.3e} s, 1000 steps do not cover an hour"
+        ),
+        other => panic!("expected TooManySubsteps, got {other:?}"),
+    }
+    let (coarse, rep, mb) = run_implicit(1.0, true, 600.0, 6.0);
+    println!(
+        "implicit 600 s: {} steps, {} iterations, {} rejected, largest {:.0} s; {mb}",
+        rep.steps, rep.iterations, rep.rejected_steps, rep.max_dt_s
+    );
+    assert!(
+        rep.max_dt_s > 100.0 * explicit_limit,
+        "did not take large steps: {rep:?} (explicit limit {explicit_limit})"
+    );
+    // Backward Euler is first order in Δt: against 6 s steps, 60 s steps must be markedly
+    // closer than 600 s steps (a factor 2 where first order predicts ~10).
+    let (mid, ..) = run_implicit(1.0, true, 60.0, 6.0);
+    let (fine, ..) = run_implicit(1.0, true, 6.0, 6.0);
+    let diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let (e_coarse, e_mid) = (diff(&coarse, &fine), diff(&mid, &fine));
+    println!("implicit vs 6 s steps: 600 s {e_coarse:.3e}, 60 s {e_mid:.3e}");
+    assert!(e_mid < 0.5 * e_coarse || e_coarse < 1e-9);
+}
+
+#[test]
+fn a_saturating_column_stays_bounded_and_conservative_under_the_implicit_scheme() {
+    // Rain at 4 Ks on an impermeable column: it saturates and overflows. The implicit
+    // scheme completes, conserves and stays in bounds; its steps shrink while the saturated
+    // zone carries through-flow (frozen-K Picard converges slowly there: a known limit).
+    let (theta, rep, mb) = run_implicit(4.0, false, 600.0, 1.0);
+    println!(
+        "saturating column, implicit: {} steps, {} rejected; {mb}",
+        rep.steps, rep.rejected_steps
+    );
+    assert!(mb.runoff_m3 > 0.0);
+    assert!(theta.iter().all(|&t| t > 0.39));
+}
