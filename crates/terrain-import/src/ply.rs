@@ -61,6 +61,7 @@ fn first_line(e: &dyn std::fmt::Display) -> String {
         .next()
         .unwrap_or("")
         .trim_end()
+        .trim_end_matches('.')
         .to_string()
 }
 
@@ -73,7 +74,11 @@ pub(crate) fn read_ply(bytes: &[u8], path: &Path) -> Result<RawMesh, ImportError
             path,
             e.line()
                 .map_or("header".to_string(), |l| format!("header line {l}")),
-            format!("not a readable PLY header: {}", first_line(&e)),
+            format!(
+                "not a readable PLY header: {}; a header reads `ply`, `format ...`, then \
+                 `element`/`property` lines and `end_header`",
+                first_line(&e)
+            ),
         )
     })?;
     let consumed = reader.get_ref().position();
@@ -123,7 +128,11 @@ pub(crate) fn read_ply(bytes: &[u8], path: &Path) -> Result<RawMesh, ImportError
         ImportError::parse(
             path,
             location,
-            format!("PLY payload unreadable: {}", first_line(&e)),
+            format!(
+                "PLY payload unreadable: {}; the file is truncated or its header does not \
+                 describe its data",
+                first_line(&e)
+            ),
         )
     })?;
 

@@ -157,12 +157,36 @@ fn committed_files_are_what_the_generator_writes_and_the_quick_variant_has_the_s
     let tmp = std::env::temp_dir().join(format!("raindem-nanping-{}", std::process::id()));
     for (slope, dir) in [(&full, "data/nanping"), (&quick, "data/nanping/quick")] {
         slope.write_to(&tmp).unwrap();
-        for f in ["bed.stl", "ground.asc", "README.md"] {
-            let committed = std::fs::read(workspace(&format!("{dir}/{f}"))).unwrap();
-            let fresh = std::fs::read(tmp.join(f)).unwrap();
+        let readme = std::fs::read_to_string(workspace(&format!("{dir}/README.md"))).unwrap();
+        assert_eq!(
+            readme,
+            slope.readme(),
+            "{dir}/README.md is stale: run the gen_nanping example"
+        );
+        // Geometry compared as numbers, not bytes, so a last-ulp difference of another
+        // platform's libm cannot fail the test: within the files' own resolution
+        // (f32 in STL: < 1e-5 m at 70 m; the grid: 0.1 mm).
+        let (bed, ground) = load(dir);
+        let (fresh_bed, fresh_ground) = nanping::load_files(&tmp).unwrap();
+        assert_eq!(
+            bed.triangles, fresh_bed.mesh.triangles,
+            "{dir}/bed.stl is stale"
+        );
+        assert_eq!(bed.groups, fresh_bed.mesh.groups, "{dir}/bed.stl is stale");
+        for (a, b) in bed.vertices.iter().zip(&fresh_bed.mesh.vertices) {
             assert!(
-                committed == fresh,
-                "{dir}/{f} is stale: run the gen_nanping example"
+                (*a - *b).abs().max_element() < 1e-5,
+                "{dir}/bed.stl is stale: {a} vs {b}"
+            );
+        }
+        assert_eq!(
+            ground.triangles, fresh_ground.mesh.triangles,
+            "{dir}/ground.asc is stale"
+        );
+        for (a, b) in ground.vertices.iter().zip(&fresh_ground.mesh.vertices) {
+            assert!(
+                (*a - *b).abs().max_element() <= 1.0001e-4,
+                "{dir}/ground.asc is stale: {a} vs {b}"
             );
         }
     }
