@@ -1,2 +1,140 @@
-//! Placeholder, replaced below.
-fn main() {}
+//! One network step on a 20 000-node, ~114 000-edge network (a jittered 40 × 25 × 20
+//! lattice with 6 half-neighbours per node: 3 axes and 3 face diagonals, like the 12
+//! contacts of a dense packing), on 1 and 2 rayon threads. Node numbering is shuffled, as
+//! contact lists from a DEM are not spatially sorted. The throughput counter is edges per
+//! step, so divan's items/s is edge-updates per second.
+//!
+//! `cargo bench -p hydro`
+
+use divan::counter::ItemsCount;
+use divan::Bencher;
+use glam::DVec3;
+use hydro::{
+    FluxLaw, HydroConfig, HydroModel, Hyetograph, OwnedNetwork, Table1Reading, VanGenuchtenParams,
+};
+
+fn main() {
+    divan::main();
+}
+
+/// Deterministic pseudo-random numbers in [0, 1) (64-bit LCG, high bits).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn network(shuffle: bool) -> OwnedNetwork {
+    let (nx, ny, nz, a) = (40usize, 25usize, 20usize, 0.6);
+    let n = nx * ny * nz;
+    let mut rng = Lcg(42);
+    let mut perm: Vec<usize> = (0..n).collect();
+    if shuffle {
+        for i in (1..n).rev() {
+            let j = (rng.next() * (i + 1) as f64) as usize;
+            perm.swap(i, j);
+        }
+    }
+    let mut pos = vec![DVec3::ZERO; n];
+    for iz in 0..nz {
+        for iy in 0..ny {
+            for ix in 0..nx {
+                let jitter = DVec3::new(rng.next(), rng.next(), rng.next()) - 0.5;
+                pos[perm[ix + nx * (iy + ny * iz)]] =
+                    DVec3::new(ix as f64, iy as f64, iz as f64) * a + jitter * 0.1 * a;
+            }
+        }
+    }
+    let mut net = OwnedNetwork::new(3);
+    for p in &pos {
+        // Sphere of radius 0.3 m, porosity 0.4.
+        net.add_node(4.0 / 3.0 * std::f64::consts::PI * 0.027 / 0.6, p.z);
+    }
+    let dirs = [
+        (1, 0, 0),
+        (0, 1, 0),
+        (0, 0, 1),
+        (1, 1, 0),
+        (1, 0, 1),
+        (0, 1, 1),
+    ];
+    for iz in 0..nz {
+        for iy in 0..ny {
+            for ix in 0..nx {
+                for &(dx, dy, dz) in &dirs {
+                    let (jx, jy, jz) = (ix + dx, iy + dy, iz + dz);
+                    if jx < nx && jy < ny && jz < nz {
+                        let i = perm[ix + nx * (iy + ny * iz)];
+                        let j = perm[jx + nx * (jy + ny * jz)];
+                        let d = pos[j] - pos[i];
+                        let half = 0.5 * d.length();
+                        net.add_edge(i, j, half, half, d / d.length());
+                    }
+                }
+            }
+        }
+    }
+    net
+}
+
+fn model(shuffle: bool, law: FluxLaw) -> (HydroModel, usize) {
+    let net = network(shuffle);
+    let soil = VanGenuchtenParams::table1(Table1Reading::A)
+        .build()
+        .unwrap();
+    let n = net.volume_m3.len();
+    let mut rng = Lcg(7);
+    let theta: Vec<f64> = (0..n).map(|_| 0.05 + 0.3 * rng.next()).collect();
+    let mut m = HydroModel::new(
+        &net,
+        soil,
+        &theta,
+        HydroConfig {
+            flux_law: law,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let top: Vec<(usize, f64)> = (0..n)
+        .filter(|&i| net.height_m[i] > 11.0)
+        .map(|i| (i, 0.36))
+        .collect();
+    m.set_rain(&top, Hyetograph::constant(1.46e-6).unwrap())
+        .unwrap();
+    (m, net.edge_i.len())
+}
+
+fn bench_step(bencher: Bencher, threads: usize, shuffle: bool, law: FluxLaw) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let (mut m, edges) = model(shuffle, law);
+    let dt = 0.2 * m.step_limit().stability_s;
+    bencher
+        .counter(ItemsCount::new(edges))
+        .bench_local(|| pool.install(|| m.step_explicit_unchecked(dt)));
+}
+
+/// Richards law, shuffled numbering.
+#[divan::bench(args = [1, 2])]
+fn richards_step(bencher: Bencher, threads: usize) {
+    bench_step(bencher, threads, true, FluxLaw::default());
+}
+
+/// Paper law, shuffled numbering.
+#[divan::bench(args = [1, 2])]
+fn paper_step(bencher: Bencher, threads: usize) {
+    bench_step(bencher, threads, true, FluxLaw::Paper);
+}
+
+/// Richards law, lattice (spatially sorted) numbering.
+#[divan::bench(args = [1, 2])]
+fn richards_step_sorted(bencher: Bencher, threads: usize) {
+    bench_step(bencher, threads, false, FluxLaw::default());
+}

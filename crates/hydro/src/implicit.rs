@@ -78,12 +78,6 @@ impl HydroModel {
                 residual[i] = -r;
                 worst = f64::max(worst, r.abs() / self.geo.volume_m3[i]);
             }
-            if std::env::var_os("HYDRO_DEBUG").is_some() && it > 30 {
-                let (wi, _) = (0..n)
-                    .map(|i| (i, residual[i].abs() / self.geo.volume_m3[i]))
-                    .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-                eprintln!("t {} it {it} dt {dt_s} worst {worst:.3e} node {wi} θ {} θn {} net {:.3e} h {:.3e} dh {:.3e} x {:.3e} relax {relax}", self.time_s, iterate[wi], theta_n[wi], self.scratch.sum[wi].net, self.scratch.node[wi].h, self.scratch.node[wi].dh, x[wi]);
-            }
             if worst <= settings.tolerance_theta {
                 // Fluxes in the scratch are those at θ*: apply them conservatively.
                 self.apply(dt_s);

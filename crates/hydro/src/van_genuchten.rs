@@ -142,6 +142,8 @@ pub struct VanGenuchten {
     seg_c_m: f64,
     /// K at se_max, m/s.
     k_at_se_max_m_per_s: f64,
+    /// m = 1 − 1/n holds (to round-off).
+    mualem_constraint: bool,
 }
 
 /// Hydraulic state of one node: everything the flux laws and step limits need, computed
@@ -260,6 +262,7 @@ impl VanGenuchten {
             dh_dse_at_se_max_m: 0.0,
             seg_c_m: 0.0,
             k_at_se_max_m_per_s: 0.0,
+            mualem_constraint: (m - (1.0 - 1.0 / p.n)).abs() <= 4.0 * f64::EPSILON,
         };
         soil.se_min = soil.se_of_suction(DEFAULT_SUCTION_CAP_M);
         soil.set_saturated_segment();
@@ -475,7 +478,13 @@ impl VanGenuchten {
         let xm1 = x - 1.0;
         let p = xm1.powf(1.0 / self.n); // (x-1)^(1/n) = α|h|
         let one_minus_y = 1.0 - y;
-        let q = one_minus_y.powf(self.m); // (1 - y)^m
+        // (1 - y)^m; with m = 1 - 1/n it equals Se·(x - 1)/p (since 1 - y = (x - 1)/x,
+        // x^(-m) = Se and (x - 1)^m = (x - 1)/p), which saves a power in the hot loop.
+        let q = if self.mualem_constraint {
+            se * xm1 / p
+        } else {
+            one_minus_y.powf(self.m)
+        };
         let f = 1.0 - q;
         let sq = se.sqrt();
         let dh_dtheta_m = x * p / (xm1 * self.alpha_per_m * self.n * self.m * dth * se);
@@ -581,7 +590,13 @@ mod tests {
                 hy.dk_dtheta_m_per_s
             );
             assert_eq!(hy.h_m, s.head_m(th));
-            assert!((hy.k_m_per_s - s.conductivity_m_per_s(th)).abs() <= 1e-15 * hy.k_m_per_s);
+            // K = Ks·√Se·f² with f = 1 − q: the two evaluations of q differ by a few ε, so K
+            // by ~2·(few ε)/f relative; allow 8ε/f.
+            let f = (hy.k_m_per_s / (s.ks_m_per_s() * s.effective_saturation(th).sqrt())).sqrt();
+            assert!(
+                (hy.k_m_per_s - s.conductivity_m_per_s(th)).abs()
+                    <= 8.0 * f64::EPSILON / f * hy.k_m_per_s
+            );
         }
     }
 

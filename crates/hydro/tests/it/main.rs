@@ -5,6 +5,7 @@ mod celia;
 mod column_tool;
 mod common;
 mod conservation;
+mod coupling;
 mod determinism;
 mod diffusion_erfc;
 mod rain_runoff;
