@@ -21,6 +21,12 @@
 //!    triangle at least its radius, centre between them, no overlap with any sphere kept
 //!    before it — and removed if it fails. The report says how many were removed.
 //!
+//! How dense it gets: the relaxation jams near a packing fraction of 0.5 (porosity
+//! 0.50 in an 8 × 8 × 6 m box, walls included; about 0.60 in a slab two diameters
+//! thick), looser than a settled random packing (0.36–0.40). Denser targets are
+//! pruned back to about the same count. Compaction is the DEM settling's job; to end
+//! with a given count after settling, fill a taller region (`top_lift_m`).
+//!
 //! The porosity reported is 1 − Σ(4/3)π r³ / V. With `top_lift_m` > 0 the region
 //! filled reaches that far above the ground (for a loose fill that settles into the
 //! body), and V is that region's volume.
