@@ -12,6 +12,7 @@ mod bench_settle;
 mod gen_spheres;
 mod rng;
 mod tidy;
+mod validate;
 
 fn main() -> anyhow::Result<()> {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
@@ -28,6 +29,7 @@ fn main() -> anyhow::Result<()> {
         "gen-spheres" => gen_spheres::run(&args),
         "bench-settle" => bench_settle::run(&args),
         "tidy" => tidy::run(&args),
+        "validate-nanping" => validate::run(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }
@@ -46,23 +48,46 @@ fn print_help() {
     );
 }
 
-/// Options as `--name value` pairs.
-pub(crate) struct Opts<'a>(&'a [String]);
+/// Options as `--name value` pairs, and flags without a value.
+pub(crate) struct Opts(Vec<String>);
 
-impl<'a> Opts<'a> {
-    pub fn new(args: &'a [String]) -> anyhow::Result<Self> {
-        for (k, a) in args.iter().enumerate() {
-            if k % 2 == 0 && !a.starts_with("--") {
-                anyhow::bail!("unexpected argument `{a}`: options are `--name value` pairs");
-            }
-        }
-        if args.len() % 2 == 1 {
-            anyhow::bail!("option `{}` needs a value", args[args.len() - 1]);
-        }
-        Ok(Self(args))
+impl Opts {
+    /// Every option takes a value.
+    pub fn new(args: &[String]) -> anyhow::Result<Self> {
+        Self::new_flags(args, &[])
     }
 
-    pub fn get(&self, name: &str) -> Option<&'a str> {
+    /// Like [`Opts::new`], with `flags` taking no value (`--quick`).
+    pub fn new_flags(args: &[String], flags: &[&str]) -> anyhow::Result<Self> {
+        let mut pairs = Vec::new();
+        let mut k = 0;
+        while k < args.len() {
+            let a = &args[k];
+            let Some(name) = a.strip_prefix("--") else {
+                anyhow::bail!("unexpected argument `{a}`: options are `--name value` pairs");
+            };
+            if flags.contains(&name) {
+                pairs.push(a.clone());
+                pairs.push("true".to_string());
+                k += 1;
+            } else {
+                let v = args
+                    .get(k + 1)
+                    .ok_or_else(|| anyhow::anyhow!("option `{a}` needs a value"))?;
+                pairs.push(a.clone());
+                pairs.push(v.clone());
+                k += 2;
+            }
+        }
+        Ok(Self(pairs))
+    }
+
+    /// True when the flag was given.
+    pub fn flag(&self, name: &str) -> bool {
+        self.get(name) == Some("true")
+    }
+
+    pub fn get(&self, name: &str) -> Option<&str> {
         self.0
             .chunks(2)
             .find(|p| p[0] == format!("--{name}"))

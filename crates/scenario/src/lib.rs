@@ -1,0 +1,28 @@
+//! scenario: the RON scenario format, the assembly of a world, and the staggered
+//! quasi-static coupling loop (DESIGN.md §3).
+//!
+//! - [`schema`]: the format ([`Scenario`] and its parts), unknown fields refused;
+//! - [`load`]: [`load`]/[`parse_str`] with file:line:column errors and value checks;
+//! - [`world_build`]: terrain (files or the Nanping generator) → fill → dem-core world;
+//! - [`moisture`]: initial water content (zones, interpolation, uniform) and sensors;
+//! - [`network`]: the contact network hydro sees;
+//! - [`coupling`]: [`run`], the loop, returning a [`RunRecord`];
+//! - [`record`]: the record and the [`FrameSink`] for recordings.
+//!
+//! Only this crate assembles a world from files: dem-core, hydro, soil-calib and
+//! terrain-import each stay ignorant of the others.
+
+pub mod coupling;
+pub mod error;
+pub mod load;
+pub mod moisture;
+pub mod network;
+pub mod record;
+pub mod schema;
+pub mod world_build;
+
+pub use coupling::{run, Progress};
+pub use error::ScenarioError;
+pub use load::{load, parse_str, LoadedScenario};
+pub use record::{Frame, FrameSink, NoFrames, RunRecord};
+pub use schema::Scenario;

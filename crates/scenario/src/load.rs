@@ -1,0 +1,287 @@
+//! Reading a scenario: RON text → [`Scenario`], then every value checked before any
+//! work is done. Syntax errors carry file:line:column (ron's spans); value errors
+//! name the field and say what to do; files named by the scenario are resolved
+//! relative to the scenario file's folder.
+
+use crate::error::ScenarioError;
+use crate::schema::*;
+use std::path::{Path, PathBuf};
+
+/// A scenario with where it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedScenario {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The file's name as given (for messages).
+    pub file: String,
+    /// The folder relative paths are resolved against.
+    pub base_dir: PathBuf,
+}
+
+impl LoadedScenario {
+    /// A path named by the scenario, resolved against its folder.
+    pub fn resolve(&self, p: &Path) -> PathBuf {
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            self.base_dir.join(p)
+        }
+    }
+}
+
+/// Parses RON text; `file` names it in messages and `base_dir` resolves its paths.
+pub fn parse_str(text: &str, file: &str, base_dir: &Path) -> Result<LoadedScenario, ScenarioError> {
+    let scenario: Scenario = ron::from_str(text).map_err(|e| ScenarioError::Syntax {
+        file: file.to_string(),
+        line: e.span.start.line,
+        column: e.span.start.col,
+        message: e.code.to_string(),
+    })?;
+    let loaded = LoadedScenario {
+        scenario,
+        file: file.to_string(),
+        base_dir: base_dir.to_path_buf(),
+    };
+    validate(&loaded)?;
+    Ok(loaded)
+}
+
+/// Reads and checks a scenario file.
+pub fn load(path: &Path) -> Result<LoadedScenario, ScenarioError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        file: file.clone(),
+        field: "scenario".into(),
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    parse_str(&text, &file, &base)
+}
+
+fn positive(file: &str, field: &str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(ScenarioError::invalid(
+            file,
+            field,
+            v,
+            "must be a finite number > 0",
+        ))
+    }
+}
+
+fn fraction(file: &str, field: &str, v: f64, lo_open: bool) -> Result<(), ScenarioError> {
+    let ok = v.is_finite() && v < 1.0 && if lo_open { v > 0.0 } else { v >= 0.0 };
+    if ok {
+        Ok(())
+    } else {
+        let range = if lo_open { "(0, 1)" } else { "[0, 1)" };
+        Err(ScenarioError::invalid(
+            file,
+            field,
+            v,
+            format!("must lie in {range}"),
+        ))
+    }
+}
+
+/// The soil the scenario names, validated by hydro.
+pub fn soil_params(s: &Scenario) -> hydro::VanGenuchtenParams {
+    match s.soil {
+        Soil::Table1(Reading::A) => hydro::VanGenuchtenParams::table1(hydro::Table1Reading::A),
+        Soil::Table1(Reading::B) => hydro::VanGenuchtenParams::table1(hydro::Table1Reading::B),
+        Soil::Custom(p) => p,
+    }
+}
+
+/// The hyetograph the scenario names.
+pub fn hyetograph(l: &LoadedScenario) -> Result<hydro::Hyetograph, ScenarioError> {
+    let hydro_err = |source| ScenarioError::Hydro {
+        file: l.file.clone(),
+        field: "rainfall".into(),
+        source,
+    };
+    match &l.scenario.rainfall {
+        Rainfall::Inline { steps } => hydro::Hyetograph::from_steps(steps).map_err(hydro_err),
+        Rainfall::Csv(p) => {
+            let path = l.resolve(p);
+            let text = std::fs::read_to_string(&path).map_err(|source| ScenarioError::Io {
+                file: l.file.clone(),
+                field: "rainfall".into(),
+                path: path.clone(),
+                source,
+            })?;
+            hydro::Hyetograph::from_csv_str(&text, &path.display().to_string()).map_err(hydro_err)
+        }
+    }
+}
+
+/// Checks every value of a parsed scenario.
+pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
+    let f = l.file.as_str();
+    let s = &l.scenario;
+    let p = &s.particles;
+    positive(f, "particles.radius_min_m", p.radius_min_m)?;
+    positive(f, "particles.radius_max_m", p.radius_max_m)?;
+    if p.radius_max_m < p.radius_min_m {
+        return Err(ScenarioError::invalid(
+            f,
+            "particles.radius_max_m",
+            p.radius_max_m,
+            format!("is below radius_min_m = {}; swap them", p.radius_min_m),
+        ));
+    }
+    fraction(f, "particles.fill_porosity", p.fill_porosity, true)?;
+    let m = &s.mechanics;
+    positive(f, "mechanics.density_kg_per_m3", m.density_kg_per_m3)?;
+    positive(f, "mechanics.kn_n_per_m", m.kn_n_per_m)?;
+    positive(f, "mechanics.ks_n_per_m", m.ks_n_per_m)?;
+    if !(m.wall_friction.is_finite() && m.wall_friction >= 0.0) {
+        return Err(ScenarioError::invalid(
+            f,
+            "mechanics.wall_friction",
+            m.wall_friction,
+            "must be a finite number >= 0",
+        ));
+    }
+    fraction(f, "mechanics.local_damping", m.local_damping, false)?;
+    if !(m.time_step_safety > 0.0 && m.time_step_safety <= 1.0) {
+        return Err(ScenarioError::invalid(
+            f,
+            "mechanics.time_step_safety",
+            m.time_step_safety,
+            "must lie in (0, 1]: a step above the critical step is unstable",
+        ));
+    }
+    let soil = soil_params(s)
+        .build()
+        .map_err(|source| ScenarioError::Hydro {
+            file: f.to_string(),
+            field: "soil".into(),
+            source,
+        })?;
+    s.friction_law.validate().map_err(|e| {
+        ScenarioError::invalid(f, format!("friction_law.{}", e.field), "", e.to_string())
+    })?;
+    match s.initial_moisture {
+        InitialMoisture::Zones | InitialMoisture::Interpolated { .. } if s.sensors.is_empty() => {
+            return Err(ScenarioError::invalid(
+                f,
+                "initial_moisture",
+                "zones/interpolated",
+                "needs at least one sensor with an initial_theta; add sensors or use Uniform(theta: …)",
+            ));
+        }
+        InitialMoisture::Interpolated { power } if !(power.is_finite() && power > 0.0) => {
+            return Err(ScenarioError::invalid(
+                f,
+                "initial_moisture.power",
+                power,
+                "must be > 0 (2 is usual)",
+            ));
+        }
+        InitialMoisture::Uniform { theta } => {
+            check_theta(f, "initial_moisture.theta", theta, &soil)?
+        }
+        _ => {}
+    }
+    hyetograph(l)?;
+    positive(f, "duration_s", s.duration_s)?;
+    for (k, sensor) in s.sensors.iter().enumerate() {
+        let field = |x: &str| format!("sensors[{k}].{x}");
+        positive(f, &field("radius_m"), sensor.radius_m)?;
+        check_theta(f, &field("initial_theta"), sensor.initial_theta, &soil)?;
+        let (x, y, z) = sensor.position_m;
+        if !(x.is_finite() && y.is_finite() && z.is_finite()) {
+            return Err(ScenarioError::invalid(
+                f,
+                field("position_m"),
+                format!("{:?}", sensor.position_m),
+                "must be finite",
+            ));
+        }
+        if let Some(d) = sensor.depth_below_surface_m {
+            if !(d.is_finite() && d >= 0.0) {
+                return Err(ScenarioError::invalid(
+                    f,
+                    field("depth_below_surface_m"),
+                    d,
+                    "must be >= 0",
+                ));
+            }
+        }
+    }
+    let n = &s.numerics;
+    positive(f, "numerics.coupling_interval_s", n.coupling_interval_s)?;
+    positive(f, "numerics.equilibrium_ratio", n.equilibrium_ratio)?;
+    if n.max_relax_steps == 0 || n.max_settle_steps == 0 {
+        return Err(ScenarioError::invalid(
+            f,
+            "numerics.max_relax_steps",
+            0,
+            "step budgets must be > 0",
+        ));
+    }
+    if let Physics {
+        seepage_direction: SeepageDirectionSpec::Fixed((x, y, z)),
+        ..
+    } = s.physics
+    {
+        let len = (x * x + y * y + z * z).sqrt();
+        if !(len.is_finite() && len > 0.0) {
+            return Err(ScenarioError::invalid(
+                f,
+                "physics.seepage_direction",
+                format!("({x}, {y}, {z})"),
+                "a fixed direction must be a non-zero finite vector",
+            ));
+        }
+    }
+    if let Terrain::Files {
+        bed,
+        ground,
+        unit_scale_m,
+        ..
+    } = &s.terrain
+    {
+        positive(f, "terrain.unit_scale_m", *unit_scale_m)?;
+        for (field, path) in [("terrain.bed", bed), ("terrain.ground", ground)] {
+            let full = l.resolve(path);
+            if !full.is_file() {
+                return Err(ScenarioError::invalid(
+                    f,
+                    field,
+                    path.display(),
+                    format!(
+                        "no such file (looked for {}); paths are relative to the scenario file",
+                        full.display()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_theta(
+    f: &str,
+    field: &str,
+    theta: f64,
+    soil: &hydro::VanGenuchten,
+) -> Result<(), ScenarioError> {
+    let (lo, hi) = (soil.theta_r(), soil.theta_s());
+    if theta.is_finite() && theta >= lo && theta <= hi {
+        Ok(())
+    } else {
+        Err(ScenarioError::invalid(
+            f,
+            field,
+            theta,
+            format!(
+                "must lie in [θr, θs] = [{lo}, {hi}] of the soil (θ is volumetric, 0..1, not %)"
+            ),
+        ))
+    }
+}

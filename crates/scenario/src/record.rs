@@ -1,0 +1,167 @@
+//! What a run leaves behind: the run record (time series, equilibrium, mass balance,
+//! timings, assumptions) and a stream of particle frames for recordings.
+//!
+//! The record is plain data (serde), written as JSON by the callers and read by the
+//! `report` crate. Frames are not kept: a [`FrameSink`] receives each one as it is
+//! made (one per coupling interval), so a recording of 22 000 particles does not sit in
+//! memory.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// Outcome of one relaxation to equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RelaxRecord {
+    /// True when the ratio target was reached within the step budget.
+    pub reached: bool,
+    /// Steps taken.
+    pub steps: u64,
+    /// Mean unbalanced-force ratio at the end.
+    pub mean_ratio: f64,
+    /// Largest unbalanced-force ratio at the end.
+    pub max_ratio: f64,
+}
+
+/// One sensor's water content through the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SensorSeries {
+    /// The sensor's name.
+    pub name: String,
+    /// Its position, m.
+    pub position_m: [f64; 3],
+    /// The reading radius, m.
+    pub radius_m: f64,
+    /// Particles read (centres within the radius).
+    pub particles: usize,
+    /// Volume-weighted mean θ of those particles at each record time.
+    pub theta: Vec<f64>,
+}
+
+/// The retaining-wall gauge through the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WallSeries {
+    /// The gauge's name.
+    pub name: String,
+    /// Area of the facet group read, m².
+    pub area_m2: f64,
+    /// Unit normal of the gauge face, pointing into the soil.
+    pub normal: [f64; 3],
+    /// Force of the soil on the facet group at each record time, N.
+    pub force_n: Vec<[f64; 3]>,
+    /// Earth pressure: the force's component against the normal over the area, Pa.
+    pub pressure_pa: Vec<f64>,
+}
+
+/// The water balance of the run, m³.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct MassBalanceRecord {
+    /// Rain that fell on the body, m³.
+    pub rain_in_m3: f64,
+    /// Change of the water stored in the body, m³.
+    pub storage_change_m3: f64,
+    /// Rain that could not infiltrate, m³.
+    pub runoff_m3: f64,
+    /// Water out through boundary nodes, m³.
+    pub boundary_out_m3: f64,
+    /// |rain − storage change − runoff − boundary out| / max(rain, storage), 0 when all
+    /// are zero.
+    pub closure_relative: f64,
+}
+
+/// Wall-clock time spent, s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct Timings {
+    /// Building the terrain and filling the body.
+    pub build_s: f64,
+    /// Settling the body to the first equilibrium.
+    pub settle_s: f64,
+    /// Moisture transfer.
+    pub hydro_s: f64,
+    /// Mechanics relaxations after each interval.
+    pub mechanics_s: f64,
+    /// dem-core stage: neighbour lists.
+    pub dem_neighbours_s: f64,
+    /// dem-core stage: sphere–wall contact detection.
+    pub dem_contacts_s: f64,
+    /// dem-core stage: forces.
+    pub dem_forces_s: f64,
+    /// dem-core stage: integration.
+    pub dem_integration_s: f64,
+    /// The whole run.
+    pub total_s: f64,
+}
+
+/// The record of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The model variant (`proposed`, `saturated_water_content`, `seepage_force`).
+    pub model: String,
+    /// Everything the run assumed that the data did not give, in words.
+    pub assumptions: Vec<String>,
+    /// Number of particles.
+    pub particles: usize,
+    /// Porosity of the packing used for the equivalent volumes.
+    pub porosity: f64,
+    /// Facets of the bed.
+    pub bed_facets: usize,
+    /// The first equilibrium, before any rain.
+    pub settle: RelaxRecord,
+    /// Record times, s from the start of the rain (the first is 0, before any rain).
+    pub times_s: Vec<f64>,
+    /// Cumulative rain depth at each record time, m.
+    pub rain_depth_m: Vec<f64>,
+    /// Sensors.
+    pub sensors: Vec<SensorSeries>,
+    /// The wall gauge, if the scenario has one.
+    pub wall: Option<WallSeries>,
+    /// The relaxation after each interval (one per record time after the first).
+    pub relaxations: Vec<RelaxRecord>,
+    /// True when the settle and every relaxation reached the ratio target.
+    pub equilibrium_reached: bool,
+    /// Mean θ of the whole body at each record time.
+    pub mean_theta: Vec<f64>,
+    /// Particles whose friction law was clamped (outside its calibrated range) at
+    /// the last update.
+    pub friction_clamped: usize,
+    /// The water balance.
+    pub mass_balance: MassBalanceRecord,
+    /// Wall-clock times.
+    pub timings: Timings,
+}
+
+/// One frame of particle state, borrowed from the run.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// Time from the start of the rain, s.
+    pub time_s: f64,
+    /// Centres, m.
+    pub positions_m: &'a [DVec3],
+    /// Radii, m.
+    pub radii_m: &'a [f64],
+    /// Water content θ.
+    pub theta: &'a [f64],
+    /// Friction coefficient μ.
+    pub friction: &'a [f64],
+    /// Seepage force, N.
+    pub seepage_force_n: &'a [DVec3],
+    /// Velocity, m/s.
+    pub velocity_m_per_s: &'a [DVec3],
+}
+
+/// Receives frames as the run makes them (a recording writer, or nothing).
+pub trait FrameSink {
+    /// Called once per record time.
+    fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()>;
+}
+
+/// A sink that keeps nothing.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NoFrames;
+
+impl FrameSink for NoFrames {
+    fn frame(&mut self, _frame: &Frame<'_>) -> std::io::Result<()> {
+        Ok(())
+    }
+}

@@ -1,0 +1,361 @@
+//! The RON scenario format: everything a run needs, in SI units, with defaults where
+//! a user of PFC or Yade would expect one. Unknown fields are errors (a typo must not
+//! be silently ignored). A commented example is `data/nanping/april27.ron`.
+//!
+//! ```ron
+//! (
+//!     name: "my slope",
+//!     terrain: Files(bed: "bed.stl", ground: "ground.asc", stl_groups: true),
+//!     particles: (radius_min_m: 0.25, radius_max_m: 0.40, seed: 1),
+//!     mechanics: (density_kg_per_m3: 1600.0, kn_n_per_m: 5e7, ks_n_per_m: 5e7),
+//!     soil: Table1(A),
+//!     friction_law: Gu2022Eq10,
+//!     initial_moisture: Zones,
+//!     rainfall: Inline(steps: [(0.0, 1.458e-6), (14400.0, 0.0)]),
+//!     duration_s: 14400.0,
+//!     sensors: [(name: "1", position_m: (20.0, 30.0, 25.0), radius_m: 1.0, initial_theta: 0.24)],
+//! )
+//! ```
+
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// A whole scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name used in records and reports.
+    pub name: String,
+    /// The slope geometry.
+    pub terrain: Terrain,
+    /// Particle size distribution and packing.
+    #[serde(default)]
+    pub particles: Particles,
+    /// Mechanical parameters.
+    #[serde(default)]
+    pub mechanics: Mechanics,
+    /// Soil water parameters (van Genuchten–Mualem).
+    pub soil: Soil,
+    /// Friction as a function of water content (soil-calib's law data).
+    pub friction_law: soil_calib::FrictionLawSpec,
+    /// How the initial water content is set.
+    pub initial_moisture: InitialMoisture,
+    /// The rainfall hyetograph.
+    pub rainfall: Rainfall,
+    /// Simulated time from the start of the rain, s.
+    pub duration_s: f64,
+    /// Moisture sensors.
+    #[serde(default)]
+    pub sensors: Vec<Sensor>,
+    /// The retaining wall's pressure gauge.
+    #[serde(default)]
+    pub wall_gauge: Option<WallGauge>,
+    /// Which of the paper's models to run.
+    #[serde(default)]
+    pub model: ModelVariant,
+    /// Physics switches.
+    #[serde(default)]
+    pub physics: Physics,
+    /// Numerical settings.
+    #[serde(default)]
+    pub numerics: Numerics,
+    /// What to write.
+    #[serde(default)]
+    pub outputs: Outputs,
+}
+
+/// The slope geometry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Terrain {
+    /// Mesh files, read through terrain-import (paths relative to the scenario file).
+    Files {
+        /// The sliding bed (and wall, road): STL, OBJ, PLY or ESRI grid.
+        bed: PathBuf,
+        /// The ground surface (top of the sliding body): any of the same formats.
+        ground: PathBuf,
+        /// Metres per file unit. Default 1.
+        #[serde(default = "one")]
+        unit_scale_m: f64,
+        /// True when the file's up axis is Y (it is rotated to Z). Default false.
+        #[serde(default)]
+        y_up: bool,
+        /// Binary STL: read the attribute word as the facet group. Default false.
+        #[serde(default)]
+        stl_groups: bool,
+    },
+    /// The reconstructed Nanping slope, generated (terrain-import `nanping.rs`).
+    Nanping {
+        /// The coarse variant (fewer bed facets) for quick runs. Default false.
+        #[serde(default)]
+        quick: bool,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// Particle sizes and the packing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Particles {
+    /// Smallest radius, m. Default 0.25 (the paper).
+    pub radius_min_m: f64,
+    /// Largest radius, m (uniform between). Default 0.40.
+    pub radius_max_m: f64,
+    /// Seed of the packing. Default 1.
+    pub seed: u64,
+    /// Porosity the fill aims for. Default 0.5 (see terrain-import `sphere_fill.rs`).
+    pub fill_porosity: f64,
+}
+
+impl Default for Particles {
+    fn default() -> Self {
+        Self {
+            radius_min_m: 0.25,
+            radius_max_m: 0.40,
+            seed: 1,
+            fill_porosity: 0.5,
+        }
+    }
+}
+
+/// Mechanical parameters (Table 1 of the paper for the defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Mechanics {
+    /// Dry density of the particles, kg/m³. Default 1600.
+    pub density_kg_per_m3: f64,
+    /// Normal contact stiffness, N/m. Default 5e7.
+    pub kn_n_per_m: f64,
+    /// Shear contact stiffness, N/m. Default 5e7.
+    pub ks_n_per_m: f64,
+    /// Friction of the bed and walls. Default 0.5.
+    pub wall_friction: f64,
+    /// Local damping α. Default 0.7.
+    pub local_damping: f64,
+    /// Time step as a fraction of the critical step. Default 0.2.
+    pub time_step_safety: f64,
+}
+
+impl Default for Mechanics {
+    fn default() -> Self {
+        Self {
+            density_kg_per_m3: 1600.0,
+            kn_n_per_m: 5e7,
+            ks_n_per_m: 5e7,
+            wall_friction: 0.5,
+            local_damping: 0.7,
+            time_step_safety: 0.2,
+        }
+    }
+}
+
+/// Which consistent reading of the paper's Table 1 triple "α, m, n = 1.76, 4.53, 0.22".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Reading {
+    /// n = 4.53, m = 1 − 1/n = 0.779 (sand-like).
+    A,
+    /// m = 0.22, n = 1/(1 − m) = 1.282 (clay-like).
+    B,
+}
+
+/// Soil water parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Soil {
+    /// The paper's Table 1 in one of its two readings.
+    Table1(Reading),
+    /// Any van Genuchten–Mualem soil.
+    Custom(hydro::VanGenuchtenParams),
+}
+
+/// How the initial water content is set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum InitialMoisture {
+    /// The paper's zones: each particle takes the initial θ of the nearest sensor in
+    /// plan (a Voronoi partition of the body around the sensors).
+    Zones,
+    /// Inverse-distance weighting between the sensors' initial θ (in plan), with the
+    /// given power (2 is usual).
+    Interpolated {
+        /// The IDW power.
+        power: f64,
+    },
+    /// One θ everywhere.
+    Uniform {
+        /// The water content.
+        theta: f64,
+    },
+}
+
+/// The rainfall hyetograph: piecewise-constant intensity from each start time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Rainfall {
+    /// Steps `(start_s, intensity_m_per_s)`.
+    Inline {
+        /// The steps, sorted by start time.
+        steps: Vec<(f64, f64)>,
+    },
+    /// A CSV file `time_s,intensity_m_per_s` (relative to the scenario file).
+    Csv(PathBuf),
+}
+
+/// A moisture sensor: it reads the volume-weighted mean θ of the particles whose
+/// centres lie within `radius_m` of its position.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sensor {
+    /// Name.
+    pub name: String,
+    /// Position, m. With `depth_below_surface_m` set, only x and y are used and z is
+    /// placed that far below the body's top surface there.
+    pub position_m: (f64, f64, f64),
+    /// Depth below the top surface, m (optional, see `position_m`).
+    #[serde(default)]
+    pub depth_below_surface_m: Option<f64>,
+    /// Reading radius, m.
+    pub radius_m: f64,
+    /// The θ it read when the run starts (used by the initial moisture).
+    pub initial_theta: f64,
+}
+
+/// The retaining wall's earth-pressure gauge: a facet group of the bed mesh.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallGauge {
+    /// Name.
+    pub name: String,
+    /// The facet group read (Nanping: 1, the soil side of the wall).
+    pub group: u32,
+}
+
+/// The models of the paper's Table 3 (DESIGN.md §4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum ModelVariant {
+    /// Moisture transfer + friction from water content + seepage force.
+    #[default]
+    Proposed,
+    /// θ ramps to θs throughout the body over the rain; friction and weight from θ;
+    /// no transfer, no seepage.
+    SaturatedWaterContent,
+    /// Seepage force from the transferred moisture; friction and weight unchanged.
+    SeepageForce,
+}
+
+impl ModelVariant {
+    /// The name used in records (`proposed`, `saturated_water_content`, `seepage_force`).
+    pub fn record_name(self) -> &'static str {
+        match self {
+            ModelVariant::Proposed => "proposed",
+            ModelVariant::SaturatedWaterContent => "saturated_water_content",
+            ModelVariant::SeepageForce => "seepage_force",
+        }
+    }
+}
+
+/// Direction of seepage forces.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum SeepageDirectionSpec {
+    /// Along −∇H (the physical direction).
+    AlongGradient,
+    /// A fixed direction, e.g. the paper's "toward the toe".
+    Fixed((f64, f64, f64)),
+}
+
+/// The flux law of the moisture transfer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FluxLawSpec {
+    /// The paper's eqs. 4–6 (pure diffusion).
+    Paper,
+    /// Richards with gravity (arithmetic interface conductivity).
+    Richards,
+}
+
+/// Physics switches.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Physics {
+    /// Flux law. Default `Richards`.
+    pub flux_law: FluxLawSpec,
+    /// Seepage direction. Default along −∇H.
+    pub seepage_direction: SeepageDirectionSpec,
+    /// Whether a wetter particle is heavier (m = ρ_dry V_s + ρ_w θ V). Default true.
+    pub weight_with_water: bool,
+    /// Whether seepage forces act (switched off by the saturated model). Default true.
+    pub seepage_force: bool,
+    /// Rain surface: `true` casts rays (raindem), `false` the paper's contact-count
+    /// heuristic. Default true.
+    pub rain_by_rays: bool,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Self {
+            flux_law: FluxLawSpec::Richards,
+            seepage_direction: SeepageDirectionSpec::AlongGradient,
+            weight_with_water: true,
+            seepage_force: true,
+            rain_by_rays: true,
+        }
+    }
+}
+
+/// The hydro scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum HydroScheme {
+    /// Forward Euler at the automatic stable step.
+    Explicit,
+    /// Backward Euler (mass-conservative Picard).
+    Implicit,
+}
+
+/// Numerical settings: each trades speed against accuracy.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Numerics {
+    /// Coupling interval, s. Default 600.
+    pub coupling_interval_s: f64,
+    /// Target mean unbalanced-force ratio. Default 1e-3.
+    pub equilibrium_ratio: f64,
+    /// Step budget of each relaxation after an interval. Default 20 000.
+    pub max_relax_steps: u64,
+    /// Step budget of the first settling. Default 200 000.
+    pub max_settle_steps: u64,
+    /// Hydro scheme. Default implicit.
+    pub hydro_scheme: HydroScheme,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            coupling_interval_s: 600.0,
+            equilibrium_ratio: 1e-3,
+            max_relax_steps: 20_000,
+            max_settle_steps: 200_000,
+            hydro_scheme: HydroScheme::Implicit,
+        }
+    }
+}
+
+/// What to write (the callers write; the scenario only says what is wanted).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Outputs {
+    /// An MCAP recording. Default true.
+    pub mcap: bool,
+    /// VTK files with a `.pvd` series. Default true.
+    pub vtk: bool,
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Self {
+            mcap: true,
+            vtk: true,
+        }
+    }
+}

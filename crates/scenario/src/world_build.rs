@@ -1,0 +1,226 @@
+//! Assembling a world: terrain → bed wall and gauge → sphere fill → dem-core world.
+//!
+//! Only this crate turns files into a world (the architecture's rule). The bed mesh
+//! keeps its facet groups as one dem-core wall with groups, so the gauge is a group
+//! force. Particle masses start dry (ρ_dry·V_s); the coupling adds water weight.
+
+use crate::error::ScenarioError;
+use crate::load::LoadedScenario;
+use crate::schema::Terrain;
+use dem_core::{
+    ContactModel, DVec3, IntegrationParameters, ParticleSpec, TriMeshWall, WallId, WallMaterial,
+    World,
+};
+use std::time::Instant;
+use terrain_import::nanping::{NanpingResolution, NanpingSlope};
+use terrain_import::sphere_fill::{fill_body, FillParams, FillReport};
+use terrain_import::{import, ImportOptions, TriMesh, UpAxis};
+
+/// The terrain meshes (metres, Z up).
+#[derive(Debug, Clone)]
+pub struct TerrainMeshes {
+    /// The bed with its facet groups (0 = bed; Nanping: 1 = wall soil side, …).
+    pub bed: TriMesh,
+    /// The ground surface, top of the body.
+    pub ground: TriMesh,
+    /// What was assumed or repaired, in words.
+    pub notes: Vec<String>,
+}
+
+/// Reads or generates the terrain.
+pub fn terrain(l: &LoadedScenario) -> Result<TerrainMeshes, ScenarioError> {
+    let file = l.file.clone();
+    match &l.scenario.terrain {
+        Terrain::Nanping { quick } => {
+            let res = if *quick {
+                NanpingResolution::quick()
+            } else {
+                NanpingResolution::full()
+            };
+            let slope = NanpingSlope::generate(res);
+            Ok(TerrainMeshes {
+                bed: slope.bed,
+                ground: slope.ground,
+                notes: vec![format!(
+                    "terrain: the Nanping slope is reconstructed from the paper's description \
+                     (terrain-import nanping.rs, {} variant), not the surveyed drone mesh",
+                    if *quick { "quick" } else { "full" }
+                )],
+            })
+        }
+        Terrain::Files {
+            bed,
+            ground,
+            unit_scale_m,
+            y_up,
+            stl_groups,
+        } => {
+            let opts = ImportOptions {
+                unit_scale_m: *unit_scale_m,
+                up_axis: if *y_up { UpAxis::Y } else { UpAxis::Z },
+                stl_attribute_is_group: *stl_groups,
+            };
+            let mut notes = Vec::new();
+            let mut read = |p: &std::path::Path| {
+                let path = l.resolve(p);
+                import(&path, &opts)
+                    .map(|imp| {
+                        for line in imp.report.summary() {
+                            notes.push(format!("{}: repaired: {line}", path.display()));
+                        }
+                        imp.mesh
+                    })
+                    .map_err(|source| ScenarioError::Terrain {
+                        file: file.clone(),
+                        source: Box::new(source),
+                    })
+            };
+            let bed = read(bed)?;
+            let ground = read(ground)?;
+            Ok(TerrainMeshes { bed, ground, notes })
+        }
+    }
+}
+
+/// The gauge: a facet group of the bed wall.
+#[derive(Debug, Clone, Copy)]
+pub struct Gauge {
+    /// The wall.
+    pub wall: WallId,
+    /// The facet group.
+    pub group: u32,
+    /// Its area, m².
+    pub area_m2: f64,
+    /// Its area-weighted unit normal (into the soil for the Nanping wall).
+    pub normal: DVec3,
+}
+
+/// A world ready for the coupling loop.
+#[derive(Debug, Clone)]
+pub struct Built {
+    /// The dem-core world (particles at rest where the fill put them).
+    pub world: World,
+    /// The bed wall.
+    pub bed_wall: WallId,
+    /// The terrain meshes.
+    pub terrain: TerrainMeshes,
+    /// The gauge, if asked for.
+    pub gauge: Option<Gauge>,
+    /// The fill's report (count, porosity).
+    pub fill: FillReport,
+    /// Wall-clock time to build, s.
+    pub build_s: f64,
+}
+
+/// Builds the world of a scenario: terrain, fill, particles and walls.
+pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
+    let t0 = Instant::now();
+    let s = &l.scenario;
+    let f = &l.file;
+    let terrain = terrain(l)?;
+    let p = &s.particles;
+    let params = FillParams {
+        radius_min_m: p.radius_min_m,
+        radius_max_m: p.radius_max_m,
+        target_porosity: p.fill_porosity,
+        seed: p.seed,
+        ..FillParams::default()
+    };
+    let (packing, fill) = fill_body(&terrain.bed, &terrain.ground, &params).map_err(|source| {
+        ScenarioError::Terrain {
+            file: f.clone(),
+            source: Box::new(source),
+        }
+    })?;
+    if packing.is_empty() {
+        return Err(ScenarioError::invalid(
+            f,
+            "particles",
+            format!("{}..{} m", p.radius_min_m, p.radius_max_m),
+            "the fill placed no particle: the body is thinner than the smallest sphere; use smaller radii",
+        ));
+    }
+    let m = &s.mechanics;
+    let dem = |field: &str| {
+        let field = field.to_string();
+        let file = f.clone();
+        move |source| ScenarioError::Dem {
+            file,
+            field,
+            source,
+        }
+    };
+    let mut model = ContactModel::linear(m.kn_n_per_m, m.ks_n_per_m);
+    model.normal_damping_ratio = 0.0;
+    let ip = IntegrationParameters {
+        gravity_m_per_s2: DVec3::new(0.0, 0.0, -9.81),
+        local_damping: m.local_damping,
+        time_step_safety: m.time_step_safety,
+        ..IntegrationParameters::default()
+    };
+    let mut world = World::new(model, ip).map_err(dem("mechanics"))?;
+    for (c, r) in packing.centers.iter().zip(&packing.radii) {
+        world
+            .add_particle(ParticleSpec {
+                position_m: *c,
+                radius_m: *r,
+                density_kg_per_m3: m.density_kg_per_m3,
+                friction: 0.5,
+            })
+            .map_err(dem("particles"))?;
+    }
+    let material = WallMaterial {
+        kn_n_per_m: m.kn_n_per_m,
+        ks_n_per_m: m.ks_n_per_m,
+        friction: m.wall_friction,
+        normal_damping_ratio: 0.0,
+    };
+    let bed = &terrain.bed;
+    let wall = TriMeshWall::new(
+        "bed",
+        bed.vertices.clone(),
+        bed.triangles.clone(),
+        bed.groups.clone(),
+        material,
+    )
+    .map_err(dem("terrain.bed"))?;
+    let bed_wall = world.add_wall(wall).map_err(dem("terrain.bed"))?;
+    let dt = world.recommended_time_step();
+    world
+        .set_time_step(dt)
+        .map_err(dem("mechanics.time_step_safety"))?;
+    let gauge = match &s.wall_gauge {
+        None => None,
+        Some(g) => {
+            let tris = bed.triangles_in_group(g.group);
+            if tris.is_empty() {
+                return Err(ScenarioError::invalid(
+                    f,
+                    "wall_gauge.group",
+                    g.group,
+                    "no facet of the bed mesh is in this group; check the mesh's groups (Nanping: 1 is the wall's soil side)",
+                ));
+            }
+            let mut n = DVec3::ZERO;
+            let mut area = 0.0;
+            for &t in &tris {
+                n += bed.area_normal(t);
+                area += bed.triangle_area_m2(t);
+            }
+            Some(Gauge {
+                wall: bed_wall,
+                group: g.group,
+                area_m2: area,
+                normal: n.normalize_or_zero(),
+            })
+        }
+    };
+    Ok(Built {
+        world,
+        bed_wall,
+        terrain,
+        gauge,
+        fill,
+        build_s: t0.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,85 @@
+//! Bad scenario files get errors that name the file, the line and column or the
+//! field, and what to do.
+
+use crate::fixture;
+use scenario::{load, parse_str, ScenarioError};
+
+#[test]
+fn a_typo_in_a_field_name_fails_with_line_and_column() {
+    let path = fixture("bad_field.ron");
+    let e = load(&path).unwrap_err();
+    match &e {
+        ScenarioError::Syntax {
+            line,
+            column,
+            message,
+            ..
+        } => {
+            assert_eq!(*line, 8);
+            assert_eq!(*column, 5, "{e}");
+            assert!(message.contains("soli_typo"), "{message}");
+        }
+        other => panic!("not a syntax error: {other}"),
+    }
+    assert!(
+        e.to_string()
+            .starts_with(&format!("{}:8:5: ", path.display())),
+        "{e}"
+    );
+}
+
+fn tiny_with(from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(fixture("tiny/tiny.ron")).unwrap();
+    assert!(text.contains(from), "fixture lacks `{from}`");
+    text.replacen(from, to, 1)
+}
+
+#[test]
+fn invalid_values_name_their_field() {
+    let dir = fixture("tiny");
+    let cases = [
+        (
+            "radius_min_m: 0.25",
+            "radius_min_m: -0.25",
+            "`particles.radius_min_m` = -0.25: must be a finite number > 0",
+        ),
+        (
+            "Uniform(theta: 0.15)",
+            "Uniform(theta: 15.0)",
+            "`initial_moisture.theta` = 15: must lie in [θr, θs] = [0.008, 0.4]",
+        ),
+        (
+            "bed: \"bed.asc\"",
+            "bed: \"nope.asc\"",
+            "`terrain.bed` = nope.asc: no such file",
+        ),
+        (
+            "coupling_interval_s: 600.0",
+            "coupling_interval_s: 0.0",
+            "`numerics.coupling_interval_s` = 0: must be a finite number > 0",
+        ),
+        (
+            "radius_m: 0.8, initial_theta: 0.15),\n        (name: \"b\"",
+            "radius_m: 0.8, initial_theta: 0.5),\n        (name: \"b\"",
+            "`sensors[0].initial_theta` = 0.5",
+        ),
+    ];
+    for (from, to, expect) in cases {
+        let e = parse_str(&tiny_with(from, to), "tiny.ron", &dir).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.starts_with("tiny.ron: "), "{msg}");
+        assert!(msg.contains(expect), "expected `{expect}` in: {msg}");
+    }
+}
+
+#[test]
+fn the_printed_table1_triple_is_refused_with_both_readings_suggested() {
+    let text = tiny_with(
+        "soil: Table1(A),",
+        "soil: Custom((theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n: 0.22, m: Some(4.53), ks_m_per_s: 2.46e-6)),",
+    );
+    let e = parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.starts_with("tiny.ron: soil: "), "{msg}");
+    assert!(msg.contains("reading"), "{msg}");
+}

@@ -1,0 +1,52 @@
+//! The tiny basin end to end: the record's shape, the water balance closing to
+//! round-off, and every number finite.
+
+use crate::fixture;
+use scenario::{load, run, NoFrames};
+
+#[test]
+fn tiny_basin_runs_end_to_end_and_closes_its_water_balance() {
+    let l = load(&fixture("tiny/tiny.ron")).unwrap();
+    let mut steps = 0;
+    let rec = run(&l, &mut NoFrames, &mut |_| steps += 1).unwrap();
+    assert!(steps > 0, "progress was never reported");
+    assert!(rec.particles > 100, "{} particles", rec.particles);
+    // 3600 s in 600 s intervals: 6 intervals and the initial state.
+    assert_eq!(rec.times_s.len(), 7);
+    assert_eq!(rec.relaxations.len(), 6);
+    assert_eq!(rec.sensors.len(), 2);
+    assert!(rec
+        .sensors
+        .iter()
+        .all(|s| s.theta.len() == 7 && s.particles > 0));
+    // 5e-6 m/s for 1800 s.
+    let depth = *rec.rain_depth_m.last().unwrap();
+    assert!((depth - 9e-3).abs() < 1e-15, "{depth}");
+    let mb = rec.mass_balance;
+    assert!(mb.rain_in_m3 > 0.0);
+    // The rain on the body cannot exceed the depth times the basin's 64 m² plan.
+    assert!(mb.rain_in_m3 <= 64.0 * 9e-3 * (1.0 + 1e-12), "{mb:?}");
+    assert!(mb.closure_relative <= 1e-9, "{mb:?}");
+    // Water was added, so the body's mean θ rose.
+    assert!(rec.mean_theta.last().unwrap() > &rec.mean_theta[0]);
+    let json = serde_json::to_value(&rec).unwrap();
+    assert_all_finite(&json, "record");
+}
+
+fn assert_all_finite(v: &serde_json::Value, path: &str) {
+    match v {
+        serde_json::Value::Number(n) => {
+            assert!(n.as_f64().is_some_and(f64::is_finite), "{path} = {n}")
+        }
+        serde_json::Value::Null => panic!("{path} is null (a NaN or infinity became null)"),
+        serde_json::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .for_each(|(k, x)| assert_all_finite(x, &format!("{path}[{k}]"))),
+        serde_json::Value::Object(o) => o
+            .iter()
+            .filter(|(k, _)| k.as_str() != "wall")
+            .for_each(|(k, x)| assert_all_finite(x, &format!("{path}.{k}"))),
+        _ => {}
+    }
+}
