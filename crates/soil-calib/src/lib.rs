@@ -17,12 +17,17 @@
 //!    water content → fitted law + chart data ([`fit_chart`]).
 //! 6. [`tabulated_oracle`] — τ_f(μ, σₙ) sampled once on a μ grid and interpolated, so the
 //!    DEM runs a fixed, small number of tests for all water contents.
+//! 7. [`direct_shear`] — the virtual direct shear test on dem-core: split box, servo
+//!    platen, peak and residual, [`DirectShearOracle`] (the [`ShearStrengthOracle`] the
+//!    calibration runs on); its sample comes from [`sample_packing`].
+//! 8. [`chart_svg`] — a minimal hand-made SVG of a [`FitChart`].
 //!
 //! ## How the DEM half plugs in
 //!
-//! The virtual direct shear test implements [`ShearStrengthOracle`]; `cargo xtask
-//! calibrate` then reads a [`LabTable`], calls [`calibrate`], writes
-//! [`Calibration::law_ron_string`] and hands [`Calibration::chart`] to the report crate.
+//! The virtual direct shear test ([`DirectShearOracle`]) implements
+//! [`ShearStrengthOracle`]; `cargo xtask calibrate` then reads a [`LabTable`], calls [`calibrate`], writes
+//! [`Calibration::law_ron_string`] and draws [`Calibration::chart`] with
+//! [`chart_svg::fit_chart_svg`].
 //! Here with an analytic stand-in for the shear box (τ_f = 1 kPa + σ·μ, the forward
 //! relation of `data/lab/synthetic_direct_shear.csv`):
 //!
@@ -50,16 +55,26 @@
 //! ```
 //!
 //! SI inside: stresses in Pa, water content as θ (0..1) at the [`FrictionLaw`] call and
-//! as w in % (= 100·θ) where the paper uses it, always named `_pct`. No DEM dependency.
+//! as w in % (= 100·θ) where the paper uses it, always named `_pct`. Only
+//! [`direct_shear`] uses dem-core; everything else is plain numerics.
 
+pub mod chart_svg;
+pub mod direct_shear;
 pub mod fit_chart;
 pub mod friction_law;
 pub mod inversion;
 pub mod lab_table;
 pub mod mohr_coulomb;
 pub mod polyfit;
+pub mod sample_packing;
 pub mod tabulated_oracle;
 
+pub use chart_svg::fit_chart_svg;
+pub use direct_shear::{
+    envelope_of, prepare_sample, run_direct_shear, Consolidation, DirectShearError,
+    DirectShearOracle, DirectShearResult, DirectShearSettings, PeakStatus, PreparedSample,
+    ShearRecord,
+};
 pub use fit_chart::{sample_law, FitChart};
 pub use friction_law::{
     AnyFrictionLaw, Clamp, ClampRecord, FrictionLaw, FrictionLawError, FrictionLawSpec,

@@ -1,0 +1,244 @@
+//! The virtual direct shear test on dem-core (Gu et al. 2022, sect. 2.2 step 3, sect. 3.3).
+//!
+//! Small samples (400 spheres, the paper's 0.25–0.40 m particles: a box ≈ 9 diameters
+//! long, halves ≈ 2.3 diameters high) keep the suite within its time budget in the dev
+//! profile; the benchmark (`examples/direct_shear_bench.rs`) runs the full 3 000. A
+//! sample this small has a noisy, boundary-dominated strength, so the checks are
+//! physical orderings and bounds that hold regardless of that noise, each with its
+//! reason:
+//!
+//! - φ rises with particle friction: μ = 0.2 against μ = 0.6 at 50/100/200 kPa;
+//! - the servo holds σₙ within 2 % (the figure) in every averaging window of
+//!   the shearing phase, after consolidation;
+//! - strength generated at a known μ and inverted on a tabulated DEM oracle comes back
+//!   within the grid spacing h: if τ_f rises with μ between the grid points around
+//!   μ_true (checked: no decreasing segment), the piecewise-linear table is monotone on
+//!   that cell and takes the value τ_f(μ_true) inside it, so |μ_inv − μ_true| ≤ h —
+//!   a bound from monotonicity alone, not from a fitted tolerance.
+
+use soil_calib::{
+    envelope_of, invert_friction, prepare_sample, DirectShearError, DirectShearOracle,
+    DirectShearResult, DirectShearSettings, InversionSettings, PeakStatus, ShearStrengthOracle,
+    TabulatedOracle,
+};
+use std::sync::OnceLock;
+
+const STRESSES_PA: [f64; 3] = [50e3, 100e3, 200e3];
+const MU_LOW: f64 = 0.2;
+const MU_HIGH: f64 = 0.6;
+
+/// 400 spheres; sheared to 10 % of L instead of the default 5 %: the peak comes at a
+/// displacement set by the grain size (0.1–0.7 d̄ in these runs), so a box 8 d̄ long
+/// needs a larger fraction of its length than the benchmark's 15 d̄ box.
+fn small() -> DirectShearSettings {
+    DirectShearSettings {
+        particle_count: 400,
+        max_shear_displacement_fraction: 0.1,
+        ..DirectShearSettings::default()
+    }
+}
+
+/// μ = 0.2 and 0.6 at the three stresses, from one prepared sample per stress; shared
+/// by the tests below (computed once).
+fn runs() -> &'static [DirectShearResult] {
+    static RUNS: OnceLock<Vec<DirectShearResult>> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        let mut out = Vec::new();
+        for &s in &STRESSES_PA {
+            let sample = prepare_sample(&small(), s).unwrap();
+            for mu in [MU_LOW, MU_HIGH] {
+                out.push(sample.shear(mu).unwrap());
+            }
+        }
+        out
+    })
+}
+
+fn at(mu: f64) -> Vec<DirectShearResult> {
+    runs()
+        .iter()
+        .filter(|r| r.particle_friction == mu)
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn macroscopic_friction_angle_rises_with_particle_friction() {
+    let low = envelope_of(&at(MU_LOW)).unwrap();
+    let high = envelope_of(&at(MU_HIGH)).unwrap();
+    eprintln!(
+        "μ = {MU_LOW}: c = {:.2} kPa, φ = {:.2}°, R² = {:.4}; μ = {MU_HIGH}: c = {:.2} kPa, φ = {:.2}°, R² = {:.4}",
+        low.c_pa / 1e3,
+        low.phi_deg,
+        low.r_squared,
+        high.c_pa / 1e3,
+        high.phi_deg,
+        high.r_squared
+    );
+    assert!(
+        high.phi_deg > low.phi_deg,
+        "φ {} vs {}",
+        high.phi_deg,
+        low.phi_deg
+    );
+    // At every stress on its own, too: the peak rises with μ.
+    for (l, h) in at(MU_LOW).iter().zip(at(MU_HIGH).iter()) {
+        assert_eq!(l.normal_stress_pa, h.normal_stress_pa);
+        assert!(
+            h.peak_shear_stress_pa > l.peak_shear_stress_pa,
+            "σ = {}: τ {} at μ = {MU_LOW}, {} at μ = {MU_HIGH}",
+            l.normal_stress_pa,
+            l.peak_shear_stress_pa,
+            h.peak_shear_stress_pa
+        );
+    }
+    // A cohesionless assembly: the peak never exceeds what the contact friction and
+    // geometry allow, and is never below zero. Stress ratios of dense sphere packings
+    // lie between ~0.1 (frictionless) and ~1.2; outside that a wall leaks force.
+    for r in runs() {
+        assert_eq!(
+            r.peak_status,
+            PeakStatus::Peaked,
+            "μ = {}, σ = {}",
+            r.particle_friction,
+            r.normal_stress_pa
+        );
+        let ratio = r.peak_stress_ratio();
+        assert!(
+            ratio > 0.1 && ratio < 1.5,
+            "τ/σ = {ratio} at μ = {}",
+            r.particle_friction
+        );
+        assert!(r.residual_shear_stress_pa <= r.peak_shear_stress_pa);
+        assert!(r.inertial_number <= 1e-3 * (1.0 + 1e-12));
+    }
+}
+
+#[test]
+fn servo_holds_the_normal_stress_within_two_percent_while_shearing() {
+    for r in runs() {
+        eprintln!(
+            "μ = {}, σ = {} kPa: max |Δσ|/σ = {:.4}, mean {:.5}, consolidated to {:.1} Pa in {} steps",
+            r.particle_friction,
+            r.normal_stress_pa / 1e3,
+            r.normal_stress_error_max_rel,
+            r.normal_stress_error_mean_rel,
+            r.consolidation.stress_pa,
+            r.consolidation.steps
+        );
+        // Every averaging window of the shearing phase, recomputed from the curve.
+        let worst = r
+            .curve
+            .iter()
+            .map(|c| (c.normal_stress_pa - r.normal_stress_pa).abs() / r.normal_stress_pa)
+            .fold(0.0, f64::max);
+        assert_eq!(worst, r.normal_stress_error_max_rel);
+        assert!(
+            worst <= 0.02,
+            "σ off by {worst} at μ = {}",
+            r.particle_friction
+        );
+        assert!(r.curve.len() >= small().records);
+    }
+}
+
+#[test]
+fn strengths_at_known_mu_invert_back_within_the_grid_spacing() {
+    // The grid stays below μ ≈ 0.5, where these samples' peak strength stops rising
+    // with μ (rolling spheres saturate: τ(0.6) and τ(0.7) are equal within the
+    // sample's noise), so a strength there does not determine μ at all.
+    let sigma = 100e3;
+    let grid = [0.05, 0.15, 0.25, 0.35, 0.45];
+    let h = 0.1;
+    let mut dem = DirectShearOracle::new(small());
+    let mut table = TabulatedOracle::sample(&mut dem, &grid, &[sigma]).unwrap();
+    assert!(
+        table.decreasing_segments().is_empty(),
+        "{:?}",
+        table.shear_strengths_pa(0)
+    );
+    let (mu_min, mu_max) = table.bracket();
+    let settings = InversionSettings {
+        mu_min,
+        mu_max,
+        ..InversionSettings::default()
+    };
+    // Known μ off the grid: 0.2 from the shared runs, 0.3 on the oracle's own sample
+    // (the same seed and settings, so the same sample).
+    let fixture = runs()
+        .iter()
+        .find(|r| r.normal_stress_pa == sigma && r.particle_friction == MU_LOW)
+        .unwrap();
+    let known = [
+        (MU_LOW, fixture.peak_shear_stress_pa),
+        (0.3, dem.run(0.3, sigma).unwrap().peak_shear_stress_pa),
+    ];
+    for (mu_true, tau) in known {
+        let inv = invert_friction(&mut table, sigma, tau, &settings).unwrap();
+        let err = inv.mu - mu_true;
+        eprintln!(
+            "μ_true = {mu_true}, τ = {:.2} kPa → μ = {:.4} (error {err:+.4})",
+            tau / 1e3,
+            inv.mu
+        );
+        assert!(err.abs() <= h + 1e-9, "{inv:?}");
+    }
+    // One prepared sample served the grid and the known run.
+    assert_eq!(dem.runs().len(), grid.len() + 1);
+}
+
+#[test]
+fn a_curve_cut_before_its_peak_is_not_called_a_strength() {
+    let s = DirectShearSettings {
+        particle_count: 120,
+        max_shear_displacement_fraction: 0.002,
+        records: 20,
+        ..DirectShearSettings::default()
+    };
+    let mut oracle = DirectShearOracle::new(s);
+    let e = oracle.peak_shear_strength_pa(0.5, 100e3).unwrap_err();
+    assert!(matches!(e, DirectShearError::NoPeak { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .contains("raise max_shear_displacement_fraction"),
+        "{e}"
+    );
+    assert_eq!(oracle.runs()[0].peak_status, PeakStatus::StillRising);
+}
+
+#[test]
+fn a_consolidation_out_of_steps_says_so() {
+    let s = DirectShearSettings {
+        particle_count: 120,
+        consolidation_max_steps: 300,
+        ..DirectShearSettings::default()
+    };
+    let e = prepare_sample(&s, 100e3).unwrap_err();
+    let DirectShearError::NotConsolidated {
+        steps, target_pa, ..
+    } = e
+    else {
+        panic!("{e}")
+    };
+    assert_eq!((steps, target_pa), (300, 100e3));
+    assert!(e.to_string().contains("raise consolidation_max_steps"));
+}
+
+#[test]
+fn a_rate_too_fast_to_be_quasi_static_is_refused() {
+    let s = DirectShearSettings {
+        particle_count: 120,
+        shear_rate_m_per_s: Some(10.0),
+        ..DirectShearSettings::default()
+    };
+    let sample = prepare_sample(&s, 50e3).unwrap();
+    let e = sample.shear(0.5).unwrap_err();
+    // I = v/5·√(ρ/σ) = 2·√(1600/5e4) = 0.3578.
+    let DirectShearError::NotQuasiStatic {
+        inertial_number, ..
+    } = e
+    else {
+        panic!("{e}")
+    };
+    assert!((inertial_number - 2.0 * (1600.0f64 / 5e4).sqrt()).abs() < 1e-12);
+}
