@@ -29,8 +29,8 @@
 //! differs from θ* by at most the tolerance.
 //!
 //! Step control: a step that does not converge in `max_iterations` is halved (down to
-//! `min_dt_s`, then [`HydroError::ImplicitNotConverged`]); one that converges in at most 5
-//! iterations lets the next grow by `growth` up to `max_dt_s`. Steps are cut at
+//! `min_dt_s`, then [`HydroError::ImplicitNotConverged`]); one that converges in at most
+//! [`GROW_BELOW_ITERATIONS`] iterations lets the next grow by `growth` up to `max_dt_s`. Steps are cut at
 //! hyetograph changes. The linear solves run on one thread, so results are bitwise
 //! independent of the thread count.
 
@@ -45,6 +45,9 @@ use crate::model::{AdvanceReport, HydroModel};
 /// in the manner of Forsyth, Wu & Pruess 1995): near θs, C = dθ/dh → 0 and the head update
 /// overshoots or stalls.
 pub const SWITCH_SE: f64 = 0.95;
+
+/// A step that converged in at most this many Picard iterations lets the next one grow.
+pub const GROW_BELOW_ITERATIONS: usize = 8;
 
 impl HydroModel {
     /// One backward-Euler step of `dt_s`; returns the Picard iterations used. On failure
@@ -208,7 +211,7 @@ impl HydroModel {
                     rep.iterations += iters;
                     rep.min_dt_s = rep.min_dt_s.min(dt);
                     rep.max_dt_s = rep.max_dt_s.max(dt);
-                    if iters <= 5 && dt >= self.implicit_dt_s * (1.0 - 1e-12) {
+                    if iters <= GROW_BELOW_ITERATIONS && dt >= self.implicit_dt_s * (1.0 - 1e-12) {
                         self.implicit_dt_s = (self.implicit_dt_s * s.growth).min(s.max_dt_s);
                     }
                 }

@@ -102,7 +102,8 @@ pub struct ImplicitSettings {
     pub max_iterations: usize,
     /// Convergence: max |Rᵢ|/Vᵢ (a water content). Default 1e-10.
     pub tolerance_theta: f64,
-    /// The step grows by this factor after a step that converged in ≤ 5 iterations.
+    /// The step grows by this factor after a step that converged in at most
+    /// [`crate::implicit::GROW_BELOW_ITERATIONS`] iterations.
     /// Default 1.3.
     pub growth: f64,
 }

@@ -103,3 +103,68 @@ fn harmonic_mean_blocks_infiltration_into_dry_soil_arithmetic_does_not() {
     assert!(flux(ConductivityMean::Arithmetic) > 0.0);
     assert!(flux(ConductivityMean::Upstream) > 0.0);
 }
+
+#[test]
+fn richards_drains_under_gravity_the_paper_law_does_not() {
+    // Uniform θ in a column: no θ gradient, so the paper's diffusion moves nothing, while
+    // Richards' gravity term moves water down (every edge flux into the lower node i > 0).
+    let soil = celia_soil();
+    let net = OwnedNetwork::column(10, 0.1, 1.0);
+    let fluxes = |flux_law| {
+        let mut m = HydroModel::new(
+            &net,
+            soil,
+            &[0.3; 10],
+            HydroConfig {
+                flux_law,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        m.edge_fluxes_m3_per_s()
+    };
+    assert!(fluxes(FluxLaw::Paper).iter().all(|&q| q == 0.0));
+    let k = soil.conductivity_m_per_s(0.3);
+    for q in fluxes(FluxLaw::default()) {
+        // Q = K·G·Δz with G = A/Δz: exactly K·A.
+        assert!((q - k).abs() <= 1e-15 * k, "{q} vs {k}");
+    }
+}
+
+#[test]
+fn two_soils_in_hydrostatic_equilibrium_do_not_exchange_water() {
+    // Sand over clay with h = −0.5 − z everywhere: θ jumps at the interface, H is uniform,
+    // so no edge carries water although θ differs.
+    let sand = VanGenuchtenParams::table1(Table1Reading::A)
+        .build()
+        .unwrap();
+    let clay = VanGenuchtenParams::table1(Table1Reading::B)
+        .build()
+        .unwrap();
+    let net = OwnedNetwork::column(10, 0.1, 1.0);
+    let soil_of_node: Vec<u16> = (0..10).map(|k| if k < 5 { 1 } else { 0 }).collect();
+    let theta: Vec<f64> = (0..10)
+        .map(|k| {
+            let s = if k < 5 { clay } else { sand };
+            s.theta_of_head(-0.5 - (k as f64 + 0.5) * 0.1)
+        })
+        .collect();
+    let mut m = HydroModel::with_soils(
+        &net,
+        vec![sand, clay],
+        soil_of_node,
+        &theta,
+        HydroConfig::default(),
+    )
+    .unwrap();
+    assert!((theta[4] - theta[5]).abs() > 0.05);
+    let kmax = sand.ks_m_per_s();
+    for q in m.edge_fluxes_m3_per_s() {
+        // h(θ(h)) round-trips to ~1e-12 m, so |Q| ≤ K·G·1e-12 ≪ 1e-12·Ks.
+        assert!(q.abs() < 1e-12 * kmax, "{q}");
+    }
+    m.advance(86_400.0, Scheme::Implicit).unwrap();
+    for (a, b) in m.theta().iter().zip(&theta) {
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
+}
