@@ -9,6 +9,7 @@
 //! - `tidy`: checks that the docs name only paths that exist.
 
 mod bench_settle;
+mod calibrate;
 mod gen_spheres;
 mod rng;
 mod tidy;
@@ -28,8 +29,10 @@ fn main() -> anyhow::Result<()> {
         }
         "gen-spheres" => gen_spheres::run(&args),
         "bench-settle" => bench_settle::run(&args),
+        "calibrate" => calibrate::run(&args),
         "tidy" => tidy::run(&args),
         "validate-nanping" => validate::run(&args),
+        "run-scenario" => validate::run_scenario(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }
@@ -44,7 +47,9 @@ fn print_help() {
          bench-settle --spheres FILE --steps N [--threads T] [--damping local|viscous]\n               \
          [--alpha 0.7] [--zeta 0.3] [--box L]\n               \
          drops the spheres into an open box; prints one JSON line per phase\n  \
-         tidy         checks that every path docs/ARCHITECTURE.md names exists"
+         tidy         checks that every path docs/ARCHITECTURE.md names exists\n  \
+         calibrate    --lab FILE.csv [--out target/calibrate] [--particles 2000] [--grid μ,…]\n               \
+         fits μ(w) on the DEM direct shear test; writes the law (RON) and a chart (SVG)"
     );
 }
 

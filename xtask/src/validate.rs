@@ -45,9 +45,34 @@ pub(crate) fn run_one(l: &LoadedScenario) -> anyhow::Result<RunRecord> {
             p.particles,
             p.phase
         );
+        std::ops::ControlFlow::Continue(())
     })
     .map_err(|e| anyhow::anyhow!("running `{}`: {e}", l.scenario.name))?;
     Ok(rec)
+}
+
+/// `run-scenario FILE [--quick] [--out FILE.json]`: runs any scenario and writes its
+/// record as JSON (a development aid until the `raindem` command line exists).
+pub(crate) fn run_scenario(args: &[String]) -> anyhow::Result<()> {
+    let (file, rest) = args.split_first().ok_or_else(|| {
+        anyhow::anyhow!("usage: cargo xtask run-scenario FILE.ron [--quick] [--out FILE.json]")
+    })?;
+    let o = Opts::new_flags(rest, &["quick"])?;
+    let mut l = scenario::load(std::path::Path::new(file))?;
+    if o.flag("quick") {
+        make_quick(&mut l);
+    }
+    let rec = run_one(&l)?;
+    let out = PathBuf::from(o.get("out").unwrap_or("target/run.json"));
+    std::fs::write(&out, serde_json::to_string_pretty(&rec)?)?;
+    eprintln!(
+        "{} particles, equilibrium reached: {}, {:.1} s; record in {}",
+        rec.particles,
+        rec.equilibrium_reached,
+        rec.timings.total_s,
+        out.display()
+    );
+    Ok(())
 }
 
 pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {

@@ -10,6 +10,9 @@
 //!    F = γ_w I V (eqs. 7–8, hydro), as the model variant asks.
 //! 4. Relax the mechanics to equilibrium; read the sensors and the wall gauge; rebuild
 //!    the network from the new contacts (θ is kept).
+//! The progress callback may stop the run (Ctrl-C): the record then holds what was
+//! done, with `stopped_early` set.
+//!
 //! 5. A relaxation that runs out of steps is recorded as not in equilibrium, and the
 //!    record's `equilibrium_reached` is false: no quasi-static answer that did not
 //!    converge is passed off as one. An instability is an error.
@@ -23,6 +26,7 @@ use crate::schema::*;
 use crate::world_build::build;
 use dem_core::{DVec3, RelaxOutcome, World};
 use hydro::{FluxLaw, HydroConfig, HydroModel, Scheme, SeepageDirection};
+use std::ops::ControlFlow;
 use std::time::Instant;
 use terrain_import::rain_surface::{
     contact_count_surface, rain_catchment, ContactCountParams, RainParams,
@@ -50,12 +54,13 @@ pub struct Progress {
     pub particles: usize,
 }
 
-/// Relaxes in slices of 2 000 steps, reporting (steps so far, ratio) after each.
+/// Relaxes in slices of 2 000 steps, reporting (steps so far, ratio) after each; the
+/// report may stop it (the outcome then says the target was not reached).
 pub fn relax_reporting(
     world: &mut World,
     target: f64,
     max_steps: u64,
-    report: &mut dyn FnMut(u64, f64),
+    report: &mut dyn FnMut(u64, f64) -> ControlFlow<()>,
 ) -> Result<RelaxOutcome, dem_core::StepError> {
     let mut done = 0;
     loop {
@@ -63,8 +68,8 @@ pub fn relax_reporting(
         let mut out = world.relax_to_equilibrium(target, slice, 100)?;
         done += out.steps;
         out.steps = done;
-        report(done, out.ratio.mean_ratio);
-        if out.reached() || done >= max_steps {
+        let flow = report(done, out.ratio.mean_ratio);
+        if out.reached() || done >= max_steps || flow.is_break() {
             return Ok(out);
         }
     }
@@ -83,7 +88,7 @@ fn relax_record(o: &RelaxOutcome) -> RelaxRecord {
 pub fn run(
     l: &LoadedScenario,
     sink: &mut dyn FrameSink,
-    progress: &mut dyn FnMut(&Progress),
+    progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
 ) -> Result<RunRecord, ScenarioError> {
     let t_start = Instant::now();
     let s = &l.scenario;
@@ -151,12 +156,13 @@ pub fn run(
         .map_err(dem_err("mechanics.time_step_safety"))?;
     let t_settle = Instant::now();
     let nu = &s.numerics;
+    let mut stopped = false;
     let settle = relax_reporting(
         world,
         nu.equilibrium_ratio,
         nu.max_settle_steps,
         &mut |steps, ratio| {
-            progress(&Progress {
+            let flow = progress(&Progress {
                 time_s: 0.0,
                 duration_s: s.duration_s,
                 rain_depth_m: 0.0,
@@ -164,7 +170,9 @@ pub fn run(
                 phase: "settling",
                 steps,
                 particles: n,
-            })
+            });
+            stopped |= flow.is_break();
+            flow
         },
     )
     .map_err(|source| ScenarioError::Unstable {
@@ -299,6 +307,7 @@ pub fn run(
         equilibrium_reached: settle.reached(),
         mean_theta: Vec::new(),
         friction_clamped: 0,
+        stopped_early: false,
         mass_balance: MassBalanceRecord::default(),
         timings: Timings {
             build_s: built.build_s,
@@ -346,7 +355,7 @@ pub fn run(
     let mut hydro_s = 0.0;
     let mut mech_s = 0.0;
     let storage0 = hydro.storage_m3();
-    while t < s.duration_s * (1.0 - 1e-12) {
+    while !stopped && t < s.duration_s * (1.0 - 1e-12) {
         let step = nu.coupling_interval_s.min(s.duration_s - t);
         let th = Instant::now();
         match variant {
@@ -388,7 +397,7 @@ pub fn run(
             let net = contact_network(world, porosity);
             hydro.set_network(&net).map_err(hydro_err("network"))?;
         }
-        progress(&Progress {
+        stopped |= progress(&Progress {
             time_s: t,
             duration_s: s.duration_s,
             rain_depth_m: rain.depth_between_m(0.0, t),
@@ -396,8 +405,10 @@ pub fn run(
             phase: "interval",
             steps: out.steps,
             particles: n,
-        });
+        })
+        .is_break();
     }
+    rec.stopped_early = stopped;
     rec.friction_clamped = (clamp.below_range + clamp.above_range) as usize;
     if clamp.below_range + clamp.above_range > 0 {
         rec.assumptions.push(format!(

@@ -125,6 +125,9 @@ pub struct RunRecord {
     /// Particles whose friction law was clamped (outside its calibrated range) at
     /// the last update.
     pub friction_clamped: usize,
+    /// True when the caller stopped the run before its end (the series stop there).
+    #[serde(default)]
+    pub stopped_early: bool,
     /// The water balance.
     pub mass_balance: MassBalanceRecord,
     /// Wall-clock times.

@@ -8,7 +8,12 @@ use scenario::{load, run, NoFrames};
 fn tiny_basin_runs_end_to_end_and_closes_its_water_balance() {
     let l = load(&fixture("tiny/tiny.ron")).unwrap();
     let mut steps = 0;
-    let rec = run(&l, &mut NoFrames, &mut |_| steps += 1).unwrap();
+    let rec = run(&l, &mut NoFrames, &mut |_| {
+        steps += 1;
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    assert!(!rec.stopped_early);
     assert!(steps > 0, "progress was never reported");
     assert!(rec.particles > 100, "{} particles", rec.particles);
     // 3600 s in 600 s intervals: 6 intervals and the initial state.
@@ -49,4 +54,24 @@ fn assert_all_finite(v: &serde_json::Value, path: &str) {
             .for_each(|(k, x)| assert_all_finite(x, &format!("{path}.{k}"))),
         _ => {}
     }
+}
+
+#[test]
+fn a_run_stopped_by_its_caller_keeps_what_it_did_and_says_so() {
+    let l = load(&fixture("tiny/tiny.ron")).unwrap();
+    let mut intervals = 0;
+    let rec = run(&l, &mut NoFrames, &mut |p| {
+        if p.phase == "interval" {
+            intervals += 1;
+        }
+        if intervals == 2 {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    })
+    .unwrap();
+    assert!(rec.stopped_early);
+    assert_eq!(rec.times_s.len(), 3, "{:?}", rec.times_s);
+    assert!(rec.mass_balance.closure_relative <= 1e-9);
 }
