@@ -10,12 +10,12 @@
 //!    F = γ_w I V (eqs. 7–8, hydro), as the model variant asks.
 //! 4. Relax the mechanics to equilibrium; read the sensors and the wall gauge; rebuild
 //!    the network from the new contacts (θ is kept).
-//! The progress callback may stop the run (Ctrl-C): the record then holds what was
-//! done, with `stopped_early` set.
-//!
 //! 5. A relaxation that runs out of steps is recorded as not in equilibrium, and the
 //!    record's `equilibrium_reached` is false: no quasi-static answer that did not
 //!    converge is passed off as one. An instability is an error.
+//!
+//! The progress callback may stop the run (Ctrl-C): the record then holds what was
+//! done, with `stopped_early` set.
 
 use crate::error::ScenarioError;
 use crate::load::{hyetograph, soil_params, LoadedScenario};
