@@ -48,6 +48,11 @@ fn main() -> anyhow::Result<()> {
         }
     }
     let mb = result.mass_balance;
+    let t = result.timers;
+    eprintln!(
+        "stages: {} evaluations; nodes {:.3} s, edges {:.3} s, sums {:.3} s, boundary/rain/limit {:.3} s, apply {:.3} s, linear solves {:.3} s",
+        t.evaluations, t.nodes_s, t.edges_s, t.sums_s, t.boundary_rain_limit_s, t.apply_s, t.linear_solve_s
+    );
     eprintln!(
         "column {}: {} steps in {:.3} s",
         input.display(),

@@ -34,7 +34,7 @@ use crate::error::HydroError;
 use crate::flux_law::{ConductivityMean, FluxLaw};
 use crate::hyetograph::Hyetograph;
 use crate::mass_balance::MassBalance;
-use crate::model::{HydroConfig, HydroModel, Scheme};
+use crate::model::{HydroConfig, HydroModel, Scheme, StageTimers};
 use crate::network::OwnedNetwork;
 use crate::van_genuchten::VanGenuchtenParams;
 
@@ -135,6 +135,8 @@ pub struct ColumnOutput {
     pub first_runoff_s: Option<f64>,
     /// Steps taken.
     pub steps: usize,
+    /// Time per stage.
+    pub timers: StageTimers,
 }
 
 impl ColumnConfig {
@@ -284,6 +286,7 @@ impl ColumnConfig {
             mass_balance: model.mass_balance(),
             first_runoff_s: model.first_runoff_s(),
             steps,
+            timers: model.timers(),
         })
     }
 }

@@ -94,6 +94,7 @@ impl HydroModel {
                 relax = (2.0 * relax).min(1.0);
             }
             previous = worst;
+            let solve_started = std::time::Instant::now();
             self.assemble(dt_s, &mut diag, &mut coef);
             x.iter_mut().for_each(|v| *v = 0.0);
             pcg(
@@ -106,6 +107,7 @@ impl HydroModel {
                 1e-12,
                 4 * n + 100,
             );
+            self.timers.linear_solve_s += solve_started.elapsed().as_secs_f64();
             let richards = matches!(self.config.flux_law, FluxLaw::Richards { .. });
             for i in 0..n {
                 let soil = self.soil(i);

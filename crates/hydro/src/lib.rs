@@ -43,7 +43,7 @@ pub use hyetograph::Hyetograph;
 pub use mass_balance::MassBalance;
 pub use model::{
     AdvanceReport, ExplicitSettings, HydroConfig, HydroModel, ImplicitSettings, OverflowPolicy,
-    Scheme, StepLimit,
+    Scheme, StageTimers, StepLimit,
 };
 pub use network::{Edge, Network, OwnedNetwork};
 pub use seepage::{SeepageDirection, GAMMA_W_N_PER_M3};

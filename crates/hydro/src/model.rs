@@ -8,7 +8,9 @@
 //!    stability coefficient c_e ≥ 0 with `Q_e = c_e·(θⱼ − θᵢ)` for the diffusive part
 //!    (`d_ij/L_ij` for the paper law, `K_ij·G_ij·(hⱼ−hᵢ)/(θⱼ−θᵢ)` for Richards);
 //! 3. per node (parallel, fixed adjacency order): net inflow Σ ±Q_e and Σ c_e;
-//! 4. boundary links and rain (sequential, few nodes).
+//! 4. boundary links and rain (sequential, few nodes), and the stability limit.
+//!
+//! Each stage is timed in [`StageTimers`] ([`HydroModel::timers`]).
 //!
 //! The update `θᵢ ← θᵢ + Δt·netᵢ/Vᵢ` applies each edge flux to both ends with opposite
 //! signs, so water volume is conserved to round-off (eq. 6 and the conservation statement
@@ -247,6 +249,27 @@ pub struct HydroModel {
     pub(crate) balance: MassBalance,
     pub(crate) implicit_dt_s: f64,
     pub(crate) first_runoff_s: Option<f64>,
+    pub(crate) timers: StageTimers,
+}
+
+/// Wall-clock time spent in each stage since the model was built (or the timers reset), s.
+/// Explains a slow step without a profiler.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct StageTimers {
+    /// Network evaluations (nodes, edges, sums, boundaries, rain, limit).
+    pub evaluations: usize,
+    /// Stage 1: node hydraulics, s.
+    pub nodes_s: f64,
+    /// Stage 2: edge fluxes, s.
+    pub edges_s: f64,
+    /// Stage 3: per-node sums, s.
+    pub sums_s: f64,
+    /// Stages 4–5 and the limit: boundary links, rain, stability limit, s.
+    pub boundary_rain_limit_s: f64,
+    /// Conservative update, limiter, overflow and mass balance, s.
+    pub apply_s: f64,
+    /// Implicit: assembly and conjugate-gradient solves, s.
+    pub linear_solve_s: f64,
 }
 
 impl HydroModel {
@@ -311,6 +334,7 @@ impl HydroModel {
             time_s: 0.0,
             balance: MassBalance::default(),
             first_runoff_s: None,
+            timers: StageTimers::default(),
         };
         model.resize_scratch();
         model.reset_mass_balance();
@@ -491,6 +515,16 @@ impl HydroModel {
         self.balance
     }
 
+    /// Time spent per stage so far.
+    pub fn timers(&self) -> StageTimers {
+        self.timers
+    }
+
+    /// Zeroes the stage timers.
+    pub fn reset_timers(&mut self) {
+        self.timers = StageTimers::default();
+    }
+
     /// Time of the first runoff (ponding or overflow), s, if any.
     pub fn first_runoff_s(&self) -> Option<f64> {
         self.first_runoff_s
@@ -540,6 +574,7 @@ impl HydroModel {
         let geo = &self.geo;
         let law = self.config.flux_law;
         let sc = &mut self.scratch;
+        let t0 = std::time::Instant::now();
         // 1. nodes
         for_chunks(&mut sc.node, |off, chunk| {
             for (k, out) in chunk.iter_mut().enumerate() {
@@ -568,6 +603,7 @@ impl HydroModel {
                 };
             }
         });
+        let t1 = std::time::Instant::now();
         // 2. edges
         let node = &sc.node;
         for_chunks(&mut sc.edge, |off, chunk| {
@@ -600,6 +636,7 @@ impl HydroModel {
                 };
             }
         });
+        let t2 = std::time::Instant::now();
         // 3. node sums
         let edge = &sc.edge;
         let richards = matches!(law, FluxLaw::Richards { .. });
@@ -620,6 +657,7 @@ impl HydroModel {
                 *out = NodeSum { net, denom };
             }
         });
+        let t3 = std::time::Instant::now();
         // 4. boundary links
         for (l, link) in self.links.iter().enumerate() {
             let i = link.node;
@@ -680,6 +718,13 @@ impl HydroModel {
         }
         // limit
         let (stability_s, stability_node) = min_limit(&sc.sum, &geo.volume_m3);
+        let t4 = std::time::Instant::now();
+        let tm = &mut self.timers;
+        tm.evaluations += 1;
+        tm.nodes_s += (t1 - t0).as_secs_f64();
+        tm.edges_s += (t2 - t1).as_secs_f64();
+        tm.sums_s += (t3 - t2).as_secs_f64();
+        tm.boundary_rain_limit_s += (t4 - t3).as_secs_f64();
         StepLimit {
             stability_s,
             stability_node,
@@ -690,6 +735,7 @@ impl HydroModel {
     /// Applies the fluxes of the last evaluation over `dt_s` with the outflow limiter and the
     /// overflow policy, books the mass balance and advances the clock.
     pub(crate) fn apply(&mut self, dt_s: f64) {
+        let started = std::time::Instant::now();
         let geo = &self.geo;
         let sc = &mut self.scratch;
         let theta = &self.theta;
@@ -745,6 +791,7 @@ impl HydroModel {
         self.balance.runoff_m3 += runoff;
         self.balance.storage_m3 = self.storage_m3();
         self.time_s += dt_s;
+        self.timers.apply_s += started.elapsed().as_secs_f64();
     }
 }
 
