@@ -19,9 +19,16 @@
 //! Near saturation (Se ≥ [`SWITCH_SE`]) the update switches to the water-content increment
 //! `Cᵢ·δhᵢ` (Cᵢ regularised as in [`crate::van_genuchten`]): at θs the retention curve is
 //! flat (C → 0), so the head increment would either overshoot or, for a small δh, round to
-//! no change at all. Iterates are clamped to [θr, θs]. A node on the saturated segment (Se ≥ se_max) whose
-//! residual asks for more water (or at θr asking for less) counts as converged: the excess becomes overflow, the deficit is
-//! caught by the outflow limiter. Convergence is `maxᵢ |Rᵢ|/Vᵢ ≤ tolerance_theta`.
+//! no change at all. Iterates are clamped to [θr, θs].
+//!
+//! Active set at θs: a node on the saturated segment (Se ≥ se_max) whose residual asks for
+//! more water counts as converged (the excess becomes overflow when the step is applied)
+//! and is held at θs in the next linear solve, as a Dirichlet node at h = 0, so that it
+//! neither pulls its neighbours nor flips in and out of saturation between iterates; it is
+//! released as soon as its residual asks for less water. A node at θr asking for less
+//! water is likewise converged (the outflow limiter catches the deficit). When the
+//! residual grows between iterates the update is under-relaxed by halves (down to 1/16) and
+//! relaxed back as it falls again. Convergence is `maxᵢ |Rᵢ|/Vᵢ ≤ tolerance_theta`.
 //!
 //! Exact conservation: once converged, the step is *applied* in flux form with the fluxes
 //! evaluated at θ* (`θⁿ⁺¹ = θⁿ + Δt·net(θ*)/V`, the same conservative update as the explicit
@@ -62,6 +69,7 @@ impl HydroModel {
         let mut diag = vec![0.0; n];
         let mut coef = vec![0.0; self.geo.edge_i.len()];
         let mut x = vec![0.0; n];
+        let mut pinned = vec![false; n];
         let mut worst = f64::INFINITY;
         let mut previous = f64::INFINITY;
         let mut relax = 1.0f64;
@@ -73,9 +81,8 @@ impl HydroModel {
                     - dt_s * self.scratch.sum[i].net;
                 let sat_band =
                     (1.0 - self.soil(i).se_max()) * (self.geo.theta_s[i] - self.geo.theta_r[i]);
-                if (iterate[i] >= self.geo.theta_s[i] - sat_band && r < 0.0)
-                    || (iterate[i] <= self.geo.theta_r[i] && r > 0.0)
-                {
+                pinned[i] = iterate[i] >= self.geo.theta_s[i] - sat_band && r < 0.0;
+                if pinned[i] || (iterate[i] <= self.geo.theta_r[i] && r > 0.0) {
                     r = 0.0;
                 }
                 residual[i] = -r;
@@ -96,6 +103,13 @@ impl HydroModel {
             previous = worst;
             let solve_started = std::time::Instant::now();
             self.assemble(dt_s, &mut diag, &mut coef);
+            // Active set: a saturated node that wants more water is held at θs for this
+            // linear solve (a Dirichlet node at h = 0), so it cannot pull its neighbours.
+            for i in 0..n {
+                if pinned[i] {
+                    diag[i] = 1e30 * (1.0 + diag[i]);
+                }
+            }
             x.iter_mut().for_each(|v| *v = 0.0);
             pcg(
                 &diag,

@@ -13,7 +13,7 @@
 //!   [`implicit`] stepping;
 //! - [`hyetograph`], [`boundary`], [`mass_balance`]: rain, boundary faces, bookkeeping;
 //! - [`seepage`]: hydraulic gradient and seepage force (eqs. 7–8);
-//! - [`column`]: the 1-D column tool behind `examples/column.rs`.
+//! - [`column`](mod@column): the 1-D column tool behind `examples/column.rs`.
 //!
 //! A coupling loop builds a [`HydroModel`] on the frozen contact network, calls
 //! [`HydroModel::set_rain`] with the surface nodes and their catchment areas, then each
@@ -22,6 +22,20 @@
 //! change, [`HydroModel::set_network`] keeps θ and the balance.
 //!
 //! Determinism: results are bitwise identical for any rayon thread count (see [`model`]).
+//!
+//! # Known limits
+//!
+//! - No positive pore pressure: θ ≤ θs and a saturated node has h = 0. Water that a
+//!   saturated node cannot take overflows ([`OverflowPolicy`]): at the surface that is
+//!   ponding runoff; in the interior (a saturated zone over an impermeable bed) it is also
+//!   booked as runoff or passed downslope, where a Richards solver with h > 0 would build
+//!   a perched water table.
+//! - The implicit scheme is a frozen-K Picard iteration with an active set at θs; it is
+//!   first order in time and converges linearly (no Newton Jacobian).
+//! - The explicit step is a stability limit, not an accuracy limit: in dry soil behind a
+//!   sharp front it can be hundreds of seconds; lower `explicit.safety` for accuracy.
+//! - The least-squares head gradient uses neighbouring nodes only (boundary links do not
+//!   enter the fit).
 
 pub mod boundary;
 pub mod column;

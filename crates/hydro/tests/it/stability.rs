@@ -107,7 +107,7 @@ fn explicit_above_the_limit_oscillates_implicit_at_the_same_step_does_not() {
     assert!(worst.0 < 4e-3 * dth && worst.1 < 2e-2 * dth, "{worst:?}");
 }
 
-fn near_saturated_column(rain_per_ks: f64, drained: bool) -> HydroModel {
+fn near_saturated_column(rain_per_ks: f64, drained: bool, deficit: f64) -> HydroModel {
     // Reading A (sand-like, n = 4.53): near saturation D(θ) is huge. A nearly saturated 1 m
     // column with 5 cm nodes under rain.
     let s = VanGenuchtenParams::table1(Table1Reading::A)
@@ -116,7 +116,7 @@ fn near_saturated_column(rain_per_ks: f64, drained: bool) -> HydroModel {
     let n = 20;
     let net = OwnedNetwork::column(n, 0.05, 1.0);
     let theta0: Vec<f64> = (0..n)
-        .map(|k| s.theta_s() - 1e-4 - 1e-5 * k as f64)
+        .map(|k| s.theta_s() - deficit * (1.0 + 0.1 * k as f64))
         .collect();
     let mut cfg = HydroConfig::default();
     cfg.explicit.max_substeps = 1000;
@@ -142,10 +142,11 @@ fn near_saturated_column(rain_per_ks: f64, drained: bool) -> HydroModel {
 fn run_implicit(
     rain_per_ks: f64,
     drained: bool,
+    deficit: f64,
     max_dt: f64,
     hours: f64,
 ) -> (Vec<f64>, AdvanceReport, MassBalance) {
-    let mut m = near_saturated_column(rain_per_ks, drained);
+    let mut m = near_saturated_column(rain_per_ks, drained, deficit);
     m.config_mut().implicit.max_dt_s = max_dt;
     m.config_mut().implicit.initial_dt_s = max_dt;
     let rep = m.advance(hours * 3600.0, Scheme::Implicit).unwrap();
@@ -160,7 +161,7 @@ fn run_implicit(
 #[test]
 fn near_saturation_explicit_runs_out_of_steps_implicit_takes_large_steps() {
     // Rain at Ks through a nearly saturated, freely draining column: it saturates.
-    let mut ex = near_saturated_column(1.0, true);
+    let mut ex = near_saturated_column(1.0, true, 1e-4);
     let explicit_limit = ex.step_limit().stability_s;
     match ex.advance(3600.0, Scheme::Explicit) {
         Err(HydroError::TooManySubsteps { limit_s, .. }) => println!(
@@ -168,7 +169,7 @@ fn near_saturation_explicit_runs_out_of_steps_implicit_takes_large_steps() {
         ),
         other => panic!("expected TooManySubsteps, got {other:?}"),
     }
-    let (coarse, rep, mb) = run_implicit(1.0, true, 600.0, 6.0);
+    let (coarse, rep, mb) = run_implicit(1.0, true, 1e-4, 600.0, 6.0);
     println!(
         "implicit 600 s: {} steps, {} iterations, {} rejected, largest {:.0} s; {mb}",
         rep.steps, rep.iterations, rep.rejected_steps, rep.max_dt_s
@@ -179,8 +180,8 @@ fn near_saturation_explicit_runs_out_of_steps_implicit_takes_large_steps() {
     );
     // Backward Euler is first order in Δt: against 6 s steps, 60 s steps must be markedly
     // closer than 600 s steps (a factor 2 where first order predicts ~10).
-    let (mid, ..) = run_implicit(1.0, true, 60.0, 6.0);
-    let (fine, ..) = run_implicit(1.0, true, 6.0, 6.0);
+    let (mid, ..) = run_implicit(1.0, true, 1e-4, 60.0, 6.0);
+    let (fine, ..) = run_implicit(1.0, true, 1e-4, 6.0, 6.0);
     let diff = |a: &[f64], b: &[f64]| {
         a.iter()
             .zip(b)
@@ -193,15 +194,24 @@ fn near_saturation_explicit_runs_out_of_steps_implicit_takes_large_steps() {
 }
 
 #[test]
-fn a_saturating_column_stays_bounded_and_conservative_under_the_implicit_scheme() {
-    // Rain at 4 Ks on an impermeable column: it saturates and overflows. The implicit
-    // scheme completes, conserves and stays in bounds; its steps shrink while the saturated
-    // zone carries through-flow (frozen-K Picard converges slowly there: a known limit).
-    let (theta, rep, mb) = run_implicit(4.0, false, 600.0, 1.0);
+fn a_saturating_column_takes_large_implicit_steps_too() {
+    // Rain at 4 Ks on an impermeable column 0.02-0.04 below θs: the column fills from the
+    // bottom, saturates and overflows. The active set (saturated nodes that want more water
+    // held at θs in the linear solve) keeps the Picard iteration converging, so the steps
+    // stay large, while the explicit stable step collapses as nodes approach θs.
+    let (theta, rep, mb) = run_implicit(4.0, false, 0.02, 600.0, 6.0);
     println!(
-        "saturating column, implicit: {} steps, {} rejected; {mb}",
-        rep.steps, rep.rejected_steps
+        "saturating column, implicit: {} steps, {} iterations, {} rejected, largest {:.0} s; {mb}",
+        rep.steps, rep.iterations, rep.rejected_steps, rep.max_dt_s
     );
     assert!(mb.runoff_m3 > 0.0);
-    assert!(theta.iter().all(|&t| t > 0.39));
+    let s = VanGenuchtenParams::table1(Table1Reading::A)
+        .build()
+        .unwrap();
+    assert!(
+        theta.iter().all(|&t| t > s.theta_s() - 1e-6),
+        "not saturated: {theta:?}"
+    );
+    // 6 h in fewer than 200 steps (600 s steps would be 36).
+    assert!(rep.steps < 200, "{rep:?}");
 }
