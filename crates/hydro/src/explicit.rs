@@ -11,8 +11,9 @@
 //!
 //! (the gravity term is the linearised advective share of Richards' law). Rain adds a
 //! second, accuracy limit: one step may fill at most `rain_fill_fraction` of a node's pore
-//! capacity, `Δt_rain = minᵢ f·Vᵢ(θs − θr) / (I·Aᵢ)`. [`HydroModel::advance`] sub-steps
-//! with `safety·min(Δt_stab, Δt_rain)`, cut at hyetograph changes and at the end of the
+//! capacity, `Δt_rain = minᵢ f·Vᵢ(θs − θr) / (I·Aᵢ)`, and an accuracy limit keeps every
+//! node's change per step below `max_theta_change`, `Δt_acc = minᵢ δθ_max·Vᵢ/|netᵢ|`. [`HydroModel::advance`] sub-steps
+//! with `safety·min(Δt_stab, Δt_rain, Δt_acc)`, cut at hyetograph changes and at the end of the
 //! interval. [`HydroModel::step_explicit`] refuses a step above `Δt_stab` (the state is
 //! left untouched) instead of letting it oscillate; [`HydroModel::step_explicit_unchecked`]
 //! takes it anyway and returns the limit it broke, for demonstrations.
@@ -98,7 +99,7 @@ impl HydroModel {
         };
         while self.time_s < t_end {
             let lim = self.evaluate_current();
-            let auto = settings.safety * lim.stability_s.min(lim.rain_s);
+            let auto = settings.safety * lim.stability_s.min(lim.rain_s).min(lim.accuracy_s);
             let (dt, landing) = self.cut_step(auto, t_end);
             if rep.steps >= settings.max_substeps || dt.is_nan() || dt <= 0.0 {
                 return Err(HydroError::TooManySubsteps {

@@ -32,8 +32,8 @@
 //!   a perched water table.
 //! - The implicit scheme is a frozen-K Picard iteration with an active set at θs; it is
 //!   first order in time and converges linearly (no Newton Jacobian).
-//! - The explicit step is a stability limit, not an accuracy limit: in dry soil behind a
-//!   sharp front it can be hundreds of seconds; lower `explicit.safety` for accuracy.
+//! - Both schemes are first order in time; the explicit automatic step adds an accuracy
+//!   limit (`explicit.max_theta_change`, default 0.01) to the stability limit.
 //! - The least-squares head gradient uses neighbouring nodes only (boundary links do not
 //!   enter the fit).
 

@@ -79,6 +79,10 @@ pub struct ExplicitSettings {
     pub rain_fill_fraction: f64,
     /// Sub-step budget per `advance` call. Default 10 000 000.
     pub max_substeps: usize,
+    /// Largest change of θ at any node in one automatic explicit step (an accuracy
+    /// limit; the stability limit alone can allow hundreds of seconds behind a sharp
+    /// front in dry soil). Default 0.01.
+    pub max_theta_change: f64,
 }
 
 impl Default for ExplicitSettings {
@@ -87,6 +91,7 @@ impl Default for ExplicitSettings {
             safety: 0.8,
             rain_fill_fraction: 0.5,
             max_substeps: 10_000_000,
+            max_theta_change: 0.01,
         }
     }
 }
@@ -215,6 +220,9 @@ pub struct StepLimit {
     pub stability_node: usize,
     /// Rain-fill limit min V(θs−θr)·fraction / rainᵢ, s (∞ without rain).
     pub rain_s: f64,
+    /// Accuracy limit min `max_theta_change`·Vᵢ/|netᵢ|, s (∞ when nothing changes): no node's
+    /// θ changes by more than `max_theta_change` in one explicit step.
+    pub accuracy_s: f64,
 }
 
 /// Counters of one [`HydroModel::advance`] call.
@@ -717,7 +725,11 @@ impl HydroModel {
             }
         }
         // limit
-        let (stability_s, stability_node) = min_limit(&sc.sum, &geo.volume_m3);
+        let (stability_s, stability_node, accuracy_s) = min_limit(
+            &sc.sum,
+            &geo.volume_m3,
+            self.config.explicit.max_theta_change,
+        );
         let t4 = std::time::Instant::now();
         let tm = &mut self.timers;
         tm.evaluations += 1;
@@ -729,6 +741,7 @@ impl HydroModel {
             stability_s,
             stability_node,
             rain_s,
+            accuracy_s,
         }
     }
 
@@ -795,31 +808,35 @@ impl HydroModel {
     }
 }
 
-/// min over nodes of Vᵢ/denomᵢ with the smallest index on ties.
-fn min_limit(sum: &[NodeSum], volume: &[f64]) -> (f64, usize) {
+/// min over nodes of Vᵢ/denomᵢ (smallest index on ties) and of `max_dtheta`·Vᵢ/|netᵢ|.
+fn min_limit(sum: &[NodeSum], volume: &[f64], max_dtheta: f64) -> (f64, usize, f64) {
     let f = |i: usize| {
-        if sum[i].denom > 0.0 {
-            volume[i] / sum[i].denom
+        let s = &sum[i];
+        let stab = if s.denom > 0.0 {
+            volume[i] / s.denom
         } else {
             f64::INFINITY
-        }
-    };
-    let pick = |a: (f64, usize), b: (f64, usize)| {
-        if b.0 < a.0 || (b.0 == a.0 && b.1 < a.1) {
-            b
+        };
+        let acc = if s.net != 0.0 {
+            max_dtheta * volume[i] / s.net.abs()
         } else {
-            a
+            f64::INFINITY
+        };
+        (stab, i, acc)
+    };
+    let pick = |a: (f64, usize, f64), b: (f64, usize, f64)| {
+        let acc = a.2.min(b.2);
+        if b.0 < a.0 || (b.0 == a.0 && b.1 < a.1) {
+            (b.0, b.1, acc)
+        } else {
+            (a.0, a.1, acc)
         }
     };
+    let none = (f64::INFINITY, usize::MAX, f64::INFINITY);
     if sum.len() >= PAR_MIN {
-        (0..sum.len())
-            .into_par_iter()
-            .map(|i| (f(i), i))
-            .reduce(|| (f64::INFINITY, usize::MAX), pick)
+        (0..sum.len()).into_par_iter().map(f).reduce(|| none, pick)
     } else {
-        (0..sum.len())
-            .map(|i| (f(i), i))
-            .fold((f64::INFINITY, usize::MAX), pick)
+        (0..sum.len()).map(f).fold(none, pick)
     }
 }
 
@@ -937,6 +954,12 @@ fn validate_config(c: &HydroConfig) -> Result<(), HydroError> {
         e.rain_fill_fraction,
         e.rain_fill_fraction > 0.0 && e.rain_fill_fraction <= 1.0,
         "must lie in (0, 1]; default 0.5",
+    )?;
+    p(
+        "explicit.max_theta_change",
+        e.max_theta_change,
+        e.max_theta_change > 0.0 && e.max_theta_change.is_finite(),
+        "must be finite and > 0; default 0.01",
     )?;
     let m = &c.implicit;
     p(
