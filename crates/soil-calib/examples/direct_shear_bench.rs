@@ -1,7 +1,7 @@
 //! Benchmark: one full-size virtual direct shear test (Gu et al. 2022, sect. 3.3).
 //!
 //! `cargo run --release -p soil-calib --example direct_shear_bench [-- --particles N]
-//! [--mu 0.5] [--sigma-kpa 100] [--inertial I] [--seed S] [--curve]` prepares a sample of N spheres (default
+//! [--mu 0.5] [--sigma-kpa 100] [--inertial I] [--seed S] [--shear-fraction F] [--curve]` prepares a sample of N spheres (default
 //! 2 000, the paper's 0.25–0.40 m particles) at σₙ, shears it at particle friction μ,
 //! and prints one JSON line: particles, steps, seconds (preparation, shearing, total),
 //! peak and residual shear stress, and the servo's normal stress error over the
@@ -32,10 +32,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             DirectShearSettings::default().inertial_number,
         ),
         seed: arg(&args, "--seed", 1),
-        max_shear_displacement_fraction: arg(
+        shear_displacement_fraction: arg(
             &args,
-            "--umax",
-            DirectShearSettings::default().max_shear_displacement_fraction,
+            "--shear-fraction",
+            DirectShearSettings::default().shear_displacement_fraction,
         ),
         local_damping: arg(
             &args,

@@ -55,13 +55,11 @@ fn ticks(lo: f64, hi: f64) -> Vec<f64> {
         .map(|m| m * mag)
         .find(|s| *s >= raw)
         .unwrap_or(10.0 * mag);
-    let mut t = (lo / step).ceil() * step;
-    let mut out = Vec::new();
-    while t <= hi + 1e-9 * step && out.len() < 20 {
-        out.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
-        t += step;
-    }
-    out
+    let k0 = (lo / step).ceil() as i64;
+    (0..20)
+        .map(|k| (k0 + k) as f64 * step)
+        .take_while(|t| *t <= hi + 1e-9 * step)
+        .collect()
 }
 
 /// The chart as an SVG document (UTF-8 text), `title` above the plot.
@@ -203,10 +201,15 @@ mod tests {
         assert_eq!(svg.matches("class=\"test\"").count(), 1);
         assert!(!svg.contains("NaN"));
         assert!(svg.contains("R² = 0.9877"));
-        assert_eq!(
-            ticks(0.0, 1.0),
-            vec![0.0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0]
+        // Steps of 1, 2 or 5 × 10ᵏ, about five of them: [0, 1] → 0.2.
+        let t = ticks(0.0, 1.0);
+        let want = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0];
+        assert_eq!(t.len(), want.len());
+        assert!(
+            t.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{t:?}"
         );
+        assert_eq!(fmt_tick(0.6000000000000001), "0.6");
     }
 
     #[test]

@@ -39,19 +39,24 @@
 //! rest, frictionless), so τ/σₙ — what the calibration uses — is unaffected to first
 //! order, and a lab table reduced on the nominal area compares like with like.
 //!
-//! ## Servo (PFC's)
+//! ## Servo (PFC's, with integral action while shearing)
 //!
 //! ```text
-//! v_z = G·(σ_measured − σ_target),   G = α_s·L·W / (k_n·max(N_c, 1)·Δt),   |v_z| ≤ v_max
+//! e = σ_measured − σ_target,   G = α_s·L·W / (k_n·max(N_c, 1)·Δt)
+//! v_z = G·(e + Σₖ eₖ / T_i),   |v_z| ≤ v_max,   |G·Σₖ eₖ / T_i| ≤ v_max (anti-windup)
 //! ```
 //!
 //! N_c is the number of particles touching the platen. With the platen's contact
 //! stiffness k_n·N_c a platen step of v_z·Δt changes the stress by α_s times the error,
 //! so α_s < 1 ([`DirectShearSettings::servo_relaxation`], 0.5 as PFC's examples)
 //! converges without overshoot; the sample behind the platen is softer than its
-//! contacts, which only slows the servo. A dilating sample pushing the platen at
-//! v_dil leaves a steady error v_dil/G; the test measures σₙ over the whole shearing
-//! phase and reports its largest deviation.
+//! contacts, which only slows the servo. PFC's servo is the proportional term alone;
+//! a dilating sample pushing the platen at v_dil then leaves a steady error v_dil/G
+//! (measured: +2 % mean, 2.9 % worst window at I = 2·10⁻³ on 500 particles). The
+//! integral term (T_i = [`DirectShearSettings::servo_integral_steps`] steps, used only
+//! while shearing, reset at its start) removes that error: 0.05 % mean, 0.6 % worst
+//! window at I = 10⁻³. The test measures σₙ in every averaging window of the shearing
+//! phase and reports the largest deviation.
 //!
 //! ## Quasi-static rate: the inertial number
 //!
@@ -63,9 +68,21 @@
 //! measured in sheared granular layers), which overestimates γ̇ and so I. Below
 //! I ≈ 10⁻³ granular flow is quasi-static (GDR MiDi 2004); by the μ(I) rheology
 //! (Jop, Forterre & Pouliquen 2006: μ = μ_s + (μ₂ − μ_s)/(1 + I₀/I), μ₂ − μ_s ≈ 0.26,
-//! I₀ ≈ 0.28) the rate adds 0.26·I/I₀ ≈ 0.001 to the friction coefficient at I = 10⁻³
-//! and ≈ 0.005 at I = 5·10⁻³. The default is [`DEFAULT_INERTIAL_NUMBER`]; a rate above
+//! I₀ ≈ 0.28) the rate adds 0.26·I/I₀ ≈ 0.001 to the friction coefficient at I = 10⁻³.
+//! The default is [`DEFAULT_INERTIAL_NUMBER`] = 10⁻³; a rate above
 //! [`MAX_QUASI_STATIC_INERTIAL_NUMBER`] is refused.
+//!
+//! **Rate check, and a caveat.** The measured peak is more rate-sensitive than μ(I)
+//! says: at μ = 0.5, σₙ = 100 kPa, 500 particles, τ_peak/σₙ = 0.914, 0.874, 0.850 at
+//! I = 2·10⁻³, 10⁻³, 5·10⁻⁴ (one sample, so part of it is the sample's own noise). One
+//! cause is dem-core's local damping, F − α|F|·sgn(v): it is not Galilean invariant,
+//! so the particles carried along by the moving half feel a drag α·|F_unbalanced|
+//! against their motion, which grows with the force fluctuations and so with the rate
+//! (the lower half's reaction exceeds the upper's by ≈ 1 % of τ at I = 10⁻³; the test
+//! reports their mean). Lowering α instead made the peak move more, not less
+//! (α = 0.2: 0.946 and 0.966). At the default the rate error is a few per cent of τ,
+//! below the scatter of a lab direct shear test; set `inertial_number` lower (cost ∝
+//! 1/I) where it matters.
 //!
 //! ## Sample preparation and stiffness scaling
 //!
@@ -74,7 +91,7 @@
 //! uses. A box of 2 000–5 000 such spheres is ≈ 9–13 m long: the test is on the DEM
 //! soil, not on a lab-sized specimen, as PFC calibrations are. To use smaller particles
 //! scale the stiffness with the diameter, k_n ∝ d: the response depends on the
-//! dimensionless stiffness κ = k_n/(σₙ·d̄) (≈ 300–1 200 here), on μ, on the size ratio
+//! dimensionless stiffness κ = k_n/(σₙ·d̄) (≈ 400–1 500 here, 200 and 50 kPa), on μ, on the size ratio
 //! and on I, and keeping κ keeps it.
 //!
 //! Preparation ([`prepare_sample`]): the loose lattice of `sample_packing.rs` in a
@@ -88,13 +105,16 @@
 //!
 //! ## Peak and residual
 //!
-//! τ and σₙ are averaged over windows of the shearing phase
-//! ([`DirectShearSettings::records`] windows). The peak is the largest window τ; the
+//! The lower half is sheared to [`DirectShearSettings::shear_displacement_fraction`]
+//! of L; τ and σₙ are averaged over windows of the shearing phase
+//! ([`DirectShearSettings::records`] windows up to there). The peak is the largest window τ; the
 //! residual is the mean over the last fifth of the displacement. If the largest window
 //! is in the last tenth of the displacement *and* the mean τ of that tenth exceeds the
 //! mean of the tenth before it by more than [`STILL_RISING_REL`]·τ_peak, the curve has
-//! not peaked: [`PeakStatus::StillRising`], and the oracle refuses to call the maximum
-//! a strength. (A curve that peaks, softens and hardens again — stick-slip in a small
+//! not peaked: the shear goes on, a quarter of the aim at a time, up to
+//! [`DirectShearSettings::max_shear_displacement_fraction`]; if it is still rising
+//! there the result says [`PeakStatus::StillRising`], and the oracle refuses to call
+//! the maximum a strength. (A curve that peaks, softens and hardens again — stick-slip in a small
 //! sample — has peaked; a flat plateau has too, its maximum being the strength.)
 
 use crate::inversion::ShearStrengthOracle;
@@ -164,8 +184,12 @@ pub struct DirectShearSettings {
     pub inertial_number: f64,
     /// Shear rate, m/s, overriding `inertial_number` when set. Default `None`.
     pub shear_rate_m_per_s: Option<f64>,
-    /// Shear displacement at the end, as a fraction of the box length. Default 0.05
-    /// (dense samples peak at 1–3 % of L).
+    /// Shear displacement aimed at, as a fraction of the box length. Default 0.05
+    /// (the dense samples here peak at 1–3 % of L).
+    pub shear_displacement_fraction: f64,
+    /// Shear displacement allowed, fraction of L (sizes the flanges): a curve still
+    /// rising at the aim is sheared on, a quarter of the aim at a time, up to this.
+    /// Default 0.15.
     pub max_shear_displacement_fraction: f64,
     /// Averaging windows (records) over the shearing. Default 160.
     pub records: usize,
@@ -194,7 +218,8 @@ impl Default for DirectShearSettings {
             consolidation_max_steps: 400_000,
             inertial_number: DEFAULT_INERTIAL_NUMBER,
             shear_rate_m_per_s: None,
-            max_shear_displacement_fraction: 0.05,
+            shear_displacement_fraction: 0.05,
+            max_shear_displacement_fraction: 0.15,
             records: 160,
         }
     }
@@ -275,7 +300,7 @@ pub enum DirectShearError {
     #[error(
         "no peak at μ = {particle_friction}, σₙ = {normal_stress_pa} Pa: τ was still rising at \
          u = {displacement_m:.4} m (max {max_shear_stress_pa:.1} Pa); raise \
-         max_shear_displacement_fraction"
+         max_shear_displacement_fraction (and shear_displacement_fraction)"
     )]
     NoPeak {
         /// Particle friction.
@@ -391,6 +416,7 @@ struct BoxGeometry {
     length_m: f64,
     width_m: f64,
     height_m: f64,
+    target_shear_m: f64,
     max_shear_m: f64,
 }
 
@@ -538,6 +564,16 @@ impl DirectShearSettings {
         }
         if let Some(v) = self.shear_rate_m_per_s {
             pos("DirectShearSettings.shear_rate_m_per_s", v)?;
+        }
+        if !(self.shear_displacement_fraction.is_finite()
+            && self.shear_displacement_fraction > 0.0
+            && self.shear_displacement_fraction <= self.max_shear_displacement_fraction)
+        {
+            return Err(invalid(
+                "DirectShearSettings.shear_displacement_fraction",
+                self.shear_displacement_fraction,
+                "must be > 0 and ≤ max_shear_displacement_fraction",
+            ));
         }
         if !(self.max_shear_displacement_fraction.is_finite()
             && self.max_shear_displacement_fraction > 0.0
@@ -841,6 +877,7 @@ pub fn prepare_sample(
             length_m: l,
             width_m: w,
             height_m: height,
+            target_shear_m: s.shear_displacement_fraction * l,
             max_shear_m: u_max,
         },
         consolidation: Consolidation {
@@ -902,54 +939,44 @@ impl PreparedSample {
             integral_steps: s.servo_integral_steps,
             integral_pa: 0.0,
         };
-        let steps = (g.max_shear_m / (rate * dt)).ceil() as u64;
-        let every = (steps / s.records as u64).max(1);
+        let aim = ((g.target_shear_m / (rate * dt)).ceil() as u64).max(1);
+        let limit = ((g.max_shear_m / (rate * dt)).floor() as u64).max(aim);
+        let every = (aim / s.records as u64).max(1);
         world.set_wall_velocity(self.lower, DVec3::new(rate, 0.0, 0.0))?;
         let mut curve = Vec::with_capacity(s.records + 1);
         let (mut sum_lo, mut sum_up, mut sum_sigma, mut n) = (0.0, 0.0, 0.0, 0u64);
-        for k in 1..=steps {
-            world.step().map_err(|error| DirectShearError::Step {
-                phase: "shearing",
-                error,
-            })?;
-            sum_sigma += servo.update(&mut world, self.platen)?;
-            let t_lower = -world.wall(self.lower).force().x;
-            let t_upper = world.wall(self.upper).force().x;
-            sum_lo += t_lower / area;
-            sum_up += t_upper / area;
-            n += 1;
-            if k.is_multiple_of(every) || k == steps {
-                curve.push(ShearRecord {
-                    shear_displacement_m: world.wall(self.lower).offset().x,
-                    shear_stress_pa: 0.5 * (sum_lo + sum_up) / n as f64,
-                    lower_half_shear_stress_pa: sum_lo / n as f64,
-                    upper_half_shear_stress_pa: sum_up / n as f64,
-                    normal_stress_pa: sum_sigma / n as f64,
-                    dilation_m: world.wall(self.platen).offset().z,
-                });
-                (sum_lo, sum_up, sum_sigma, n) = (0.0, 0.0, 0.0, 0);
+        let (mut k, mut end) = (0u64, aim);
+        let peak = loop {
+            while k < end {
+                world.step().map_err(|error| DirectShearError::Step {
+                    phase: "shearing",
+                    error,
+                })?;
+                k += 1;
+                sum_sigma += servo.update(&mut world, self.platen)?;
+                sum_lo += -world.wall(self.lower).force().x / area;
+                sum_up += world.wall(self.upper).force().x / area;
+                n += 1;
+                if k.is_multiple_of(every) || k == end {
+                    curve.push(ShearRecord {
+                        shear_displacement_m: world.wall(self.lower).offset().x,
+                        shear_stress_pa: 0.5 * (sum_lo + sum_up) / n as f64,
+                        lower_half_shear_stress_pa: sum_lo / n as f64,
+                        upper_half_shear_stress_pa: sum_up / n as f64,
+                        normal_stress_pa: sum_sigma / n as f64,
+                        dilation_m: world.wall(self.platen).offset().z,
+                    });
+                    (sum_lo, sum_up, sum_sigma, n) = (0.0, 0.0, 0.0, 0);
+                }
             }
-        }
-        self.check_contained(&world)?;
-        let (ipk, peak) =
-            curve
-                .iter()
-                .enumerate()
-                .fold((0, f64::NEG_INFINITY), |(ib, b), (i, r)| {
-                    if r.shear_stress_pa > b {
-                        (i, r.shear_stress_pa)
-                    } else {
-                        (ib, b)
-                    }
-                });
-        let m = curve.len();
-        let mean = |a: usize, b: usize| {
-            curve[a..b].iter().map(|r| r.shear_stress_pa).sum::<f64>() / (b - a).max(1) as f64
+            let peak = read_peak(&curve);
+            if peak.status == PeakStatus::Peaked || end >= limit {
+                break peak;
+            }
+            end = (end + aim.div_ceil(4)).min(limit);
         };
-        let tenth = (m / 10).max(1);
-        let rising = ipk >= m - tenth
-            && mean(m - tenth, m) - mean(m - 2 * tenth, m - tenth) > STILL_RISING_REL * peak;
-        let residual = mean(m - (m / 5).max(1), m);
+        self.check_contained(&world)?;
+        let steps = k;
         let errs: Vec<f64> = curve
             .iter()
             .map(|r| (r.normal_stress_pa - sigma_t) / sigma_t)
@@ -965,14 +992,10 @@ impl PreparedSample {
             inertial_number: inertial,
             time_step_s: dt,
             shear_steps: steps,
-            peak_shear_stress_pa: peak,
-            peak_displacement_m: curve[ipk].shear_displacement_m,
-            residual_shear_stress_pa: residual,
-            peak_status: if rising {
-                PeakStatus::StillRising
-            } else {
-                PeakStatus::Peaked
-            },
+            peak_shear_stress_pa: peak.shear_stress_pa,
+            peak_displacement_m: curve[peak.index].shear_displacement_m,
+            residual_shear_stress_pa: peak.residual_pa,
+            peak_status: peak.status,
             normal_stress_error_max_rel: errs.iter().fold(0.0, |a: f64, e| a.max(e.abs())),
             normal_stress_error_mean_rel: errs.iter().sum::<f64>() / errs.len() as f64,
             curve,
@@ -1003,6 +1026,45 @@ impl PreparedSample {
                 first,
             }),
         }
+    }
+}
+
+/// The peak of a curve (module docs).
+struct Peak {
+    index: usize,
+    shear_stress_pa: f64,
+    residual_pa: f64,
+    status: PeakStatus,
+}
+
+fn read_peak(curve: &[ShearRecord]) -> Peak {
+    let (index, peak) = curve
+        .iter()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |(ib, b), (i, r)| {
+            if r.shear_stress_pa > b {
+                (i, r.shear_stress_pa)
+            } else {
+                (ib, b)
+            }
+        });
+    let m = curve.len();
+    let mean = |a: usize, b: usize| {
+        curve[a..b].iter().map(|r| r.shear_stress_pa).sum::<f64>() / (b - a).max(1) as f64
+    };
+    let tenth = (m / 10).max(1);
+    let rising = m < 2 * tenth
+        || (index >= m - tenth
+            && mean(m - tenth, m) - mean(m - 2 * tenth, m - tenth) > STILL_RISING_REL * peak);
+    Peak {
+        index,
+        shear_stress_pa: peak,
+        residual_pa: mean(m - (m / 5).max(1).min(m), m),
+        status: if rising {
+            PeakStatus::StillRising
+        } else {
+            PeakStatus::Peaked
+        },
     }
 }
 

@@ -27,13 +27,14 @@ const STRESSES_PA: [f64; 3] = [50e3, 100e3, 200e3];
 const MU_LOW: f64 = 0.2;
 const MU_HIGH: f64 = 0.6;
 
-/// 400 spheres; sheared to 10 % of L instead of the default 5 %: the peak comes at a
+/// 400 spheres; sheared to 10 % of L instead of the default 5 % (either extended to
+/// 15 % if still rising): the peak comes at a
 /// displacement set by the grain size (0.1–0.7 d̄ in these runs), so a box 8 d̄ long
 /// needs a larger fraction of its length than the benchmark's 15 d̄ box.
 fn small() -> DirectShearSettings {
     DirectShearSettings {
         particle_count: 400,
-        max_shear_displacement_fraction: 0.1,
+        shear_displacement_fraction: 0.1,
         ..DirectShearSettings::default()
     }
 }
@@ -191,6 +192,7 @@ fn strengths_at_known_mu_invert_back_within_the_grid_spacing() {
 fn a_curve_cut_before_its_peak_is_not_called_a_strength() {
     let s = DirectShearSettings {
         particle_count: 120,
+        shear_displacement_fraction: 0.001,
         max_shear_displacement_fraction: 0.002,
         records: 20,
         ..DirectShearSettings::default()
