@@ -5,6 +5,22 @@
 //! step, so divan's items/s is edge-updates per second.
 //!
 //! `cargo bench -p hydro`
+//!
+//! Measured 2026-12-14 on the shared 2-core machine with other engineers compiling (load
+//! average ~4), 113 185 edges, median of 3 runs of 400 samples (min–max of the 3 medians):
+//!
+//! | bench                  | threads | median step | edge-updates/s        |
+//! |------------------------|---------|-------------|-----------------------|
+//! | richards_step          | 1       | 2.57 ms     | 4.40e7 (4.13–4.58e7)  |
+//! | richards_step          | 2       | 2.69 ms     | 4.20e7 (3.88–4.79e7)  |
+//! | richards_step_sorted   | 1       | 2.43 ms     | 4.65e7 (3.86–5.65e7)  |
+//! | richards_step_sorted   | 2       | 2.03 ms     | 5.58e7 (5.35–5.81e7)  |
+//! | paper_step             | 1       | 2.31 ms     | 4.90e7 (4.06–5.03e7)  |
+//! | paper_step             | 2       | 2.33 ms     | 4.87e7 (4.77–4.91e7)  |
+//!
+//! The fastest 2-thread samples (1.0 ms, 1.1e8/s) show the scaling when the second core is
+//! free. Per-stage timers ([`hydro::HydroModel::timers`]) put ~60 % of a step in the node
+//! pass (two `powf` and a `sqrt` per node), ~20 % in the edge pass.
 
 use divan::counter::ItemsCount;
 use divan::Bencher;
@@ -122,19 +138,19 @@ fn bench_step(bencher: Bencher, threads: usize, shuffle: bool, law: FluxLaw) {
 }
 
 /// Richards law, shuffled numbering.
-#[divan::bench(args = [1, 2])]
+#[divan::bench(args = [1, 2], sample_count = 400)]
 fn richards_step(bencher: Bencher, threads: usize) {
     bench_step(bencher, threads, true, FluxLaw::default());
 }
 
 /// Paper law, shuffled numbering.
-#[divan::bench(args = [1, 2])]
+#[divan::bench(args = [1, 2], sample_count = 400)]
 fn paper_step(bencher: Bencher, threads: usize) {
     bench_step(bencher, threads, true, FluxLaw::Paper);
 }
 
 /// Richards law, lattice (spatially sorted) numbering.
-#[divan::bench(args = [1, 2])]
+#[divan::bench(args = [1, 2], sample_count = 400)]
 fn richards_step_sorted(bencher: Bencher, threads: usize) {
     bench_step(bencher, threads, false, FluxLaw::default());
 }
