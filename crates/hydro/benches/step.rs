@@ -19,8 +19,9 @@
 //! | paper_step             | 2       | 2.33 ms     | 4.87e7 (4.77–4.91e7)  |
 //!
 //! The fastest 2-thread samples (1.0 ms, 1.1e8/s) show the scaling when the second core is
-//! free. Per-stage timers ([`hydro::HydroModel::timers`]) put ~60 % of a step in the node
-//! pass (two `powf` and a `sqrt` per node), ~20 % in the edge pass.
+//! free. The per-stage timers ([`hydro::HydroModel::timers`]) of the column tool give
+//! ~63 ns per node (two `powf` and a `sqrt`) and ~3.5 ns per edge, so the node pass is
+//! about half of a step here.
 
 use divan::counter::ItemsCount;
 use divan::Bencher;
