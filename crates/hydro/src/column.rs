@@ -109,6 +109,9 @@ pub struct ColumnConfig {
     /// Largest implicit step, s (optional, default 3600).
     #[serde(default)]
     pub max_dt_s: Option<f64>,
+    /// Where the description came from (set by [`ColumnConfig::parse`]; named in errors).
+    #[serde(skip)]
+    pub source: String,
 }
 
 /// One CSV row.
@@ -142,10 +145,12 @@ pub struct ColumnOutput {
 impl ColumnConfig {
     /// Parses the RON text; `path` names the source in errors.
     pub fn parse(text: &str, path: &str) -> Result<Self, HydroError> {
-        ron::from_str(text).map_err(|e| HydroError::InvalidColumn {
+        let mut cfg: Self = ron::from_str(text).map_err(|e| HydroError::InvalidColumn {
             path: path.to_string(),
             reason: e.to_string(),
-        })
+        })?;
+        cfg.source = path.to_string();
+        Ok(cfg)
     }
 
     /// Reads and parses a RON file.
@@ -158,10 +163,12 @@ impl ColumnConfig {
     }
 
     fn err(&self, reason: String) -> HydroError {
-        HydroError::InvalidColumn {
-            path: "(column)".into(),
-            reason,
-        }
+        let path = if self.source.is_empty() {
+            "(in code)".to_string()
+        } else {
+            self.source.clone()
+        };
+        HydroError::InvalidColumn { path, reason }
     }
 
     /// Number of nodes L/Δz.

@@ -88,3 +88,50 @@ fn column_reproduces_erfc_with_the_same_d() {
     println!("column: max |θ − erfc| = {err:.3e}");
     assert!(err < 4e-3 * (T1 - T2), "max error {err}");
 }
+
+#[test]
+fn fixed_head_face_gives_the_dirichlet_erfc_solution() {
+    // Semi-infinite column held at θ_b on its top face (a fixed-head boundary link at half a
+    // spacing from the top node): θ = θ₀ + (θ_b − θ₀)·erfc(d/(2√(Dt))), d the depth below
+    // the face. Same spacing and time as above; the half-cell face distance is second-order
+    // accurate, so the same 4e-3·Δθ tolerance applies.
+    use hydro::{BoundaryKind, BoundaryLink};
+    let n = 60;
+    let net = OwnedNetwork::column(n, A, 1.0);
+    let soil = celia_soil();
+    let theta_b = soil.theta_of_head(-0.75);
+    let theta0 = 0.15;
+    for scheme in [Scheme::Explicit, Scheme::Implicit] {
+        let mut cfg = HydroConfig {
+            flux_law: FluxLaw::ConstantDiffusivity { d_m2_per_s: D },
+            ..Default::default()
+        };
+        cfg.implicit.initial_dt_s = 2.0;
+        cfg.implicit.max_dt_s = 2.0;
+        let mut m = HydroModel::new(&net, soil, &vec![theta0; n], cfg).unwrap();
+        m.add_boundary(BoundaryLink {
+            node: n - 1,
+            kind: BoundaryKind::FixedHead { h_m: -0.75 },
+            area_m2: 1.0,
+            distance_m: 0.5 * A,
+            face_height_m: n as f64 * A,
+        })
+        .unwrap();
+        let t = 2500.0;
+        m.advance(t, scheme).unwrap();
+        let mb = m.mass_balance();
+        assert!(
+            mb.relative_residual().abs() < 1e-13 && mb.boundary_in_m3 > 0.0,
+            "{mb}"
+        );
+        let err = (0..n)
+            .map(|k| {
+                let depth = (n as f64 - (k as f64 + 0.5)) * A;
+                let exact = theta0 + (theta_b - theta0) * erfc(depth / (2.0 * (D * t).sqrt()));
+                (m.theta()[k] - exact).abs()
+            })
+            .fold(0.0, f64::max);
+        println!("fixed-head face, {scheme:?}: max |θ − erfc| = {err:.3e}");
+        assert!(err < 4e-3 * (theta_b - theta0), "{scheme:?}: {err}");
+    }
+}
