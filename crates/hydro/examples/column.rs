@@ -30,7 +30,9 @@ fn main() -> anyhow::Result<()> {
     };
     let cfg = ColumnConfig::load(&input)?;
     let started = std::time::Instant::now();
-    let result = cfg.run()?;
+    let result = cfg
+        .run()
+        .with_context(|| format!("column {} failed", input.display()))?;
     let elapsed = started.elapsed();
     match &out {
         Some(path) => {

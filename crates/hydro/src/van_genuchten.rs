@@ -233,7 +233,8 @@ impl VanGenuchten {
                          Gu et al. (2022) (printed alpha, m, n = 1.76, 4.53, 0.22; 4.53 x 0.22 ~ 1, so one was \
                          derived from the other), load one of its two consistent readings: A: n = 4.53, \
                          m = 1 - 1/n = 0.779, or B: m = 0.22, n = 1/(1 - m) = 1.282 \
-                         (`VanGenuchtenParams::table1(Table1Reading::A | B)`)",
+                         (`VanGenuchtenParams::table1(Table1Reading::A | B)`; in a RON soil: `n: 4.53, m: None` or \
+                         `n: 1.282, m: Some(0.22)`)",
                     ));
                 }
                 m

@@ -86,3 +86,32 @@ fn a_flux_the_soil_cannot_take_is_ponding_and_runoff() {
     assert!((mb.rain_in_m3 - 0.72).abs() < 1e-12, "{mb}");
     assert!(mb.relative_residual().abs() < 1e-12);
 }
+
+#[test]
+fn table1_sample_takes_all_of_the_papers_rain_in_both_readings_and_refuses_the_printed_triple() {
+    let text =
+        include_str!("../../examples/table1_rain.ron").replace("spacing_m: 0.02", "spacing_m: 0.1");
+    for soil in ["n: 4.53, m: None", "n: 1.282, m: Some(0.22)"] {
+        let t = text.replace("n: 4.53, m: None", soil);
+        let out = ColumnConfig::parse(&t, "table1_rain.ron")
+            .unwrap()
+            .run()
+            .unwrap();
+        let mb = out.mass_balance;
+        // 1.4583e-6 m/s for 14 400 s; the sum over steps is exact to round-off.
+        assert!((mb.rain_in_m3 - 1.4583e-6 * 14_400.0).abs() < 1e-15, "{mb}");
+        assert_eq!(mb.runoff_m3, 0.0, "{soil}: {mb}");
+        assert!(out.first_runoff_s.is_none());
+        assert!(mb.relative_residual().abs() < 1e-12);
+    }
+    let printed = text.replace("n: 4.53, m: None", "n: 0.22, m: Some(4.53)");
+    let err = ColumnConfig::parse(&printed, "table1_rain.ron")
+        .unwrap()
+        .run()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("`m` = 4.53") && err.contains("`n: 1.282, m: Some(0.22)`"),
+        "{err}"
+    );
+}
