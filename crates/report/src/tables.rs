@@ -1,0 +1,310 @@
+//! Table 2, Table 3, the water balance and the timings as text (aligned columns, for
+//! the terminal) and as markdown (for `report.md`), from a [`Summary`].
+//!
+//! Undefined values (see [`crate::summary`]) are written `—`. Errors are signed,
+//! (simulated − field)/field × 100 %; the paper's printed errors are magnitudes and are
+//! shown as printed in their own column.
+
+use crate::summary::{ModelPressure, Summary};
+
+/// Column headers and cell rows of a table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// Header cells.
+    pub headers: Vec<String>,
+    /// Data rows, each as long as `headers`.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    /// Aligned plain text: a header line, a rule, the rows; numbers right-aligned.
+    pub fn to_text(&self) -> String {
+        let n = self.headers.len();
+        let mut w = vec![0usize; n];
+        for row in std::iter::once(&self.headers).chain(&self.rows) {
+            for (i, c) in row.iter().enumerate().take(n) {
+                w[i] = w[i].max(c.chars().count());
+            }
+        }
+        let line = |row: &[String]| {
+            let cells: Vec<String> = (0..n)
+                .map(|i| {
+                    let c = row.get(i).map(String::as_str).unwrap_or("");
+                    let pad = w[i].saturating_sub(c.chars().count());
+                    if i == 0 {
+                        format!("{c}{}", " ".repeat(pad))
+                    } else {
+                        format!("{}{c}", " ".repeat(pad))
+                    }
+                })
+                .collect();
+            cells.join("  ").trim_end().to_string()
+        };
+        let mut out = line(&self.headers);
+        out.push('\n');
+        out.push_str(&"-".repeat(w.iter().sum::<usize>() + 2 * n.saturating_sub(1)));
+        out.push('\n');
+        for r in &self.rows {
+            out.push_str(&line(r));
+            out.push('\n');
+        }
+        out
+    }
+
+    /// A GitHub-flavoured markdown table; the first column left-aligned, the others right.
+    pub fn to_markdown(&self) -> String {
+        let esc = |c: &str| c.replace('|', "\\|");
+        let mut out = format!(
+            "| {} |\n",
+            self.headers
+                .iter()
+                .map(|h| esc(h))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+        let rule: Vec<&str> = (0..self.headers.len())
+            .map(|i| if i == 0 { ":---" } else { "---:" })
+            .collect();
+        out.push_str(&format!("| {} |\n", rule.join(" | ")));
+        for r in &self.rows {
+            out.push_str(&format!(
+                "| {} |\n",
+                r.iter().map(|c| esc(c)).collect::<Vec<_>>().join(" | ")
+            ));
+        }
+        out
+    }
+}
+
+/// `v` with `decimals` decimals, `—` when undefined.
+pub fn cell(v: Option<f64>, decimals: usize) -> String {
+    match v {
+        Some(x) if x.is_finite() => format!("{x:.decimals$}"),
+        _ => "—".to_string(),
+    }
+}
+
+/// A signed value with an explicit `+`, `—` when undefined.
+pub fn signed_cell(v: Option<f64>, decimals: usize) -> String {
+    match v {
+        Some(x) if x.is_finite() => format!("{x:+.decimals$}"),
+        _ => "—".to_string(),
+    }
+}
+
+/// A pressure: 5 decimals for the paper's small unitless numbers, 2 for Pa.
+fn pressure_cell(v: Option<f64>) -> String {
+    match v {
+        Some(x) if x.is_finite() && x.abs() >= 1000.0 => format!("{x:.2}"),
+        other => cell(other, 5),
+    }
+}
+
+/// Table 2: water content at the end of the 27 April rain, %.
+pub fn table2(summary: &Summary) -> Table {
+    let headers = [
+        "point",
+        "initial %",
+        "field %",
+        "simulated %",
+        "error %",
+        "paper sim. %",
+        "paper error %",
+        "paper printed |error| %",
+    ];
+    let rows = summary
+        .water_content
+        .iter()
+        .map(|p| {
+            vec![
+                format!("No. {}", p.point),
+                cell(Some(p.initial_pct), 2),
+                cell(Some(p.field_pct), 2),
+                cell(p.simulated_pct, 2),
+                signed_cell(p.relative_error_pct, 2),
+                cell(Some(p.paper_pct), 2),
+                signed_cell(p.paper_relative_error_pct, 2),
+                cell(p.paper_printed_error_pct, 2),
+            ]
+        })
+        .collect();
+    Table {
+        headers: headers.iter().map(|s| s.to_string()).collect(),
+        rows,
+    }
+}
+
+fn model_rows(m: &ModelPressure) -> Vec<Vec<String>> {
+    let mut rows = vec![vec![
+        format!("{}: this run (Pa)", m.name),
+        pressure_cell(m.start),
+        pressure_cell(m.peak),
+        pressure_cell(m.rise),
+        cell(m.rise_fraction.map(|f| 100.0 * f), 4),
+        signed_cell(m.rise_relative_error_pct, 2),
+        "—".to_string(),
+        "—".to_string(),
+    ]];
+    if let Some(p) = &m.paper {
+        rows.push(vec![
+            format!("{}: paper", m.name),
+            pressure_cell(Some(p.start)),
+            pressure_cell(Some(p.peak)),
+            pressure_cell(Some(p.rise)),
+            cell(p.rise_fraction.map(|f| 100.0 * f), 4),
+            signed_cell(p.rise_relative_error_pct, 2),
+            signed_cell(p.difference_relative_error_pct, 2),
+            cell(p.printed_error_pct, 2),
+        ]);
+    }
+    rows
+}
+
+/// Table 3: retaining-wall pressure on 12 May 2022, the field, each run and the paper's
+/// simulation of the same model.
+pub fn table3(summary: &Summary) -> Table {
+    let headers = [
+        "series",
+        "start",
+        "peak",
+        "rise",
+        "rise / start %",
+        "error on rise/start %",
+        "paper's error on rise %",
+        "paper printed |error| %",
+    ];
+    let f = &summary.earth_pressure.field;
+    let mut rows = vec![vec![
+        "field (monitored, unit not stated)".to_string(),
+        pressure_cell(Some(f.start)),
+        pressure_cell(Some(f.peak)),
+        pressure_cell(Some(f.rise)),
+        cell(f.rise_fraction.map(|x| 100.0 * x), 4),
+        "—".to_string(),
+        "—".to_string(),
+        "—".to_string(),
+    ]];
+    for m in &summary.earth_pressure.models {
+        rows.extend(model_rows(m));
+    }
+    Table {
+        headers: headers.iter().map(|s| s.to_string()).collect(),
+        rows,
+    }
+}
+
+/// The water balance of every run, m³.
+pub fn mass_balance(summary: &Summary) -> Table {
+    let headers = [
+        "run",
+        "rain in m³",
+        "storage change m³",
+        "runoff m³",
+        "boundary out m³",
+        "closure (relative)",
+    ];
+    let rows = summary
+        .runs
+        .iter()
+        .map(|r| {
+            let m = &r.mass_balance;
+            vec![
+                format!("{} / {}", r.scenario, r.model),
+                cell(Some(m.rain_in_m3), 4),
+                cell(Some(m.storage_change_m3), 4),
+                cell(Some(m.runoff_m3), 4),
+                cell(Some(m.boundary_out_m3), 4),
+                match m.closure_relative {
+                    c if c.is_finite() => format!("{c:.2e}"),
+                    _ => "—".to_string(),
+                },
+            ]
+        })
+        .collect();
+    Table {
+        headers: headers.iter().map(|s| s.to_string()).collect(),
+        rows,
+    }
+}
+
+/// Equilibrium of every run: settle, relaxations not reached, friction clamps.
+pub fn equilibrium(summary: &Summary) -> Table {
+    let headers = [
+        "run",
+        "particles",
+        "settle reached",
+        "relaxations",
+        "not reached",
+        "friction clamped",
+        "equilibrium",
+    ];
+    let rows = summary
+        .runs
+        .iter()
+        .map(|r| {
+            vec![
+                format!("{} / {}", r.scenario, r.model),
+                r.particles.to_string(),
+                if r.settle_reached { "yes" } else { "no" }.to_string(),
+                r.relaxations.to_string(),
+                r.relaxations_not_reached.to_string(),
+                r.friction_clamped.to_string(),
+                match (r.equilibrium_reached, r.stopped_early) {
+                    (true, false) => "reached",
+                    (true, true) => "reached (stopped early)",
+                    (false, false) => "NOT reached",
+                    (false, true) => "NOT reached (stopped early)",
+                }
+                .to_string(),
+            ]
+        })
+        .collect();
+    Table {
+        headers: headers.iter().map(|s| s.to_string()).collect(),
+        rows,
+    }
+}
+
+/// Wall-clock seconds per stage of every run.
+pub fn timings(summary: &Summary) -> Table {
+    let headers = [
+        "run",
+        "build s",
+        "settle s",
+        "hydro s",
+        "mechanics s",
+        "dem neighbours s",
+        "dem contacts s",
+        "dem forces s",
+        "dem integration s",
+        "total s",
+    ];
+    let rows = summary
+        .runs
+        .iter()
+        .map(|r| {
+            let t = &r.timings;
+            let mut row = vec![format!("{} / {}", r.scenario, r.model)];
+            row.extend(
+                [
+                    t.build_s,
+                    t.settle_s,
+                    t.hydro_s,
+                    t.mechanics_s,
+                    t.dem_neighbours_s,
+                    t.dem_contacts_s,
+                    t.dem_forces_s,
+                    t.dem_integration_s,
+                    t.total_s,
+                ]
+                .iter()
+                .map(|&v| cell(Some(v), 2)),
+            );
+            row
+        })
+        .collect();
+    Table {
+        headers: headers.iter().map(|s| s.to_string()).collect(),
+        rows,
+    }
+}

@@ -1,0 +1,8 @@
+//! The report crate's one integration-test binary: hand-built run records (no DEM run)
+//! checked against hand-computed numbers, and the files written read back.
+
+mod charts;
+mod fixtures;
+mod paper_data;
+mod summary;
+mod tables;
