@@ -39,6 +39,10 @@ pub(crate) struct PairForce {
     pub f_i: DVec3,
     pub t_i: DVec3,
     pub t_j: DVec3,
+    /// Unit normal from i to j.
+    pub n: DVec3,
+    /// Normal force magnitude F_n (N, may be negative with damping).
+    pub fn_mag: f64,
 }
 
 /// Rotates a stored shear displacement onto the tangent plane of `n`, keeping its
@@ -114,7 +118,38 @@ pub(crate) fn pair_force(
         f_i,
         t_i: lic * nxf,
         t_j: ljc * nxf,
+        n,
+        fn_mag,
     })
+}
+
+/// The rolling-resistance moment on the body that rotates at `w_rel` relative to the
+/// other (j relative to i for a pair; the particle relative to the wall), for a
+/// contact of normal `n`, normal force `fn_mag`, effective radius `rbar` (m), shear
+/// stiffness `ks` (N/m) and coefficient `mu_r`; `roll` is the stored moment (N·m),
+/// updated. The other body feels the opposite moment.
+#[inline(always)]
+pub(crate) fn rolling_moment(
+    ks: f64,
+    mu_r: f64,
+    rbar: f64,
+    n: DVec3,
+    fn_mag: f64,
+    w_rel: DVec3,
+    dt: f64,
+    roll: &mut DVec3,
+) -> DVec3 {
+    let kr = ks * rbar * rbar;
+    let dtheta = w_rel * dt;
+    let bend = dtheta - dtheta.dot(n) * n;
+    let mut m = rotate_shear(*roll, n) - kr * bend;
+    let limit = mu_r * rbar * fn_mag.max(0.0);
+    let m2 = m.length_squared();
+    if m2 > limit * limit {
+        m *= limit / m2.sqrt();
+    }
+    *roll = m;
+    m
 }
 
 #[cfg(test)]

@@ -31,13 +31,17 @@
 //! F = F_n n + F_s,   T = (q − x) × F,   force on the wall: −F
 //! ```
 //!
+//! **Rolling resistance** (when the model has μ_r > 0): the moment of
+//! `contact_sphere_sphere.rs` with R̄ = r, the particle's rotation relative to the
+//! (non-rotating) wall, and the wall's k_s.
+//!
 //! **History.** A contact keeps its shear displacement while it stays on the same
 //! facet; when it moves to another facet of the same wall whose normal differs by less
 //! than about 18° (n·n' > 0.95: rolling across a tessellated surface), it inherits the
 //! displacement of the contact it replaces.
 
 use crate::closest_point_triangle::{closest_point_on_triangle, TriangleFeature};
-use crate::contact_sphere_sphere::rotate_shear;
+use crate::contact_sphere_sphere::{rolling_moment, rotate_shear};
 use crate::params::FrictionRule;
 use crate::wall::TriMeshWall;
 use glam::DVec3;
@@ -57,6 +61,8 @@ pub(crate) struct WallContact {
     pub overlap: f64,
     /// Shear displacement, m.
     pub shear: DVec3,
+    /// Rolling-resistance moment on the particle, N·m.
+    pub roll: DVec3,
     /// Force on the particle in the last step, N.
     pub force: DVec3,
 }
@@ -203,6 +209,7 @@ pub(crate) fn detect(
             normal,
             overlap: r - dist,
             shear: DVec3::ZERO,
+            roll: DVec3::ZERO,
             force: DVec3::ZERO,
         });
     }
@@ -215,6 +222,7 @@ pub(crate) fn detect(
             if k < used.len() && !used[k] {
                 used[k] = true;
                 c.shear = prev[k].shear;
+                c.roll = prev[k].roll;
             }
         }
     }
@@ -234,6 +242,7 @@ pub(crate) fn detect(
         if let Some(k) = best {
             used[k] = true;
             c.shear = prev[k].shear;
+            c.roll = prev[k].roll;
         }
     }
 }
@@ -250,6 +259,8 @@ pub(crate) fn wall_force(
     mu_particle: f64,
     wall: &TriMeshWall,
     rule: FrictionRule,
+    mu_r: f64,
+    radius: f64,
     dt: f64,
 ) -> (DVec3, DVec3) {
     let n = c.normal;
@@ -272,7 +283,11 @@ pub(crate) fn wall_force(
     c.shear = u;
     let f = fn_mag * n - m.ks_n_per_m * u;
     c.force = f;
-    (f, lever.cross(f))
+    let mut t = lever.cross(f);
+    if mu_r != 0.0 {
+        t += rolling_moment(m.ks_n_per_m, mu_r, radius, n, fn_mag, w, dt, &mut c.roll);
+    }
+    (f, t)
 }
 
 #[cfg(test)]

@@ -33,6 +33,9 @@ pub(crate) struct NeighbourList {
     pub j: Vec<u32>,
     /// Shear displacement of each entry's contact, m (zero when not touching).
     pub shear: Vec<DVec3>,
+    /// Rolling-resistance moment of each entry's contact, N·m; empty when the model
+    /// has no rolling resistance.
+    pub roll: Vec<DVec3>,
     /// Positions when built, m.
     pub ref_pos: Vec<DVec3>,
     /// Wall offsets when built, m.
@@ -72,7 +75,14 @@ impl NeighbourList {
     }
 
     /// Rebuilds the lists for the current positions, carrying shear histories over.
-    pub fn rebuild(&mut self, pos: &[DVec3], radius: &[f64], walls: &[TriMeshWall], skin: f64) {
+    pub fn rebuild(
+        &mut self,
+        pos: &[DVec3],
+        radius: &[f64],
+        walls: &[TriMeshWall],
+        skin: f64,
+        rolling: bool,
+    ) {
         let n = pos.len();
         let grid = CellGrid::new(pos, radius, skin);
         let old = std::mem::take(self);
@@ -81,7 +91,7 @@ impl NeighbourList {
             .map(|b| {
                 let lo = b * BUILD_BLOCK;
                 let hi = (lo + BUILD_BLOCK).min(n);
-                build_block(lo..hi, pos, radius, walls, skin, &grid, &old)
+                build_block(lo..hi, pos, radius, walls, skin, &grid, &old, rolling)
             })
             .collect();
         let mut start = Vec::with_capacity(n + 1);
@@ -90,6 +100,7 @@ impl NeighbourList {
         let total_w: usize = blocks.iter().map(|b| b.wall_cand.len()).sum();
         let mut j = Vec::with_capacity(total);
         let mut shear = Vec::with_capacity(total);
+        let mut roll = Vec::with_capacity(if rolling { total } else { 0 });
         let mut wall_cand = Vec::with_capacity(total_w);
         start.push(0u32);
         wall_start.push(0u32);
@@ -100,6 +111,7 @@ impl NeighbourList {
             wall_start.extend(b.wall_row_end.iter().map(|e| wbase + e));
             j.extend_from_slice(&b.j);
             shear.extend_from_slice(&b.shear);
+            roll.extend_from_slice(&b.roll);
             wall_cand.extend_from_slice(&b.wall_cand);
         }
         let (bounds, chunk_of) = cut_chunks(&start, &wall_start);
@@ -107,6 +119,7 @@ impl NeighbourList {
             start,
             j,
             shear,
+            roll,
             ref_pos: pos.to_vec(),
             ref_wall_offset: walls.iter().map(|w| w.offset).collect(),
             skin,
@@ -123,6 +136,7 @@ struct Block {
     row_end: Vec<u32>,
     j: Vec<u32>,
     shear: Vec<DVec3>,
+    roll: Vec<DVec3>,
     wall_row_end: Vec<u32>,
     wall_cand: Vec<(u16, u32)>,
 }
@@ -135,15 +149,18 @@ fn build_block(
     skin: f64,
     grid: &CellGrid,
     old: &NeighbourList,
+    rolling: bool,
 ) -> Block {
     let mut b = Block {
         row_end: Vec::with_capacity(range.len()),
         j: Vec::with_capacity(range.len() * 8),
         shear: Vec::with_capacity(range.len() * 8),
+        roll: Vec::new(),
         wall_row_end: Vec::with_capacity(range.len()),
         wall_cand: Vec::new(),
     };
     let old_ok = old.valid && old.start.len() == pos.len() + 1;
+    let old_roll = old_ok && old.roll.len() == old.j.len();
     let mut tris = Vec::new();
     for i in range {
         let row0 = b.j.len();
@@ -158,24 +175,32 @@ fn build_block(
             }
         });
         b.j[row0..].sort_unstable();
-        // Carry shear histories over by merging the sorted old and new rows.
+        // Carry histories over by merging the sorted old and new rows.
         if old_ok {
             let (o0, o1) = (old.start[i] as usize, old.start[i + 1] as usize);
-            let (oj, os) = (&old.j[o0..o1], &old.shear[o0..o1]);
+            let oj = &old.j[o0..o1];
             let mut k = 0;
             for e in row0..b.j.len() {
                 let jj = b.j[e];
                 while k < oj.len() && oj[k] < jj {
                     k += 1;
                 }
-                b.shear.push(if k < oj.len() && oj[k] == jj {
-                    os[k]
-                } else {
-                    DVec3::ZERO
-                });
+                let same = k < oj.len() && oj[k] == jj;
+                b.shear
+                    .push(if same { old.shear[o0 + k] } else { DVec3::ZERO });
+                if rolling {
+                    b.roll.push(if same && old_roll {
+                        old.roll[o0 + k]
+                    } else {
+                        DVec3::ZERO
+                    });
+                }
             }
         } else {
             b.shear.resize(b.j.len(), DVec3::ZERO);
+            if rolling {
+                b.roll.resize(b.j.len(), DVec3::ZERO);
+            }
         }
         b.row_end.push(b.j.len() as u32);
         // Wall candidates.

@@ -61,6 +61,12 @@ pub struct ContactModel {
     pub normal_damping_ratio: f64,
     /// How μ of a contact is formed. Default [`FrictionRule::Minimum`].
     pub friction_rule: FrictionRule,
+    /// Rolling resistance coefficient μ_r (dimensionless, ≥ 0). Default 0: none.
+    /// As PFC's `rrlinear`: a moment M_r ← R(M_r) − k_r Δθ_b with k_r = k_s R̄²,
+    /// R̄ = rᵢrⱼ/(rᵢ + rⱼ) (r for a wall contact), Δθ_b the relative bend rotation of
+    /// the step, and |M_r| ≤ μ_r R̄ max(F_n, 0). Spheres without it roll down any
+    /// slope; geomechanical slopes of spheres need it.
+    pub rolling_resistance: f64,
 }
 
 impl ContactModel {
@@ -72,6 +78,7 @@ impl ContactModel {
             ks_n_per_m,
             normal_damping_ratio: 0.0,
             friction_rule: FrictionRule::Minimum,
+            rolling_resistance: 0.0,
         }
     }
 
@@ -85,6 +92,14 @@ impl ContactModel {
                 field: "normal_damping_ratio",
                 value: z,
                 expected: "a damping ratio in [0, 1)",
+            });
+        }
+        let r = self.rolling_resistance;
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(DemError::InvalidContactParameter {
+                field: "rolling_resistance",
+                value: r,
+                expected: "a finite coefficient >= 0",
             });
         }
         Ok(())

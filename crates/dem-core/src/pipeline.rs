@@ -26,7 +26,7 @@
 //! order. Every sum is therefore taken in the same order whatever the number of
 //! threads: results are **bitwise identical on 1 and on N threads**.
 
-use crate::contact_sphere_sphere::{pair_force, PairLaw};
+use crate::contact_sphere_sphere::{pair_force, rolling_moment, PairLaw};
 use crate::contact_sphere_trimesh::{self, detect, Hit, WallContact};
 use crate::error::StepError;
 use crate::integrate::{integrate_block, BlockStats, IntegrateInput, BLOCK};
@@ -125,7 +125,9 @@ impl World {
         if self.list.needs_rebuild(max_disp2, &self.walls) {
             let skin = self.skin();
             let p = &self.particles;
-            self.list.rebuild(&p.position, &p.radius, &self.walls, skin);
+            let rolling = self.model.rolling_resistance != 0.0;
+            self.list
+                .rebuild(&p.position, &p.radius, &self.walls, skin, rolling);
             self.counters.rebuilds += 1;
             let chunks = self.list.chunk_count();
             let sc = &mut self.scratch.chunks;
@@ -200,6 +202,7 @@ impl World {
             dt: self.params.dt_s,
         };
         let rule = self.model.friction_rule;
+        let mu_r = self.model.rolling_resistance;
         let dt = self.params.dt_s;
         let list = &mut self.list;
         let p = &mut self.particles;
@@ -216,6 +219,13 @@ impl World {
         let forces = split_by(&mut p.force, &bounds);
         let torques = split_by(&mut p.torque, &bounds);
         let shears = split_by(&mut list.shear, &entry_bounds);
+        let rolling = mu_r != 0.0;
+        let mut rolls = if rolling {
+            split_by(&mut list.roll, &entry_bounds)
+        } else {
+            Vec::new()
+        };
+        rolls.resize_with(bounds.len() - 1, || &mut []);
         let wcs = split_by(&mut self.wall_contacts, &wall_bounds);
         let (pos, vel, ang, rad, mass, fric) = (
             &p.position,
@@ -231,9 +241,10 @@ impl World {
             .zip(torques)
             .zip(shears)
             .zip(wcs)
+            .zip(rolls)
             .zip(self.scratch.chunks.par_iter_mut())
             .enumerate()
-            .for_each(|(c, ((((f, t), shear), wc), sc))| {
+            .for_each(|(c, (((((f, t), shear), wc), roll), sc))| {
                 let (a, b) = (bounds[c], bounds[c + 1]);
                 f.fill(DVec3::ZERO);
                 t.fill(DVec3::ZERO);
@@ -254,6 +265,8 @@ impl World {
                         fric[i],
                         &walls[contact.wall as usize],
                         rule,
+                        mu_r,
+                        rad[i],
                         dt,
                     );
                     f[i - a] += fw;
@@ -282,17 +295,36 @@ impl World {
                             || mass[i] * mass[j] / (mass[i] + mass[j]),
                             &mut shear[e - e_base],
                         ) else {
+                            if rolling {
+                                roll[e - e_base] = DVec3::ZERO;
+                            }
                             continue;
                         };
+                        let (mut t_i, mut t_j) = (pf.t_i, pf.t_j);
+                        if rolling {
+                            let rj = rad[j];
+                            let m = rolling_moment(
+                                law.ks,
+                                mu_r,
+                                ri * rj / (ri + rj),
+                                pf.n,
+                                pf.fn_mag,
+                                ang[j] - wi,
+                                dt,
+                                &mut roll[e - e_base],
+                            );
+                            t_i -= m;
+                            t_j += m;
+                        }
                         fi += pf.f_i;
-                        ti += pf.t_i;
+                        ti += t_i;
                         force_sum += pf.f_i.length();
                         contacts += 1;
                         if j < b {
                             f[j - a] -= pf.f_i;
-                            t[j - a] += pf.t_j;
+                            t[j - a] += t_j;
                         } else {
-                            sc.deferred[chunk_of[j] as usize].push((j as u32, -pf.f_i, pf.t_j));
+                            sc.deferred[chunk_of[j] as usize].push((j as u32, -pf.f_i, t_j));
                         }
                     }
                     f[i - a] += fi;

@@ -9,6 +9,7 @@ mod impact;
 mod incline;
 mod mesh_walls;
 mod properties;
+mod rolling;
 mod sliding;
 mod threads;
 mod time_step;

@@ -19,7 +19,16 @@ fn cloud() -> impl Strategy<Value = Vec<(DVec3, f64, DVec3)>> {
 }
 
 fn world_of(c: &[(DVec3, f64, DVec3)], shift: DVec3) -> World {
-    let mut w = dynamic_world(0.1);
+    // Viscous damping and rolling resistance on, so that every moment term is exercised.
+    let mut m = dem_core::ContactModel::linear(K, K);
+    m.normal_damping_ratio = 0.1;
+    m.rolling_resistance = 0.1;
+    let p = dem_core::IntegrationParameters {
+        gravity_m_per_s2: DVec3::ZERO,
+        local_damping: 0.0,
+        ..dem_core::IntegrationParameters::default()
+    };
+    let mut w = World::new(m, p).unwrap();
     for &(x, r, v) in c {
         let i = w.add_particle(sphere(x + shift, r, 0.4)).unwrap();
         w.set_velocity(i, v).unwrap();

@@ -5,9 +5,9 @@ use crate::common::*;
 use dem_core::{DVec3, World};
 
 fn lattice() -> World {
-    let mut w = dynamic_world(0.0);
-    w.set_gravity(DVec3::new(0.0, 0.0, -9.81)).unwrap();
-    w.set_local_damping(0.7).unwrap();
+    let mut m = dem_core::ContactModel::linear(K, K);
+    m.rolling_resistance = 0.2;
+    let mut w = World::new(m, dem_core::IntegrationParameters::default()).unwrap();
     w.add_wall(grid_floor(6.0, 8, material(0.5, 0.0))).unwrap();
     let mut k = 0u32;
     for iz in 0..10 {
