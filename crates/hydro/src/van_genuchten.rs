@@ -144,6 +144,12 @@ pub struct VanGenuchten {
     k_at_se_max_m_per_s: f64,
     /// m = 1 − 1/n holds (to round-off).
     mualem_constraint: bool,
+    /// 1/m, 1/n, 1/(θs − θr), 1/α (m) and 1/(α n m (θs − θr)) (m), precomputed.
+    inv_m: f64,
+    inv_n: f64,
+    inv_dtheta: f64,
+    inv_alpha_m: f64,
+    inv_dh_scale: f64,
 }
 
 /// Hydraulic state of one node: everything the flux laws and step limits need, computed
@@ -264,6 +270,11 @@ impl VanGenuchten {
             seg_c_m: 0.0,
             k_at_se_max_m_per_s: 0.0,
             mualem_constraint: (m - (1.0 - 1.0 / p.n)).abs() <= 4.0 * f64::EPSILON,
+            inv_m: 1.0 / m,
+            inv_n: 1.0 / p.n,
+            inv_dtheta: 1.0 / (p.theta_s - p.theta_r),
+            inv_alpha_m: 1.0 / p.alpha_per_m,
+            inv_dh_scale: 1.0 / (p.alpha_per_m * p.n * m * (p.theta_s - p.theta_r)),
         };
         soil.se_min = soil.se_of_suction(DEFAULT_SUCTION_CAP_M);
         soil.set_saturated_segment();
@@ -367,7 +378,7 @@ impl VanGenuchten {
     /// Effective saturation of θ, clamped to [0, 1].
     #[inline]
     pub fn effective_saturation(&self, theta: f64) -> f64 {
-        ((theta - self.theta_r) / (self.theta_s - self.theta_r)).clamp(0.0, 1.0)
+        ((theta - self.theta_r) * self.inv_dtheta).clamp(0.0, 1.0)
     }
 
     /// Water content θ(h) of eq. 9 (h in m; θs for h ≥ 0; suction beyond the cap counts as
@@ -404,8 +415,9 @@ impl VanGenuchten {
         if se >= self.se_max {
             return self.segment_head_m(se - self.se_max);
         }
-        let x = se.powf(-1.0 / self.m);
-        -((x - 1.0).powf(1.0 / self.n) / self.alpha_per_m).min(self.suction_cap_m)
+        // The same operations as `hydraulics`, so both give bitwise the same head.
+        let x = 1.0 / se.powf(self.inv_m);
+        -((x - 1.0).powf(self.inv_n) * self.inv_alpha_m).min(self.suction_cap_m)
     }
 
     /// Mualem conductivity K(θ), m/s.
@@ -458,7 +470,7 @@ impl VanGenuchten {
     #[inline]
     pub fn hydraulics(&self, theta: f64) -> Hydraulics {
         let dth = self.theta_s - self.theta_r;
-        let se_raw = ((theta - self.theta_r) / dth).clamp(0.0, 1.0);
+        let se_raw = ((theta - self.theta_r) * self.inv_dtheta).clamp(0.0, 1.0);
         if se_raw >= self.se_max {
             // Saturated segment: quadratic h, straight K, to (Se = 1, h = 0, K = Ks).
             let w = 1.0 - self.se_max;
@@ -471,31 +483,41 @@ impl VanGenuchten {
                 dk_dtheta_m_per_s: (self.ks_m_per_s - self.k_at_se_max_m_per_s) / (w * dth),
             };
         }
-        let inv_m = 1.0 / self.m;
         // Derivatives at Se clamped to the suction cap.
         let se = se_raw.max(self.se_min);
-        let y = se.powf(inv_m); // Se^(1/m)
+        let y = se.powf(self.inv_m); // Se^(1/m)
         let x = 1.0 / y; // Se^(-1/m)
         let xm1 = x - 1.0;
-        let p = xm1.powf(1.0 / self.n); // (x-1)^(1/n) = α|h|
-        let one_minus_y = 1.0 - y;
-        // (1 - y)^m; with m = 1 - 1/n it equals Se·(x - 1)/p (since 1 - y = (x - 1)/x,
-        // x^(-m) = Se and (x - 1)^m = (x - 1)/p), which saves a power in the hot loop.
-        let q = if self.mualem_constraint {
-            se * xm1 / p
+        let p = xm1.powf(self.inv_n); // (x-1)^(1/n) = α|h|
+        let inv_se = 1.0 / se;
+        let sq = se.sqrt();
+        let (q, dk_dse) = if self.mualem_constraint {
+            // With m = 1 - 1/n: 1 - y = (x - 1)/x, x^(-m) = Se and (x - 1)^m = (x - 1)/p, so
+            // (1 - y)^m = Se·(x - 1)/p and (1 - y)^(m-1)·y/Se = 1/p: one power fewer.
+            let inv_p = 1.0 / p;
+            let q = se * xm1 * inv_p;
+            let f = 1.0 - q;
+            (
+                q,
+                self.ks_m_per_s * (0.5 * f * f * sq * inv_se + 2.0 * f * sq * inv_p),
+            )
         } else {
-            one_minus_y.powf(self.m)
+            let one_minus_y = 1.0 - y;
+            let q = one_minus_y.powf(self.m);
+            let f = 1.0 - q;
+            (
+                q,
+                self.ks_m_per_s
+                    * (0.5 * f * f * sq * inv_se + 2.0 * f * sq * (q / one_minus_y) * y * inv_se),
+            )
         };
         let f = 1.0 - q;
-        let sq = se.sqrt();
-        let dh_dtheta_m = x * p / (xm1 * self.alpha_per_m * self.n * self.m * dth * se);
-        let dk_dse =
-            self.ks_m_per_s * (0.5 * f * f / sq + 2.0 * f * sq * (q / one_minus_y) * y / se);
+        let dh_dtheta_m = x * p * inv_se * self.inv_dh_scale / xm1;
         let (h_m, k_m_per_s) = if se_raw <= self.se_min {
             (-self.suction_cap_m, self.conductivity_m_per_s(theta))
         } else {
             (
-                -(p / self.alpha_per_m).min(self.suction_cap_m),
+                -(p * self.inv_alpha_m).min(self.suction_cap_m),
                 self.ks_m_per_s * sq * f * f,
             )
         };
@@ -503,7 +525,7 @@ impl VanGenuchten {
             h_m,
             k_m_per_s,
             dh_dtheta_m,
-            dk_dtheta_m_per_s: dk_dse / dth,
+            dk_dtheta_m_per_s: dk_dse * self.inv_dtheta,
         }
     }
 }
