@@ -12,7 +12,9 @@
 //!    the network from the new contacts (θ is kept).
 //! 5. A relaxation that runs out of steps is recorded as not in equilibrium, and the
 //!    record's `equilibrium_reached` is false: no quasi-static answer that did not
-//!    converge is passed off as one. An instability is an error.
+//!    converge is passed off as one. An instability while settling is an error; one
+//!    during the rain ends the run with the record so far and the diagnosis in its
+//!    `failure`.
 //!
 //! The progress callback may stop the run (Ctrl-C): the record then holds what was
 //! done, with `stopped_early` set.
@@ -308,6 +310,7 @@ pub fn run(
         mean_theta: Vec::new(),
         friction_clamped: 0,
         stopped_early: false,
+        failure: None,
         mass_balance: MassBalanceRecord::default(),
         timings: Timings {
             build_s: built.build_s,
@@ -382,13 +385,20 @@ pub fn run(
             apply(world, &theta, &mut clamp)?;
         }
         world.external_forces_mut().copy_from_slice(&seepage);
-        let out = world
-            .relax_to_equilibrium(nu.equilibrium_ratio, nu.max_relax_steps, 100)
-            .map_err(|source| ScenarioError::Unstable {
-                file: f.into(),
-                phase: format!("the interval ending at t = {t} s"),
-                source,
-            })?;
+        let out = match world.relax_to_equilibrium(nu.equilibrium_ratio, nu.max_relax_steps, 100) {
+            Ok(out) => out,
+            Err(source) => {
+                // The slope blew up: keep the record so far, and say why it stops.
+                let e = ScenarioError::Unstable {
+                    file: f.into(),
+                    phase: format!("the interval ending at t = {t} s"),
+                    source,
+                };
+                rec.failure = Some(e.to_string());
+                rec.equilibrium_reached = false;
+                break;
+            }
+        };
         mech_s += tm.elapsed().as_secs_f64();
         rec.relaxations.push(relax_record(&out));
         rec.equilibrium_reached &= out.reached();

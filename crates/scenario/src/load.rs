@@ -146,6 +146,14 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             "must be a finite number >= 0",
         ));
     }
+    if !(m.rolling_resistance.is_finite() && m.rolling_resistance >= 0.0) {
+        return Err(ScenarioError::invalid(
+            f,
+            "mechanics.rolling_resistance",
+            m.rolling_resistance,
+            "must be a finite number >= 0 (0 switches it off)",
+        ));
+    }
     fraction(f, "mechanics.local_damping", m.local_damping, false)?;
     if !(m.time_step_safety > 0.0 && m.time_step_safety <= 1.0) {
         return Err(ScenarioError::invalid(

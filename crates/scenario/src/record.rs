@@ -128,6 +128,10 @@ pub struct RunRecord {
     /// True when the caller stopped the run before its end (the series stop there).
     #[serde(default)]
     pub stopped_early: bool,
+    /// Why the run ended before its duration, when the mechanics became unstable (the
+    /// series stop at the last good state).
+    #[serde(default)]
+    pub failure: Option<String>,
     /// The water balance.
     pub mass_balance: MassBalanceRecord,
     /// Wall-clock times.

@@ -133,6 +133,9 @@ pub struct Mechanics {
     pub ks_n_per_m: f64,
     /// Friction of the bed and walls. Default 0.5.
     pub wall_friction: f64,
+    /// Rolling resistance coefficient μ_r (dem-core's `rrlinear`). Default 0 (the
+    /// paper names none); spheres without it roll down any slope.
+    pub rolling_resistance: f64,
     /// Local damping α. Default 0.7.
     pub local_damping: f64,
     /// Time step as a fraction of the critical step. Default 0.2.
@@ -146,6 +149,7 @@ impl Default for Mechanics {
             kn_n_per_m: 5e7,
             ks_n_per_m: 5e7,
             wall_friction: 0.5,
+            rolling_resistance: 0.0,
             local_damping: 0.7,
             time_step_safety: 0.2,
         }
