@@ -118,8 +118,8 @@ fn sensor_panel(
         .caption(caption, ("sans-serif", 18))
         .margin(8)
         .x_label_area_size(32)
-        .y_label_area_size(44)
-        .build_cartesian_2d(0.0..t_end, y0..y1)
+        .y_label_area_size(52)
+        .build_cartesian_2d(0.0..t_end * 1.04, y0..y1)
         .map_err(e)?;
     chart
         .configure_mesh()
@@ -479,7 +479,13 @@ pub fn speed_accuracy_chart(
             .map_err(e)?;
         chart
             .draw_series(finite.iter().map(|&(i, x, y)| {
-                Text::new(points[i].0.clone(), (x, y), ("sans-serif", 15).into_font())
+                // The label 8 px right of and 20 px above its point.
+                EmptyElement::at((x, y))
+                    + Text::new(
+                        points[i].0.clone(),
+                        (8, -20),
+                        ("sans-serif", 15).into_font(),
+                    )
             }))
             .map_err(e)?;
         chart

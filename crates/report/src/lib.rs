@@ -9,19 +9,131 @@
 //! - [`charts`]: SVG charts (plotters, SVG backend only): water content per sensor,
 //!   normalised wall pressure per model, and speed against accuracy with its Pareto
 //!   front;
+//! - [`markdown`]: `report.md`, assumptions first.
 //!
-//! For the terminal, [`terminal_tables`] gives Table 2, Table 3 and the balance as
-//! aligned text.
+//! # Use from the xtask
+//!
+//! ```no_run
+//! # fn main() -> Result<(), report::ReportError> {
+//! # let (april, may): (scenario::RunRecord, Vec<scenario::RunRecord>) = todo!();
+//! let paper = report::PaperData::load(std::path::Path::new("data/nanping"))?;
+//! let summary = report::write_validation(
+//!     std::path::Path::new("target/nanping"),
+//!     &april, // the 27 April run, proposed model
+//!     &may,   // the 12 May runs, one per model
+//!     &paper,
+//!     123.4,  // wall seconds of the whole validation
+//! )?;
+//! print!("{}", report::terminal_tables(&summary));
+//! # Ok(()) }
+//! ```
+//!
+//! [`write_validation`] writes, in `out_dir`: `summary.json` ([`Summary`]),
+//! `report.md`, `water_content.svg` and `wall_pressure.svg`; the report links every
+//! `*.mcap` and `*.pvd` it finds in `out_dir` and its immediate subdirectories, so write
+//! the recordings there first. [`charts::speed_accuracy_chart`] draws the
+//! speed-versus-accuracy study.
 
 pub mod charts;
 pub mod error;
+pub mod markdown;
 pub mod paper_data;
 pub mod summary;
 pub mod tables;
 
+use std::path::Path;
+
+use scenario::record::RunRecord;
+
 pub use error::ReportError;
 pub use paper_data::PaperData;
 pub use summary::{build_summary, Summary};
+
+/// File name of the water-content chart written by [`write_validation`].
+pub const WATER_CONTENT_SVG: &str = "water_content.svg";
+/// File name of the wall-pressure chart written by [`write_validation`].
+pub const WALL_PRESSURE_SVG: &str = "wall_pressure.svg";
+/// File name of the summary written by [`write_validation`].
+pub const SUMMARY_JSON: &str = "summary.json";
+/// File name of the report written by [`write_validation`].
+pub const REPORT_MD: &str = "report.md";
+
+/// Builds the summary and writes `summary.json`, `report.md`, `water_content.svg` and
+/// `wall_pressure.svg` into `out_dir` (created if missing); returns the summary.
+///
+/// `april` is the 27 April run (proposed model, Table 2), `may` the 12 May runs (one
+/// per model, Table 3), `wall_seconds` the measured wall time of the whole validation,
+/// s. Degenerate data (no wall, empty series, a zero reference) gives `null` values and
+/// notes, not an error; the errors are I/O, a chart that cannot be drawn, or a bad
+/// `wall_seconds`.
+pub fn write_validation(
+    out_dir: &Path,
+    april: &RunRecord,
+    may: &[RunRecord],
+    paper: &PaperData,
+    wall_seconds: f64,
+) -> Result<Summary, ReportError> {
+    std::fs::create_dir_all(out_dir).map_err(|e| ReportError::io(out_dir, e))?;
+    let summary = build_summary(april, may, paper, wall_seconds)?;
+    let json_path = out_dir.join(SUMMARY_JSON);
+    std::fs::write(&json_path, summary.to_json() + "\n")
+        .map_err(|e| ReportError::io(&json_path, e))?;
+    charts::water_content_chart(&out_dir.join(WATER_CONTENT_SVG), april, paper)?;
+    charts::wall_pressure_chart(&out_dir.join(WALL_PRESSURE_SVG), may, paper)?;
+    let artifacts = markdown::Artifacts {
+        charts: vec![
+            markdown::Link {
+                label: "Water content at the sensors, 27 April 2022".into(),
+                path: WATER_CONTENT_SVG.into(),
+            },
+            markdown::Link {
+                label: "Retaining-wall pressure, 12 May 2022, normalised by its start".into(),
+                path: WALL_PRESSURE_SVG.into(),
+            },
+        ],
+        recordings: find_recordings(out_dir)?,
+    };
+    let md_path = out_dir.join(REPORT_MD);
+    std::fs::write(&md_path, markdown::report_markdown(&summary, &artifacts))
+        .map_err(|e| ReportError::io(&md_path, e))?;
+    Ok(summary)
+}
+
+/// `*.mcap` and `*.pvd` files in `dir` and its immediate subdirectories, as links
+/// relative to `dir`, sorted by path.
+pub fn find_recordings(dir: &Path) -> Result<Vec<markdown::Link>, ReportError> {
+    fn scan(
+        dir: &Path,
+        prefix: &str,
+        depth: usize,
+        out: &mut Vec<markdown::Link>,
+    ) -> Result<(), ReportError> {
+        let entries = std::fs::read_dir(dir).map_err(|e| ReportError::io(dir, e))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| ReportError::io(dir, e))?;
+            let path = entry.path();
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let rel = format!("{prefix}{name}");
+            if path.is_dir() {
+                if depth == 0 {
+                    scan(&path, &format!("{rel}/"), 1, out)?;
+                }
+                continue;
+            }
+            let label = match path.extension().and_then(|e| e.to_str()) {
+                Some("mcap") => format!("{rel} (MCAP, Foxglove)"),
+                Some("pvd") => format!("{rel} (VTK series, ParaView)"),
+                _ => continue,
+            };
+            out.push(markdown::Link { label, path: rel });
+        }
+        Ok(())
+    }
+    let mut out = Vec::new();
+    scan(dir, "", 0, &mut out)?;
+    out.sort_by(|a, b| a.path.cmp(&b.path));
+    Ok(out)
+}
 
 /// Table 2, Table 3, the water balance and equilibrium as aligned text for the terminal.
 pub fn terminal_tables(summary: &Summary) -> String {

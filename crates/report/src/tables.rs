@@ -92,12 +92,14 @@ pub fn signed_cell(v: Option<f64>, decimals: usize) -> String {
     }
 }
 
-/// A pressure: 5 decimals for the paper's small unitless numbers, 2 for Pa.
+/// A pressure of the paper (unit not stated), printed to 5 decimals as in Table 3.
 fn pressure_cell(v: Option<f64>) -> String {
-    match v {
-        Some(x) if x.is_finite() && x.abs() >= 1000.0 => format!("{x:.2}"),
-        other => cell(other, 5),
-    }
+    cell(v, 5)
+}
+
+/// A pressure of a run, Pa, to 3 decimals.
+fn pa_cell(v: Option<f64>) -> String {
+    cell(v, 3)
 }
 
 /// Table 2: water content at the end of the 27 April rain, %.
@@ -137,9 +139,9 @@ pub fn table2(summary: &Summary) -> Table {
 fn model_rows(m: &ModelPressure) -> Vec<Vec<String>> {
     let mut rows = vec![vec![
         format!("{}: this run (Pa)", m.name),
-        pressure_cell(m.start),
-        pressure_cell(m.peak),
-        pressure_cell(m.rise),
+        pa_cell(m.start),
+        pa_cell(m.peak),
+        pa_cell(m.rise),
         cell(m.rise_fraction.map(|f| 100.0 * f), 4),
         signed_cell(m.rise_relative_error_pct, 2),
         "—".to_string(),

@@ -3,6 +3,7 @@
 
 mod charts;
 mod fixtures;
+mod markdown;
 mod paper_data;
 mod summary;
 mod tables;

@@ -1,0 +1,162 @@
+//! `report.md`: what is reconstructed or assumed (first, before any number), then
+//! Table 2 and Table 3 beside the paper's own simulated values, the water balance,
+//! equilibrium, the timings per stage, the charts and the recordings.
+//!
+//! The errors are written as measured: this module formats the [`Summary`], it never
+//! filters or rounds a comparison towards the paper.
+
+use crate::summary::Summary;
+use crate::tables;
+
+/// A file the report links to, by a path relative to `report.md`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Link {
+    /// What it is.
+    pub label: String,
+    /// Relative path from the report's directory.
+    pub path: String,
+}
+
+/// The files beside the report.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Artifacts {
+    /// SVG charts, shown inline.
+    pub charts: Vec<Link>,
+    /// Recordings (MCAP for Foxglove, `.pvd` for ParaView).
+    pub recordings: Vec<Link>,
+}
+
+/// What the data under `data/nanping/` say is reconstructed or assumed, one bullet
+/// each (the files hold the reasoning).
+pub const DATA_ASSUMPTIONS: [&str; 6] = [
+    "**The terrain is reconstructed**, not surveyed: the paper did not publish its drone \
+     mesh, so the slope, its gullies, the sliding bed, the wall and the body's thickness \
+     are built from the paper's description (`data/nanping/README.md`).",
+    "**The 12 May 2022 rain is assumed**: the paper gives that day's wall pressure (Table 3) \
+     but not its rain; the May runs use the hyetograph of `data/nanping/rain_2022-05-12.csv` \
+     (`data/nanping/rain.md`: the 27 April event's 21 mm in 4 h, uniform, taken unchanged).",
+    "**The 27 April rain is uniform**: the paper gives 21 mm in 4 h and no time series \
+     (`data/nanping/rain.md`).",
+    "**Sensor positions and depths are inferred** from the geometry alone (three rows, \
+     mirrored about the centre line, 0.6 m deep, 1.0 m reading radius), written down before \
+     any comparison (`data/nanping/sensors.md`); the paper's Fig. 4 is not machine-readable.",
+    "**The wall gauge is the whole soil-side face** of the reconstructed wall; the paper \
+     gives neither the gauge's position nor its unit (`data/nanping/sensors.md`).",
+    "**Table 1's printed α, m, n cannot be used as printed** (m = 4.53 is outside (0, 1)); \
+     the runs use one of the two consistent readings A or B (`data/nanping/table1.md`); \
+     which one is in the runs' assumptions below.",
+];
+
+/// The markdown of `report.md`.
+pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
+    let mut md = String::new();
+    md.push_str("# Nanping validation: the runs beside Gu et al. (2022)\n\n");
+    md.push_str(&format!(
+        "{} particles (April run), {:.1} s wall time for the whole validation. \
+         Equilibrium: **{}**.\n\n",
+        summary.particles,
+        summary.wall_seconds,
+        if summary.equilibrium_reached {
+            "reached in every run"
+        } else {
+            "NOT reached in at least one run: its numbers are not a converged quasi-static answer"
+        }
+    ));
+
+    md.push_str("## What is reconstructed or assumed\n\n");
+    md.push_str(
+        "Read this before the tables: the comparison is made on a reconstruction, so an \
+         agreement or a disagreement with the field says as much about these assumptions as \
+         about the model.\n\n",
+    );
+    for a in DATA_ASSUMPTIONS {
+        md.push_str(&format!("- {a}\n"));
+    }
+    md.push_str("\nWhat each run assumed, as it recorded it:\n\n");
+    // Unique assumptions in first-seen order, with the runs that state each.
+    let mut seen: Vec<(String, Vec<String>)> = Vec::new();
+    for r in &summary.runs {
+        let who = format!("{} / {}", r.scenario, r.model);
+        for a in &r.assumptions {
+            match seen.iter_mut().find(|(s, _)| s == a) {
+                Some((_, runs)) => runs.push(who.clone()),
+                None => seen.push((a.clone(), vec![who.clone()])),
+            }
+        }
+    }
+    if seen.is_empty() {
+        md.push_str("- (the runs recorded no assumptions)\n");
+    }
+    for (a, runs) in &seen {
+        if runs.len() == summary.runs.len() {
+            md.push_str(&format!("- {a} *(all runs)*\n"));
+        } else {
+            md.push_str(&format!("- {a} *({})*\n", runs.join("; ")));
+        }
+    }
+
+    md.push_str("\n## Table 2: water content, 27 April 2022\n\n");
+    md.push_str(
+        "Water content at the end of the rain, %. Error = (simulated − field)/field × 100 %, \
+         the paper's definition, signed. Beside it the paper's own simulated value and its \
+         error recomputed the same way; the paper prints magnitudes (last column).\n\n",
+    );
+    md.push_str(&tables::table2(summary).to_markdown());
+
+    md.push_str("\n## Table 3: retaining-wall earth pressure, 12 May 2022\n\n");
+    md.push_str(&format!(
+        "Note on units: {}\n\n",
+        summary.earth_pressure.comparison
+    ));
+    md.push_str(&tables::table3(summary).to_markdown());
+
+    md.push_str("\n## Water balance\n\n");
+    md.push_str(
+        "m³; closure = |rain − storage change − runoff − boundary out| / max(rain, storage \
+         change).\n\n",
+    );
+    md.push_str(&tables::mass_balance(summary).to_markdown());
+
+    md.push_str("\n## Equilibrium\n\n");
+    md.push_str(&tables::equilibrium(summary).to_markdown());
+
+    md.push_str("\n## Timings per stage\n\n");
+    md.push_str(
+        "Wall-clock seconds. The dem stages (neighbours, contacts, forces, integration) are \
+         parts of settle and mechanics.\n\n",
+    );
+    md.push_str(&tables::timings(summary).to_markdown());
+
+    md.push_str("\n## Charts\n\n");
+    if artifacts.charts.is_empty() {
+        md.push_str("(none written)\n");
+    }
+    for c in &artifacts.charts {
+        md.push_str(&format!(
+            "### {}\n\n![{}]({})\n\n",
+            c.label, c.label, c.path
+        ));
+    }
+
+    md.push_str("## Recordings\n\n");
+    if artifacts.recordings.is_empty() {
+        md.push_str("(none found beside this report)\n");
+    } else {
+        md.push_str(
+            "MCAP files open in Foxglove (topic `/particles`, `foxglove.PointCloud`, coloured by \
+             θ); `.pvd` series open in ParaView (point arrays radius, theta, friction, \
+             seepage_force, velocity).\n\n",
+        );
+    }
+    for r in &artifacts.recordings {
+        md.push_str(&format!("- [{}]({})\n", r.label, r.path));
+    }
+
+    if !summary.notes.is_empty() {
+        md.push_str("\n## Undefined values\n\n");
+        for n in &summary.notes {
+            md.push_str(&format!("- {n}\n"));
+        }
+    }
+    md
+}
