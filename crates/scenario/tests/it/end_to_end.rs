@@ -14,6 +14,7 @@ fn tiny_basin_runs_end_to_end_and_closes_its_water_balance() {
     })
     .unwrap();
     assert!(!rec.stopped_early);
+    assert_eq!(rec.failure, None);
     assert!(steps > 0, "progress was never reported");
     assert!(rec.particles > 100, "{} particles", rec.particles);
     // 3600 s in 600 s intervals: 6 intervals and the initial state.
@@ -50,7 +51,7 @@ fn assert_all_finite(v: &serde_json::Value, path: &str) {
             .for_each(|(k, x)| assert_all_finite(x, &format!("{path}[{k}]"))),
         serde_json::Value::Object(o) => o
             .iter()
-            .filter(|(k, _)| k.as_str() != "wall")
+            .filter(|(k, _)| k.as_str() != "wall" && k.as_str() != "failure")
             .for_each(|(k, x)| assert_all_finite(x, &format!("{path}.{k}"))),
         _ => {}
     }
