@@ -1,0 +1,246 @@
+//! `raindem calibrate LAB.csv [--out DIR]`: the calibration of Gu et al. (2022),
+//! sect. 2.2 steps 3–5, on the DEM, through soil-calib:
+//!
+//! 1. read the lab table (`water_content_pct,normal_stress_kpa,shear_strength_kpa`,
+//!    [`LabTable::read`]);
+//! 2. run the virtual direct shear test ([`DirectShearOracle`]) at every μ of the grid
+//!    and every normal stress of the table, tabulated once ([`TabulatedOracle`]): water
+//!    content does not enter the DEM, so one table serves every group;
+//! 3. invert every lab test for μ, fit μ(w) ([`calibrate`]);
+//! 4. write `friction_law.ron` (paste it into a scenario's `friction_law:`),
+//!    `friction_fit.svg` (the chart) and `calibration.json` (the DEM table, every
+//!    inversion and every shear run).
+//!
+//! `cargo xtask calibrate` drives the same library calls for the project's own data.
+
+use crate::failure::Failure;
+use crate::progress::human_duration;
+use crate::shown;
+use soil_calib::{
+    calibrate as fit_law, fit_chart_svg, CalibrationError, CalibrationSettings, DirectShearOracle,
+    DirectShearSettings, InversionSettings, LabTable, ShearStrengthOracle, TabulatedOracle,
+};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Examples and exit codes for `raindem calibrate --help`.
+pub const AFTER_HELP: &str = concat!(
+    "Examples:
+  raindem calibrate my-slope/lab.csv
+      writes my-slope/lab-calibration/{friction_law.ron,friction_fit.svg,calibration.json}
+  raindem calibrate lab.csv --out calib --particles 1000 --grid 0.05,0.1,0.2,0.3
+
+The lab table is CSV with the header
+  water_content_pct,normal_stress_kpa,shear_strength_kpa
+one test per line (lines starting with # are comments), at two or more water contents.
+Each DEM direct shear run takes seconds to minutes (grid size × normal stresses runs);
+fewer --particles is faster and rougher.
+
+",
+    exit_codes!()
+);
+
+/// Default μ grid (as `cargo xtask calibrate`): dense where the lab strengths of a soil
+/// like the paper's land, up to 0.4, above which rolling spheres hardly gain strength.
+const DEFAULT_GRID: [f64; 8] = [0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4];
+
+/// Arguments of `raindem calibrate`.
+#[derive(Debug, clap::Args)]
+pub struct CalibrateArgs {
+    /// The lab table (CSV).
+    pub lab: PathBuf,
+    /// Folder for the results [default: LAB's folder/<LAB name>-calibration].
+    #[arg(long, short, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Spheres in the DEM shear box (≥ 20).
+    #[arg(long, value_name = "N", default_value_t = DirectShearSettings::default().particle_count)]
+    pub particles: usize,
+    /// Particle friction coefficients μ at which the DEM is run, comma-separated,
+    /// increasing [default: 0.02,0.05,0.1,0.15,0.2,0.25,0.3,0.4].
+    #[arg(long, value_name = "MU,MU,…", value_delimiter = ',')]
+    pub grid: Option<Vec<f64>>,
+    /// Degree of the fitted polynomial μ(w) (eq. 10 is 2).
+    #[arg(long, value_name = "D", default_value_t = 2)]
+    pub degree: usize,
+    /// Seed of the shear box's packing.
+    #[arg(long, value_name = "S", default_value_t = DirectShearSettings::default().seed)]
+    pub seed: u64,
+}
+
+/// Prints one line per DEM run to stderr.
+struct Reporting<'a> {
+    dem: &'a mut DirectShearOracle,
+    runs: usize,
+    total: usize,
+    started: Instant,
+}
+
+impl ShearStrengthOracle for Reporting<'_> {
+    type Error = soil_calib::DirectShearError;
+
+    fn peak_shear_strength_pa(&mut self, mu: f64, sigma_pa: f64) -> Result<f64, Self::Error> {
+        let tau = self.dem.peak_shear_strength_pa(mu, sigma_pa)?;
+        self.runs += 1;
+        eprintln!(
+            "  [{:>2}/{}] μ = {mu:<5} σₙ = {:>5.0} kPa: τ_peak = {:>7.2} kPa (τ/σₙ = {:.3}), {} so far",
+            self.runs,
+            self.total,
+            sigma_pa / 1e3,
+            tau / 1e3,
+            tau / sigma_pa,
+            human_duration(self.started.elapsed().as_secs_f64())
+        );
+        Ok(tau)
+    }
+}
+
+fn default_out(lab: &Path) -> PathBuf {
+    let stem = lab
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "lab".into());
+    lab.parent()
+        .unwrap_or(Path::new(""))
+        .join(format!("{stem}-calibration"))
+}
+
+/// Runs `raindem calibrate`.
+pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
+    let table = LabTable::read(&a.lab).map_err(|e| Failure::bad(e.to_string()))?;
+    let settings = DirectShearSettings {
+        particle_count: a.particles,
+        seed: a.seed,
+        ..DirectShearSettings::default()
+    };
+    settings
+        .validate()
+        .map_err(|e| Failure::bad(format!("--particles/--seed: {e}")))?;
+    let grid = a.grid.clone().unwrap_or_else(|| DEFAULT_GRID.to_vec());
+    let increasing = grid.windows(2).all(|w| w[0] < w[1]);
+    let positive = grid.iter().all(|m| m.is_finite() && *m > 0.0);
+    if grid.len() < 2 || !increasing || !positive {
+        return Err(Failure::bad(format!(
+            "--grid {grid:?}: give two or more friction coefficients > 0 in increasing order, \
+             e.g. --grid 0.05,0.1,0.2,0.4"
+        )));
+    }
+    if a.degree == 0 {
+        return Err(Failure::bad(
+            "--degree 0: fit at least a straight line (--degree 1); eq. 10 is --degree 2",
+        ));
+    }
+    let groups = table.groups();
+    if groups.len() < 2 {
+        return Err(Failure::bad(format!(
+            "{}: tests at {} water content(s): fitting μ(w) needs two or more; add tests at \
+             another water content",
+            shown(&a.lab),
+            groups.len()
+        )));
+    }
+    let out = a.out.clone().unwrap_or_else(|| default_out(&a.lab));
+    crate::create_out_dir(&out)?;
+
+    let mut stresses: Vec<f64> = table.tests.iter().map(|t| t.normal_stress_pa).collect();
+    stresses.sort_by(f64::total_cmp);
+    stresses.dedup();
+    let total = grid.len() * stresses.len();
+    eprintln!(
+        "raindem calibrate: {} lab tests at {} water contents, σₙ = {:?} kPa; DEM shear box of {} \
+         particles at μ = {:?}: {total} runs",
+        table.tests.len(),
+        groups.len(),
+        stresses.iter().map(|s| s / 1e3).collect::<Vec<_>>(),
+        settings.particle_count,
+        grid
+    );
+    let started = Instant::now();
+    let mut dem = DirectShearOracle::new(settings);
+    let mut reporting = Reporting {
+        dem: &mut dem,
+        runs: 0,
+        total,
+        started,
+    };
+    let mut tab = TabulatedOracle::sample(&mut reporting, &grid, &stresses)
+        .map_err(|e| Failure::failed(format!("the DEM direct shear test failed: {e}")))?;
+    let decreasing = tab.decreasing_segments();
+    for (s, lo, hi) in &decreasing {
+        eprintln!(
+            "warning: the DEM peak strength at σₙ = {} kPa falls from μ = {lo} to μ = {hi}; a lab \
+             strength in that range may invert to either side (a denser --grid or more \
+             --particles may help)",
+            s / 1e3
+        );
+    }
+    let (mu_min, mu_max) = tab.bracket();
+    let cal_settings = CalibrationSettings {
+        inversion: InversionSettings {
+            mu_min,
+            mu_max,
+            ..InversionSettings::default()
+        },
+        degree: a.degree,
+        ..CalibrationSettings::default()
+    };
+    let cal = fit_law(&table, &mut tab, &cal_settings).map_err(|e| {
+        let m = e.to_string();
+        match e {
+            CalibrationError::TooFewGroups { .. } => Failure::bad(m),
+            _ => Failure::failed(format!(
+                "the calibration failed: {m}. If a lab strength lies outside what the DEM \
+                 reaches on the μ grid, widen --grid."
+            )),
+        }
+    })?;
+
+    let law_path = out.join("friction_law.ron");
+    let ron = cal
+        .law_ron_string(&table.source_name)
+        .map_err(|e| Failure::failed(format!("writing the fitted law: {e}")))?;
+    crate::outputs::write_atomically(&law_path, &ron)?;
+    let svg_path = out.join("friction_fit.svg");
+    let title = format!(
+        "μ(w) calibrated on the DEM direct shear test: {}",
+        table.source_name
+    );
+    crate::outputs::write_atomically(&svg_path, &fit_chart_svg(&cal.chart, &title))?;
+    let json_path = out.join("calibration.json");
+    let report = serde_json::json!({
+        "lab": table.source_name,
+        "settings": settings,
+        "mu_grid": grid,
+        "dem_table": tab,
+        "decreasing_segments": decreasing,
+        "calibration": cal,
+        "runs": dem.runs(),
+        "seconds": started.elapsed().as_secs_f64(),
+    });
+    let json = serde_json::to_string_pretty(&report)
+        .map_err(|e| Failure::failed(format!("serialising the calibration: {e}")))?;
+    crate::outputs::write_atomically(&json_path, &json)?;
+
+    println!(
+        "fitted μ(w), w in %: coefficients {:?} (lowest degree first), R² = {:.4}",
+        cal.fit.coefficients, cal.fit.r_squared
+    );
+    for g in &cal.groups {
+        println!(
+            "  w = {:>5} %: μ = {:.4} (spread {:.4})",
+            g.water_content_pct, g.mu, g.mu_spread
+        );
+    }
+    println!(
+        "{} DEM runs in {}",
+        dem.runs().len(),
+        human_duration(started.elapsed().as_secs_f64())
+    );
+    for p in [&law_path, &svg_path, &json_path] {
+        println!("wrote {}", p.display());
+    }
+    println!(
+        "use it: paste the law of {} as `friction_law:` in a scenario",
+        law_path.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,159 @@
+//! `raindem check SCENARIO.ron`: everything `run` would refuse, found without running,
+//! and what it would build.
+//!
+//! 1. Load: RON syntax (file:line:column), unknown fields, every value (soil, friction
+//!    law, rain, sensors, numerics), the terrain files exist.
+//! 2. Terrain: the meshes import (facet counts, bounds).
+//! 3. Fill: the world is built (`world_build::build`) — the particle count, porosity
+//!    and time step are the ones the run will use; the wall gauge's group exists.
+//! 4. Sensors: each is placed on the fill and must read at least one particle. The run
+//!    places them again on the settled body, which sits a little lower.
+//! 5. Rain: depth over the duration (mm) and volume over the ground's plan area (m³,
+//!    an upper bound: rain on bare bed is not rain on the body).
+
+use crate::failure::Failure;
+use crate::progress::human_duration;
+use crate::shown;
+use scenario::schema::{HydroScheme, InitialMoisture, Terrain};
+use std::path::PathBuf;
+use terrain_import::TriMesh;
+
+/// Examples and exit codes for `raindem check --help`.
+pub const AFTER_HELP: &str = concat!(
+    "Examples:
+  raindem check my-slope/scenario.ron
+  raindem check april27.ron && raindem run april27.ron
+
+Checks the RON syntax (errors give line:column), unknown fields, missing files, soil
+and friction-law parameters, the rain, and that every sensor lies in the body (this
+builds the particle fill, which takes seconds for a large slope). Prints the particle
+count, mesh facets, rain total and the coupling intervals.
+
+",
+    exit_codes!()
+);
+
+/// Arguments of `raindem check`.
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// The scenario file (RON).
+    pub scenario: PathBuf,
+}
+
+/// Plan area of a mesh: the sum of its triangles' horizontal projections, m².
+pub fn plan_area_m2(mesh: &TriMesh) -> f64 {
+    (0..mesh.triangles.len())
+        .map(|t| 0.5 * mesh.area_normal(t).z.abs())
+        .sum()
+}
+
+/// Runs `raindem check`.
+pub fn check(a: &CheckArgs) -> Result<(), Failure> {
+    let l = scenario::load(&a.scenario)?;
+    let s = &l.scenario;
+    let built = scenario::world_build::build(&l)?;
+    let t = &built.terrain;
+    let positions = scenario::moisture::sensor_positions(&l.file, &s.sensors, &t.ground)?;
+    let centres = built.world.particles().positions();
+    let placed = scenario::moisture::place_sensors(&l.file, &s.sensors, &positions, centres)?;
+    let rain = scenario::load::hyetograph(&l)?;
+
+    println!("{}: `{}` is valid", shown(&a.scenario), s.name);
+    let terrain = match &s.terrain {
+        Terrain::Nanping { quick } => format!(
+            "the generated Nanping slope ({})",
+            if *quick { "quick" } else { "full" }
+        ),
+        Terrain::Files { bed, ground, .. } => {
+            format!("bed {}, ground {}", bed.display(), ground.display())
+        }
+    };
+    println!("terrain: {terrain}");
+    let bed_groups = {
+        let mut g: Vec<u32> = (0..t.bed.triangles.len()).map(|k| t.bed.group(k)).collect();
+        g.sort_unstable();
+        g.dedup();
+        g
+    };
+    println!(
+        "  bed: {} facets in groups {:?}; ground: {} facets",
+        t.bed.triangles.len(),
+        bed_groups,
+        t.ground.triangles.len()
+    );
+    if let Some((lo, hi)) = t.ground.bounds() {
+        let d = hi - lo;
+        println!(
+            "  ground: {:.2} × {:.2} m in plan, z {:.2} .. {:.2} m",
+            d.x, d.y, lo.z, hi.z
+        );
+    }
+    for n in &t.notes {
+        println!("  note: {n}");
+    }
+    let p = &s.particles;
+    println!(
+        "particles: {} (radius {} .. {} m, seed {}), fill porosity {:.3}, time step {:.3e} s",
+        built.world.len(),
+        p.radius_min_m,
+        p.radius_max_m,
+        p.seed,
+        built.fill.porosity,
+        built.world.time_step()
+    );
+    if let Some(g) = &built.gauge {
+        println!(
+            "wall gauge: facet group {} of the bed, {:.2} m²",
+            g.group, g.area_m2
+        );
+    }
+    let initial = match &s.initial_moisture {
+        InitialMoisture::Zones => "zones around the sensors".to_string(),
+        InitialMoisture::Interpolated { power } => format!("interpolated (IDW power {power})"),
+        InitialMoisture::Uniform { theta } => format!("uniform θ = {theta}"),
+    };
+    println!("initial moisture: {initial}");
+    for (sensor, pl) in s.sensors.iter().zip(&placed) {
+        println!(
+            "  sensor {:>8} at ({:.2}, {:.2}, {:.2}) m, radius {} m: reads {} particles of the \
+             fill, initial θ {}",
+            sensor.name,
+            pl.position_m.x,
+            pl.position_m.y,
+            pl.position_m.z,
+            pl.radius_m,
+            pl.particles.len(),
+            sensor.initial_theta
+        );
+    }
+    let depth_m = rain.depth_between_m(0.0, s.duration_s);
+    let peak = rain.steps().map(|(_, i)| i).fold(0.0, f64::max);
+    let plan = plan_area_m2(&t.ground);
+    println!(
+        "rain: {:.2} mm over {}, peak {:.2} mm/h; {:.3} m³ over the ground's plan area of {:.1} m²",
+        depth_m * 1e3,
+        human_duration(s.duration_s),
+        peak * 3.6e6,
+        depth_m * plan,
+        plan
+    );
+    let nu = &s.numerics;
+    let intervals = (s.duration_s / nu.coupling_interval_s - 1e-9)
+        .ceil()
+        .max(1.0) as u64;
+    println!(
+        "coupling: {intervals} intervals of {} s ({}), {} hydro, equilibrium ratio {:.0e}, step \
+         budgets {} (settling) / {} (each interval)",
+        nu.coupling_interval_s,
+        human_duration(nu.coupling_interval_s),
+        match nu.hydro_scheme {
+            HydroScheme::Explicit => "explicit",
+            HydroScheme::Implicit => "implicit",
+        },
+        nu.equilibrium_ratio,
+        nu.max_settle_steps,
+        nu.max_relax_steps
+    );
+    println!("model: {}", s.model.record_name());
+    Ok(())
+}

@@ -1,0 +1,170 @@
+//! `raindem import MESH|GRID [--out FILE.stl] [--unit-scale S] [--y-up] [--stl-groups]`:
+//! reads a terrain through terrain-import (the same reader a scenario uses), prints
+//! what it holds, and writes it in the project's mesh format: binary STL with each
+//! facet's group in its attribute word (read it back with `stl_groups: true`).
+//!
+//! Printed: the size (x, y, z extent), the relief (z range), the facet count and groups,
+//! the plan and surface areas, the gradient range (per facet, 0° flat to 90°
+//! vertical, and the area-weighted mean), and every repair made.
+
+use crate::failure::Failure;
+use crate::shown;
+use std::path::{Path, PathBuf};
+use terrain_import::{import as import_mesh, ImportOptions, MeshFormat, TriMesh, UpAxis};
+
+/// Examples and exit codes for `raindem import --help`.
+pub const AFTER_HELP: &str = concat!(
+    "Examples:
+  raindem import ground.asc
+      writes ground.stl beside it
+  raindem import survey.ply --unit-scale 0.001 --out bed.stl
+      a PLY in millimetres
+  raindem import cad-export.obj --y-up --out bed.stl
+  raindem import bed.stl --stl-groups --out bed-checked.stl
+
+Formats: .stl (binary or ASCII), .obj, .ply, .asc (ESRI ASCII grid). The output is
+binary STL in metres, Z up, with facet groups in the attribute word: name it in a
+scenario as Files(bed: \"bed.stl\", ground: …, stl_groups: true).
+
+",
+    exit_codes!()
+);
+
+/// Arguments of `raindem import`.
+#[derive(Debug, clap::Args)]
+pub struct ImportArgs {
+    /// The terrain file: .stl, .obj, .ply or .asc.
+    pub mesh: PathBuf,
+    /// Where to write the binary STL [default: MESH with extension .stl beside it, or
+    /// MESH-imported.stl when MESH is already that file].
+    #[arg(long, short, value_name = "FILE.stl")]
+    pub out: Option<PathBuf>,
+    /// Metres per file unit (0.001 for a file in millimetres).
+    #[arg(long, value_name = "S", default_value_t = 1.0)]
+    pub unit_scale: f64,
+    /// The file's up axis is Y (rotated to Z: (x, y, z) -> (x, -z, y)).
+    #[arg(long)]
+    pub y_up: bool,
+    /// Binary STL input: read each facet's attribute word as its facet group.
+    #[arg(long)]
+    pub stl_groups: bool,
+}
+
+/// The default output path for `input`.
+fn default_out(input: &Path) -> PathBuf {
+    let same = input.with_extension("stl");
+    if same == input {
+        let stem = input
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "terrain".into());
+        input.with_file_name(format!("{stem}-imported.stl"))
+    } else {
+        same
+    }
+}
+
+/// (min, max, area-weighted mean) gradient in degrees.
+fn gradient_range_deg(mesh: &TriMesh) -> (f64, f64, f64) {
+    let (mut lo, mut hi, mut sum, mut area) = (f64::INFINITY, 0.0_f64, 0.0, 0.0);
+    for t in 0..mesh.triangles.len() {
+        let g = mesh.gradient_deg(t);
+        let a = mesh.triangle_area_m2(t);
+        lo = lo.min(g);
+        hi = hi.max(g);
+        sum += g * a;
+        area += a;
+    }
+    (lo, hi, if area > 0.0 { sum / area } else { 0.0 })
+}
+
+/// Runs `raindem import`.
+pub fn import(a: &ImportArgs) -> Result<(), Failure> {
+    let opts = ImportOptions {
+        unit_scale_m: a.unit_scale,
+        up_axis: if a.y_up { UpAxis::Y } else { UpAxis::Z },
+        stl_attribute_is_group: a.stl_groups,
+    };
+    if !(a.unit_scale.is_finite() && a.unit_scale > 0.0) {
+        return Err(Failure::bad(format!(
+            "--unit-scale {}: metres per file unit must be finite and > 0 (1 for metres, 0.001 \
+             for millimetres)",
+            a.unit_scale
+        )));
+    }
+    let imported = import_mesh(&a.mesh, &opts).map_err(|e| Failure::bad(e.to_string()))?;
+    let mesh = &imported.mesh;
+    let report = &imported.report;
+    let format = match MeshFormat::from_path(&a.mesh) {
+        Some(MeshFormat::Stl) => "STL",
+        Some(MeshFormat::Obj) => "OBJ",
+        Some(MeshFormat::Ply) => "PLY",
+        Some(MeshFormat::EsriAsciiGrid) => "ESRI ASCII grid",
+        None => "?",
+    };
+    println!(
+        "{}: {format}, {} vertices, {} facets",
+        shown(&a.mesh),
+        mesh.vertices.len(),
+        mesh.triangles.len()
+    );
+    if let Some((lo, hi)) = mesh.bounds() {
+        let d = hi - lo;
+        println!(
+            "size: {:.3} × {:.3} × {:.3} m (x × y × z), from ({:.3}, {:.3}, {:.3}) to ({:.3}, \
+             {:.3}, {:.3}) m",
+            d.x, d.y, d.z, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
+        );
+        println!("relief: {:.3} m (z {:.3} .. {:.3} m)", d.z, lo.z, hi.z);
+    }
+    println!(
+        "area: {:.2} m² in plan, {:.2} m² of surface",
+        crate::cmd_check::plan_area_m2(mesh),
+        mesh.area_m2()
+    );
+    let (lo, hi, mean) = gradient_range_deg(mesh);
+    println!("gradient: {lo:.1}° .. {hi:.1}°, area-weighted mean {mean:.1}°");
+    if mesh.groups.is_some() {
+        let mut groups: Vec<(u32, usize)> = Vec::new();
+        for t in 0..mesh.triangles.len() {
+            let g = mesh.group(t);
+            match groups.iter_mut().find(|(k, _)| *k == g) {
+                Some((_, n)) => *n += 1,
+                None => groups.push((g, 1)),
+            }
+        }
+        groups.sort_unstable();
+        let list: Vec<String> = groups
+            .iter()
+            .map(|(g, n)| format!("{g}: {n} facets"))
+            .collect();
+        println!("facet groups: {}", list.join(", "));
+    }
+    println!(
+        "topology: {} piece(s), {} boundary edges",
+        report.pieces, report.boundary_edges
+    );
+    let repairs = report.summary();
+    if repairs.is_empty() {
+        println!("repairs: none (the file was clean)");
+    }
+    for r in repairs {
+        println!("repaired: {r}");
+    }
+    let out = a.out.clone().unwrap_or_else(|| default_out(&a.mesh));
+    let mut bytes = Vec::new();
+    let header = format!("raindem import of {}", shown(&a.mesh));
+    terrain_import::stl::write_binary_stl(mesh, &header, &mut bytes)
+        .map_err(|e| Failure::bad(format!("{}: {e}", shown(&a.mesh))))?;
+    crate::outputs::write_atomically_bytes(&out, &bytes)?;
+    println!(
+        "wrote {} (binary STL, metres, Z up{})",
+        out.display(),
+        if mesh.groups.is_some() {
+            "; facet groups in the attribute word: read with stl_groups: true"
+        } else {
+            ""
+        }
+    );
+    Ok(())
+}

@@ -1,0 +1,208 @@
+//! `raindem run SCENARIO.ron [--out DIR]`: runs a scenario (scenario's coupling loop)
+//! and writes its results: the tables of [`crate::outputs`] and the recordings of
+//! [`crate::recordings`].
+//!
+//! The run is judged after the outputs are written, so a failed run still leaves its
+//! evidence: a slope that did not reach equilibrium exits 1 with the interval where it
+//! first failed; Ctrl-C exits 130 with the record of what was done.
+
+use crate::failure::Failure;
+use crate::progress::{ctrl_c_flag, human_duration, RunProgress};
+use crate::{outputs, recordings, shown};
+use scenario::{LoadedScenario, RunRecord};
+use std::path::{Path, PathBuf};
+
+/// Examples and exit codes for `raindem run --help`.
+pub const AFTER_HELP: &str = concat!(
+    "Examples:
+  raindem run my-slope/scenario.ron
+      writes my-slope/scenario-out/{summary.json,sensors.csv,wall.csv}
+  raindem run april27.ron --out results/april27
+
+Outputs:
+  summary.json  the run record: sensors' θ, wall pressure, equilibrium, water balance, timings
+  sensors.csv   time_s,rain_depth_m,theta_<sensor>,… (θ volumetric, 0..1)
+  wall.csv      time_s,pressure_pa,force_x_n,force_y_n,force_z_n (with a wall_gauge)
+
+Ctrl-C stops after the current coupling interval and writes what was done.
+
+",
+    exit_codes!()
+);
+
+/// Arguments of `raindem run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// The scenario file (RON); paths inside it are relative to its folder.
+    pub scenario: PathBuf,
+    /// Folder for the results [default: SCENARIO's folder/<SCENARIO name>-out].
+    #[arg(long, short, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// The default output folder: `<stem>-out` beside the scenario.
+fn default_out(scenario: &Path) -> PathBuf {
+    let stem = scenario
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scenario".into());
+    scenario
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(format!("{stem}-out"))
+}
+
+/// Runs `raindem run`.
+pub fn run(a: &RunArgs) -> Result<(), Failure> {
+    let l = scenario::load(&a.scenario)?;
+    let out = a.out.clone().unwrap_or_else(|| default_out(&a.scenario));
+    crate::create_out_dir(&out)?;
+    let s = &l.scenario;
+    eprintln!(
+        "raindem run: `{}` ({}): {} of simulated time in {} s intervals; results in {}",
+        s.name,
+        shown(&a.scenario),
+        human_duration(s.duration_s),
+        s.numerics.coupling_interval_s,
+        shown(&out)
+    );
+    let mut recs = recordings::open(&l, &out)?;
+    let stop = match ctrl_c_flag() {
+        Ok(f) => Some(f),
+        Err(note) => {
+            eprintln!("warning: {note}");
+            None
+        }
+    };
+    let mut progress = RunProgress::new(
+        s.duration_s,
+        s.numerics.equilibrium_ratio,
+        s.numerics.max_settle_steps,
+        stop,
+    );
+    let result = scenario::run(&l, recs.sink(), &mut |p| progress.report(p));
+    progress.finish();
+    let rec = result?;
+    let notes = recs.notes.clone();
+    let mut written = outputs::write_tables(&rec, &out)?;
+    written.extend(recs.finish(&rec, &out)?);
+    print_summary(&rec, &written);
+    for n in &notes {
+        eprintln!("note: {n}");
+    }
+    judge(&l, &rec, &out)
+}
+
+/// Prints the outcome to stdout.
+fn print_summary(rec: &RunRecord, written: &[PathBuf]) {
+    let last = rec.times_s.len().saturating_sub(1);
+    println!(
+        "{}: {} particles, {} record times to t = {} s, {} of wall time",
+        rec.scenario,
+        rec.particles,
+        rec.times_s.len(),
+        rec.times_s.last().copied().unwrap_or(0.0),
+        human_duration(rec.timings.total_s)
+    );
+    println!(
+        "rain: {:.1} mm; body mean θ {:.4} -> {:.4}",
+        rec.rain_depth_m.last().copied().unwrap_or(0.0) * 1e3,
+        rec.mean_theta.first().copied().unwrap_or(f64::NAN),
+        rec.mean_theta.get(last).copied().unwrap_or(f64::NAN)
+    );
+    for s in &rec.sensors {
+        println!(
+            "sensor {:>8}: θ {:.4} -> {:.4} ({} particles read)",
+            s.name,
+            s.theta.first().copied().unwrap_or(f64::NAN),
+            s.theta.last().copied().unwrap_or(f64::NAN),
+            s.particles
+        );
+    }
+    if let Some(w) = &rec.wall {
+        println!(
+            "wall {}: earth pressure {:.1} -> {:.1} kPa",
+            w.name,
+            w.pressure_pa.first().copied().unwrap_or(f64::NAN) / 1e3,
+            w.pressure_pa.last().copied().unwrap_or(f64::NAN) / 1e3
+        );
+    }
+    let mb = rec.mass_balance;
+    println!(
+        "water balance: rain in {:.4} m³, stored {:.4} m³, runoff {:.4} m³, out {:.4} m³, \
+         closure {:.1e}",
+        mb.rain_in_m3, mb.storage_change_m3, mb.runoff_m3, mb.boundary_out_m3, mb.closure_relative
+    );
+    println!(
+        "equilibrium: {}",
+        if rec.equilibrium_reached {
+            "reached after settling and every interval"
+        } else {
+            "NOT reached (see below)"
+        }
+    );
+    for p in written {
+        println!("wrote {}", p.display());
+    }
+}
+
+/// The run's verdict: stopped early, unstable, out of equilibrium, or fine.
+fn judge(l: &LoadedScenario, rec: &RunRecord, out: &Path) -> Result<(), Failure> {
+    let s = &l.scenario;
+    if rec.stopped_early {
+        return Err(Failure::Interrupted(format!(
+            "stopped by Ctrl-C at t = {} s of {} s; {} holds the {} record times done",
+            rec.times_s.last().copied().unwrap_or(0.0),
+            s.duration_s,
+            out.display(),
+            rec.times_s.len()
+        )));
+    }
+    if let Some(why) = &rec.failure {
+        return Err(Failure::failed(format!(
+            "the run stopped at t = {} s of {} s: {why}. {} holds the record up to the last \
+             good state",
+            rec.times_s.last().copied().unwrap_or(0.0),
+            s.duration_s,
+            out.display()
+        )));
+    }
+    if rec.equilibrium_reached {
+        return Ok(());
+    }
+    let nu = &s.numerics;
+    let failed = rec.relaxations.iter().filter(|r| !r.reached).count();
+    let first = if !rec.settle.reached {
+        format!(
+            "settling stopped after {} steps at a mean unbalanced-force ratio of {:.2e} (target \
+             numerics.equilibrium_ratio = {:.0e}, budget numerics.max_settle_steps = {})",
+            rec.settle.steps, rec.settle.mean_ratio, nu.equilibrium_ratio, nu.max_settle_steps
+        )
+    } else {
+        let (k, r) = rec
+            .relaxations
+            .iter()
+            .enumerate()
+            .find(|(_, r)| !r.reached)
+            .expect("equilibrium_reached is false, so a relaxation failed");
+        format!(
+            "the relaxation after the interval ending at t = {} s stopped after {} steps at a \
+             mean unbalanced-force ratio of {:.2e} (target numerics.equilibrium_ratio = {:.0e}, \
+             budget numerics.max_relax_steps = {}); {failed} of {} intervals did not settle",
+            rec.times_s.get(k + 1).copied().unwrap_or(f64::NAN),
+            r.steps,
+            r.mean_ratio,
+            nu.equilibrium_ratio,
+            nu.max_relax_steps,
+            rec.relaxations.len()
+        )
+    };
+    Err(Failure::failed(format!(
+        "the slope did not reach equilibrium: {first}. Either the slope is failing under the rain \
+         (look at the sensors and the wall pressure up to then), or the step budget is too small \
+         for the scene: raise the budget or loosen the ratio in {} and run again. The \
+         quasi-static results in {} are not converged.",
+        l.file,
+        out.display()
+    )))
+}

@@ -1,0 +1,108 @@
+//! The plain-text results of a run, written from its [`RunRecord`]:
+//!
+//! - `summary.json`: the whole record (serde), what `report` and scripts read;
+//! - `sensors.csv`: `time_s,rain_depth_m,theta_<name>,…`, one row per record time, one
+//!   θ column (volumetric, 0..1) per sensor;
+//! - `wall.csv`: `time_s,pressure_pa,force_x_n,force_y_n,force_z_n`, when the scenario
+//!   has a wall gauge (the soil's force on the gauge's facet group, N, and the earth
+//!   pressure against its normal, Pa).
+//!
+//! Each file is written whole to a temporary name and then renamed, so a reader (or a
+//! second Ctrl-C) never finds half a file.
+
+use crate::failure::Failure;
+use scenario::RunRecord;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Writes `text` to `path` through a temporary file in the same folder.
+pub fn write_atomically(path: &Path, text: &str) -> Result<(), Failure> {
+    write_atomically_bytes(path, text.as_bytes())
+}
+
+/// [`write_atomically`] for bytes.
+pub fn write_atomically_bytes(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".partial");
+    let tmp = path.with_file_name(name);
+    std::fs::write(&tmp, bytes).map_err(|e| Failure::write(path, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| Failure::write(path, e))
+}
+
+/// Quotes a CSV field if it holds a comma, quote or line break (RFC 4180).
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The sensor table: time, rain so far and one θ column per sensor.
+pub fn sensors_csv(rec: &RunRecord) -> String {
+    let mut out = String::from("time_s,rain_depth_m");
+    for s in &rec.sensors {
+        out.push(',');
+        out.push_str(&csv_field(&format!("theta_{}", s.name)));
+    }
+    out.push('\n');
+    for (k, t) in rec.times_s.iter().enumerate() {
+        let rain = rec.rain_depth_m.get(k).copied().unwrap_or(f64::NAN);
+        let _ = write!(out, "{t},{rain}");
+        for s in &rec.sensors {
+            match s.theta.get(k) {
+                Some(v) => {
+                    let _ = write!(out, ",{v}");
+                }
+                None => out.push(','),
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The wall gauge table, if the record has a gauge.
+pub fn wall_csv(rec: &RunRecord) -> Option<String> {
+    let w = rec.wall.as_ref()?;
+    let mut out = String::from("time_s,pressure_pa,force_x_n,force_y_n,force_z_n\n");
+    for (k, t) in rec.times_s.iter().enumerate() {
+        let (Some(p), Some(f)) = (w.pressure_pa.get(k), w.force_n.get(k)) else {
+            continue;
+        };
+        let _ = writeln!(out, "{t},{p},{},{},{}", f[0], f[1], f[2]);
+    }
+    Some(out)
+}
+
+/// Writes `summary.json`, `sensors.csv` and (with a gauge) `wall.csv` into `dir`,
+/// returning the paths written.
+pub fn write_tables(rec: &RunRecord, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let mut written = Vec::new();
+    let json = serde_json::to_string_pretty(rec)
+        .map_err(|e| Failure::failed(format!("serialising the run record: {e}")))?;
+    let path = dir.join("summary.json");
+    write_atomically(&path, &json)?;
+    written.push(path);
+    let path = dir.join("sensors.csv");
+    write_atomically(&path, &sensors_csv(rec))?;
+    written.push(path);
+    if let Some(csv) = wall_csv(rec) {
+        let path = dir.join("wall.csv");
+        write_atomically(&path, &csv)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_fields_with_commas_are_quoted() {
+        assert_eq!(csv_field("a"), "a");
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+    }
+}

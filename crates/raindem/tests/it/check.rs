@@ -1,0 +1,80 @@
+//! `raindem check`: the example passes and says what it builds; each kind of bad input
+//! exits 2 with a message naming the file and what to change.
+
+use crate::*;
+
+#[test]
+fn check_passes_on_the_example_and_prints_what_it_would_build() {
+    let dir = example("check-ok");
+    let (out, _) = assert_code(&raindem([Path::new("check"), &dir.join("scenario.ron")]), 0);
+    for needle in [
+        "is valid",
+        "bed: 128 facets",
+        "particles: ",
+        "sensor        a",
+        "rain: 9.00 mm",
+        "0.576 m³ over the ground's plan area of 64.0 m²",
+        "coupling: 6 intervals of 600 s",
+    ] {
+        assert!(out.contains(needle), "`{needle}` not in\n{out}");
+    }
+}
+
+#[test]
+fn a_ron_typo_exits_2_with_its_line_and_column() {
+    let dir = example("check-typo");
+    let file = dir.join("scenario.ron");
+    edit(&file, "    duration_s: 3600.0,", "    duraton_s: 3600.0,");
+    let line = line_of(&file, "duraton_s");
+    let (_, err) = assert_code(&raindem([Path::new("check"), &file]), 2);
+    assert!(
+        err.contains(&format!("scenario.ron:{line}:")),
+        "no line {line} in\n{err}"
+    );
+    assert!(err.contains("duraton_s"), "{err}");
+    // `run` refuses it the same way, before doing anything.
+    let (_, err) = assert_code(&raindem([Path::new("run"), &file]), 2);
+    assert!(err.contains(&format!("scenario.ron:{line}:")), "{err}");
+}
+
+#[test]
+fn a_missing_terrain_file_exits_2_naming_the_field_and_the_path() {
+    let dir = example("check-missing");
+    std::fs::remove_file(dir.join("bed.asc")).unwrap();
+    let (_, err) = assert_code(&raindem([Path::new("check"), &dir.join("scenario.ron")]), 2);
+    assert!(err.contains("terrain.bed"), "{err}");
+    assert!(err.contains("bed.asc"), "{err}");
+    assert!(err.contains("no such file"), "{err}");
+}
+
+#[test]
+fn a_missing_scenario_file_exits_2() {
+    let dir = scratch("check-no-scenario");
+    let (_, err) = assert_code(&raindem([Path::new("check"), &dir.join("nope.ron")]), 2);
+    assert!(err.contains("nope.ron"), "{err}");
+}
+
+#[test]
+fn a_sensor_outside_the_body_exits_2() {
+    let dir = example("check-sensor");
+    let file = dir.join("scenario.ron");
+    // 5 m above the ground, no depth below the surface: it reads no particle.
+    edit(
+        &file,
+        "(name: \"b\", position_m: (5.0, 5.0, 0.0), depth_below_surface_m: Some(0.8),",
+        "(name: \"b\", position_m: (5.0, 5.0, 7.0), depth_below_surface_m: None,",
+    );
+    let (_, err) = assert_code(&raindem([Path::new("check"), &file]), 2);
+    assert!(err.contains("sensors[1]"), "{err}");
+    assert!(err.contains("outside the body"), "{err}");
+}
+
+#[test]
+fn a_water_content_in_percent_exits_2_naming_the_field() {
+    let dir = example("check-theta");
+    let file = dir.join("scenario.ron");
+    edit(&file, "Uniform(theta: 0.15)", "Uniform(theta: 15.0)");
+    let (_, err) = assert_code(&raindem([Path::new("check"), &file]), 2);
+    assert!(err.contains("initial_moisture.theta"), "{err}");
+    assert!(err.contains("not %"), "{err}");
+}

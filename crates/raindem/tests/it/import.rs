@@ -1,0 +1,83 @@
+//! `raindem import`: a grid is measured and written as binary STL that reads back the
+//! same; unreadable meshes and bad options exit 2 naming the file.
+
+use crate::*;
+
+#[test]
+fn import_measures_a_grid_and_writes_binary_stl_that_reads_back() {
+    let dir = example("import-ok");
+    let (out, _) = assert_code(&raindem([Path::new("import"), &dir.join("ground.asc")]), 0);
+    for needle in [
+        "ESRI ASCII grid, 81 vertices, 128 facets",
+        "size: 8.000 × 8.000 × 0.400 m",
+        "relief: 0.400 m (z 1.200 .. 1.600 m)",
+        "area: 64.00 m² in plan",
+        "gradient: ",
+        "repairs: none",
+    ] {
+        assert!(out.contains(needle), "`{needle}` not in\n{out}");
+    }
+    let stl = dir.join("ground.stl");
+    assert!(out.contains(&format!("wrote {}", stl.display())), "{out}");
+    // 84-byte header and count, 50 bytes a facet.
+    assert_eq!(std::fs::metadata(&stl).unwrap().len(), 84 + 50 * 128);
+    let (again, _) = assert_code(&raindem([Path::new("import"), &stl]), 0);
+    assert!(again.contains("STL, 81 vertices, 128 facets"), "{again}");
+    assert!(again.contains("relief: 0.400 m"), "{again}");
+    // Importing the STL itself does not overwrite it.
+    assert!(dir.join("ground-imported.stl").is_file());
+}
+
+#[test]
+fn unit_scale_and_y_up_are_applied() {
+    let dir = example("import-options");
+    let out_file = dir.join("mm.stl");
+    let (out, _) = assert_code(
+        &raindem([
+            Path::new("import"),
+            &dir.join("bed.asc"),
+            Path::new("--unit-scale"),
+            Path::new("0.001"),
+            Path::new("--y-up"),
+            Path::new("--out"),
+            &out_file,
+        ]),
+        0,
+    );
+    // 8 m × 8 m in file units → 8 mm; the grid's y becomes z.
+    assert!(out.contains("size: 0.008 × 0.002 × 0.008 m"), "{out}");
+    assert!(out_file.is_file());
+}
+
+#[test]
+fn an_unreadable_mesh_exits_2_naming_the_file() {
+    let dir = scratch("import-bad");
+    let bad = dir.join("broken.stl");
+    std::fs::write(
+        &bad,
+        b"solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 nope\n",
+    )
+    .unwrap();
+    let (_, err) = assert_code(&raindem([Path::new("import"), &bad]), 2);
+    assert!(err.contains("broken.stl"), "{err}");
+    assert!(!dir.join("broken-imported.stl").exists());
+
+    let unknown = dir.join("terrain.xyz");
+    std::fs::write(&unknown, "1 2 3\n").unwrap();
+    let (_, err) = assert_code(&raindem([Path::new("import"), &unknown]), 2);
+    assert!(err.contains("unknown terrain format"), "{err}");
+
+    let (_, err) = assert_code(&raindem([Path::new("import"), &dir.join("missing.ply")]), 2);
+    assert!(err.contains("missing.ply"), "{err}");
+
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("import"),
+            &bad,
+            Path::new("--unit-scale"),
+            Path::new("0"),
+        ]),
+        2,
+    );
+    assert!(err.contains("--unit-scale"), "{err}");
+}

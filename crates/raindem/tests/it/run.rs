@@ -1,0 +1,110 @@
+//! `raindem run`: the example runs and leaves its tables; a run out of equilibrium exits
+//! 1 and says so plainly, after writing what it did; Ctrl-C stops cleanly.
+
+use crate::*;
+use std::io::{BufRead, BufReader};
+use std::process::Stdio;
+
+#[test]
+fn run_writes_the_record_and_the_sensor_table() {
+    let dir = example("run-ok");
+    let out_dir = dir.join("results");
+    let (out, _) = assert_code(
+        &raindem([
+            Path::new("run"),
+            &dir.join("scenario.ron"),
+            Path::new("--out"),
+            &out_dir,
+        ]),
+        0,
+    );
+    assert!(out.contains("equilibrium: reached"), "{out}");
+    let rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(rec["equilibrium_reached"], true);
+    assert_eq!(rec["stopped_early"], false);
+    assert_eq!(rec["times_s"].as_array().unwrap().len(), 7);
+    let csv = std::fs::read_to_string(out_dir.join("sensors.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "time_s,rain_depth_m,theta_a,theta_b");
+    assert_eq!(lines.len(), 8, "{csv}");
+    assert!(lines[7].starts_with("3600,0.009"), "{csv}");
+    // No wall gauge in the example: no wall table.
+    assert!(!out_dir.join("wall.csv").exists());
+}
+
+#[test]
+fn a_run_that_does_not_settle_exits_1_and_says_so_plainly() {
+    let dir = example("run-no-equilibrium");
+    let file = dir.join("scenario.ron");
+    edit(&file, "max_settle_steps: 50000", "max_settle_steps: 200");
+    edit(&file, "duration_s: 3600.0", "duration_s: 600.0");
+    let (_, err) = assert_code(&raindem([Path::new("run"), &file]), 1);
+    assert!(
+        err.contains(
+            "error: the slope did not reach equilibrium: settling stopped after 200 steps"
+        ),
+        "{err}"
+    );
+    assert!(err.contains("numerics.max_settle_steps"), "{err}");
+    // What was done is kept.
+    let rec: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("scenario-out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(rec["equilibrium_reached"], false);
+}
+
+#[test]
+fn ctrl_c_stops_the_run_and_keeps_what_was_done() {
+    let dir = example("run-ctrl-c");
+    let file = dir.join("scenario.ron");
+    // Many short intervals, so the run is still going when the signal comes.
+    edit(&file, "duration_s: 3600.0", "duration_s: 360000.0");
+    edit(
+        &file,
+        "coupling_interval_s: 600.0",
+        "coupling_interval_s: 60.0",
+    );
+    let mut child = Command::new(env!("CARGO_BIN_EXE_raindem"))
+        .arg("run")
+        .arg(&file)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = BufReader::new(child.stderr.take().unwrap());
+    let mut seen = String::new();
+    loop {
+        let mut line = String::new();
+        assert!(
+            err.read_line(&mut line).unwrap() > 0,
+            "ended early:\n{seen}"
+        );
+        seen.push_str(&line);
+        if line.contains("t = 120 /") {
+            break;
+        }
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut err, &mut rest).unwrap();
+    let status = child.wait().unwrap();
+    seen.push_str(&rest);
+    assert_eq!(status.code(), Some(130), "{seen}");
+    assert!(seen.contains("stopped by Ctrl-C at t = "), "{seen}");
+    let rec: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("scenario-out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(rec["stopped_early"], true);
+    let n = rec["times_s"].as_array().unwrap().len();
+    assert!((3..100).contains(&n), "{n} record times");
+    let csv = std::fs::read_to_string(dir.join("scenario-out/sensors.csv")).unwrap();
+    assert_eq!(csv.lines().count(), n + 1);
+}
