@@ -9,7 +9,11 @@
 //! - [`charts`]: SVG charts (plotters, SVG backend only): water content per sensor,
 //!   normalised wall pressure per model, and speed against accuracy with its Pareto
 //!   front;
-//! - [`markdown`]: `report.md`, assumptions first.
+//! - [`markdown`]: `report.md`, assumptions first;
+//! - [`mcap_sink`]: [`McapSink`], a [`scenario::FrameSink`] writing `foxglove.PointCloud`
+//!   messages on `/particles` into an MCAP file (Foxglove);
+//! - [`vtk_sink`]: [`VtkSink`], a [`scenario::FrameSink`] writing one `.vtp` per frame
+//!   and a `.pvd` series (ParaView).
 //!
 //! # Use from the xtask
 //!
@@ -33,21 +37,37 @@
 //! `*.mcap` and `*.pvd` it finds in `out_dir` and its immediate subdirectories, so write
 //! the recordings there first. [`charts::speed_accuracy_chart`] draws the
 //! speed-versus-accuracy study.
+//!
+//! Recordings are sinks passed to the run; finish them after it:
+//!
+//! ```no_run
+//! # fn main() -> Result<(), report::ReportError> {
+//! let mut mcap = report::McapSink::create(std::path::Path::new("target/nanping/april.mcap"))?;
+//! let mut vtk = report::VtkSink::create(std::path::Path::new("target/nanping/vtk"), "april")?;
+//! // … scenario::run(…, &mut mcap, …) calls `FrameSink::frame` once per coupling interval …
+//! mcap.finish()?;
+//! let pvd = vtk.finish()?; // target/nanping/vtk/april.pvd
+//! # Ok(()) }
+//! ```
 
 pub mod charts;
 pub mod error;
 pub mod markdown;
+pub mod mcap_sink;
 pub mod paper_data;
 pub mod summary;
 pub mod tables;
+pub mod vtk_sink;
 
 use std::path::Path;
 
 use scenario::record::RunRecord;
 
 pub use error::ReportError;
+pub use mcap_sink::McapSink;
 pub use paper_data::PaperData;
 pub use summary::{build_summary, Summary};
+pub use vtk_sink::VtkSink;
 
 /// File name of the water-content chart written by [`write_validation`].
 pub const WATER_CONTENT_SVG: &str = "water_content.svg";

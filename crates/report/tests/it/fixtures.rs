@@ -105,3 +105,45 @@ pub fn may_runs() -> Vec<RunRecord> {
         may("seepage_force", [1000.0, 999.0, 998.0, 1000.0]),
     ]
 }
+
+/// The arrays of a three-particle frame (owned; borrow with [`Particles::frame`]).
+pub struct Particles {
+    pub positions_m: Vec<glam::DVec3>,
+    pub radii_m: Vec<f64>,
+    pub theta: Vec<f64>,
+    pub friction: Vec<f64>,
+    pub seepage_force_n: Vec<glam::DVec3>,
+    pub velocity_m_per_s: Vec<glam::DVec3>,
+}
+
+/// Three particles; particle 1 is at (24.5, 45.25, 30.125) m with θ = 0.3.
+pub fn particles() -> Particles {
+    use glam::DVec3;
+    Particles {
+        positions_m: vec![
+            DVec3::new(1.0, 2.0, 3.0),
+            DVec3::new(24.5, 45.25, 30.125),
+            DVec3::new(-0.1, 0.2, 1e-7),
+        ],
+        radii_m: vec![0.25, 0.3, 0.4],
+        theta: vec![0.0, 0.3, 0.4],
+        friction: vec![0.5, 0.45, 0.4],
+        seepage_force_n: vec![DVec3::ZERO, DVec3::new(0.1, -2.5, 3.0), DVec3::X],
+        velocity_m_per_s: vec![DVec3::Z, DVec3::new(1e-3, 0.0, -1e-3), DVec3::ZERO],
+    }
+}
+
+impl Particles {
+    /// A frame at `time_s` borrowing these arrays.
+    pub fn frame(&self, time_s: f64) -> scenario::record::Frame<'_> {
+        scenario::record::Frame {
+            time_s,
+            positions_m: &self.positions_m,
+            radii_m: &self.radii_m,
+            theta: &self.theta,
+            friction: &self.friction,
+            seepage_force_n: &self.seepage_force_n,
+            velocity_m_per_s: &self.velocity_m_per_s,
+        }
+    }
+}

@@ -4,6 +4,8 @@
 mod charts;
 mod fixtures;
 mod markdown;
+mod mcap;
 mod paper_data;
 mod summary;
 mod tables;
+mod vtk;
