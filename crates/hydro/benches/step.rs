@@ -18,6 +18,10 @@
 //! | paper_step             | 1       | 2.31 ms     | 4.90e7 (4.06–5.03e7)  |
 //! | paper_step             | 2       | 2.33 ms     | 4.87e7 (4.77–4.91e7)  |
 //!
+//! Re-run at 21:51 after the last node-pass change, load average ~5: richards_step 1
+//! thread 2.68 ms (4.23e7/s, 3.96–4.61e7), 2 threads 3.64 ms (3.11e7/s, 2.41–3.32e7);
+//! richards_step_sorted 2 threads 2.09 ms (5.42e7/s, 5.42–5.76e7).
+//!
 //! The fastest 2-thread samples (1.0 ms, 1.1e8/s) show the scaling when the second core is
 //! free. The per-stage timers ([`hydro::HydroModel::timers`]) of the column tool give
 //! ~63 ns per node (two `powf` and a `sqrt`) and ~3.5 ns per edge, so the node pass is
