@@ -50,7 +50,8 @@
 
 use crate::error::HydroError;
 
-/// Default upper cap on Se used for the derivatives dh/dθ, D and dK/dθ.
+/// Default start of the saturated segment in Se (above it h and K are regularised so that
+/// dh/dθ, dK/dθ and D stay finite).
 pub const DEFAULT_SE_MAX: f64 = 1.0 - 1e-6;
 /// Default cap on suction |h|, m of water.
 pub const DEFAULT_SUCTION_CAP_M: f64 = 1.0e4;
@@ -281,7 +282,8 @@ impl VanGenuchten {
         Ok(soil)
     }
 
-    /// Sets the regularisation caps: h and K are straight lines above `se_max` (in (0.5, 1)) and
+    /// Sets the regularisation caps: above `se_max` (in (0.5, 1)) h is the C¹ quadratic and K
+    /// the straight line of the module doc, and
     /// suction is capped at `suction_cap_m` (> 0, m of water).
     pub fn with_caps(mut self, se_max: f64, suction_cap_m: f64) -> Result<Self, HydroError> {
         if !(se_max > 0.5 && se_max < 1.0) {
@@ -362,7 +364,7 @@ impl VanGenuchten {
     pub fn ks_m_per_s(&self) -> f64 {
         self.ks_m_per_s
     }
-    /// Cap on Se for derivatives.
+    /// Start of the saturated segment in Se.
     pub fn se_max(&self) -> f64 {
         self.se_max
     }
