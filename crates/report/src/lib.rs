@@ -177,6 +177,12 @@ pub fn terminal_tables(summary: &Summary) -> String {
         summary.particles,
         summary.wall_seconds
     ));
+    if summary.failed_runs > 0 {
+        out.push_str(&format!(
+            "{} run(s) FAILED (mechanical instability): see the notes\n",
+            summary.failed_runs
+        ));
+    }
     for n in &summary.notes {
         out.push_str(&format!("note: {n}\n"));
     }

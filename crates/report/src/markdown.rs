@@ -63,6 +63,15 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
         }
     ));
 
+    for r in summary.runs.iter() {
+        if let Some(why) = &r.failure {
+            md.push_str(&format!(
+                "**The run {} / {} failed** at t = {} s: {why}. Its numbers below are those of \
+                 its last good state, not of the end of the event.\n\n",
+                r.scenario, r.model, r.duration_s
+            ));
+        }
+    }
     md.push_str("## What is reconstructed or assumed\n\n");
     md.push_str(
         "Read this before the tables: the comparison is made on a reconstruction, so an \

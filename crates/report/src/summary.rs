@@ -229,6 +229,9 @@ pub struct RunSummary {
     pub friction_clamped: usize,
     /// The caller stopped the run before the end of its event (the series stop there).
     pub stopped_early: bool,
+    /// Why the run ended early when its mechanics became unstable (the series stop at
+    /// the last good state); `None` for a run that reached its end.
+    pub failure: Option<String>,
     /// The water balance, m³.
     pub mass_balance: MassBalanceRecord,
     /// Wall-clock time per stage, s.
@@ -253,6 +256,7 @@ impl RunSummary {
             relaxations_not_reached: r.relaxations.iter().filter(|x| !x.reached).count(),
             friction_clamped: r.friction_clamped,
             stopped_early: r.stopped_early,
+            failure: r.failure.clone(),
             mass_balance: r.mass_balance,
             timings: r.timings,
             assumptions: r.assumptions.clone(),
@@ -275,6 +279,8 @@ pub struct Summary {
     pub mass_balance: MassBalance,
     /// True when every run (April and May) reached equilibrium at every step.
     pub equilibrium_reached: bool,
+    /// Number of runs that ended in a mechanical failure ([`RunSummary::failure`]).
+    pub failed_runs: usize,
     /// Every run: equilibrium, timings, water balance, assumptions.
     pub runs: Vec<RunSummary>,
     /// Why a value is `null`, one line each.
@@ -454,6 +460,14 @@ pub fn build_summary(
 
     let mut runs = vec![RunSummary::of(april)];
     runs.extend(may.iter().map(RunSummary::of));
+    for r in &runs {
+        if let Some(why) = &r.failure {
+            notes.push(format!(
+                "{} ({}): FAILED at t = {} s: {why}; its values are those of the last good state",
+                r.model, r.scenario, r.duration_s
+            ));
+        }
+    }
     for r in runs.iter().filter(|r| r.stopped_early) {
         notes.push(format!(
             "{} ({}): stopped before the end of its event, at t = {} s; its values are those of that time",
@@ -461,6 +475,7 @@ pub fn build_summary(
         ));
     }
     let equilibrium_reached = runs.iter().all(|r| r.equilibrium_reached);
+    let failed_runs = runs.iter().filter(|r| r.failure.is_some()).count();
 
     Ok(Summary {
         particles: april.particles,
@@ -473,6 +488,7 @@ pub fn build_summary(
         },
         mass_balance: april.mass_balance.into(),
         equilibrium_reached,
+        failed_runs,
         runs,
         notes,
     })

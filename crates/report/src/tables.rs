@@ -251,13 +251,24 @@ pub fn equilibrium(summary: &Summary) -> Table {
                 r.relaxations.to_string(),
                 r.relaxations_not_reached.to_string(),
                 r.friction_clamped.to_string(),
-                match (r.equilibrium_reached, r.stopped_early) {
-                    (true, false) => "reached",
-                    (true, true) => "reached (stopped early)",
-                    (false, false) => "NOT reached",
-                    (false, true) => "NOT reached (stopped early)",
-                }
-                .to_string(),
+                format!(
+                    "{}{}{}",
+                    if r.equilibrium_reached {
+                        "reached"
+                    } else {
+                        "NOT reached"
+                    },
+                    if r.stopped_early {
+                        " (stopped early)"
+                    } else {
+                        ""
+                    },
+                    if r.failure.is_some() {
+                        " (FAILED: see the notes)"
+                    } else {
+                        ""
+                    }
+                ),
             ]
         })
         .collect();

@@ -60,10 +60,16 @@ fn a_failed_equilibrium_is_said_at_the_top() {
     a.equilibrium_reached = false;
     let mut may = may_runs();
     may[0].wall = None;
+    may[2].failure = Some("kinetic energy grew for 100 steps".into());
     write_validation(&dir, &a, &may, &paper(), 1.0).unwrap();
     let md = std::fs::read_to_string(dir.join(REPORT_MD)).unwrap();
     let first_para = md.split("## What is").next().unwrap();
     assert!(first_para.contains("NOT reached"), "{first_para}");
+    assert!(
+        first_para.contains("**The run nanping 2022-05-12 / seepage_force failed** at t = 10800 s: kinetic energy grew for 100 steps."),
+        "{first_para}"
+    );
+    assert!(md.contains("| nanping 2022-05-12 / seepage_force | 1234 | yes | 3 | 0 | 0 | reached (FAILED: see the notes) |"));
     assert!(md.contains("## Undefined values"));
     assert!(md.contains("no wall gauge"));
     assert!(md.contains("| nanping 2022-04-27 / proposed | 1234 | yes | 3 | 0 | 0 | NOT reached |"));

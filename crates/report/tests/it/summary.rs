@@ -215,6 +215,7 @@ fn json_has_the_shape_issue_4_asks_for() {
         assert!(v["mass_balance"][key].is_number(), "{key}");
     }
     assert_eq!(v["equilibrium_reached"], true);
+    assert_eq!(v["failed_runs"], 0);
     // It reads back as a Summary (floats to serde_json's default parsing precision).
     let back: report::Summary = serde_json::from_str(&s.to_json()).unwrap();
     assert_eq!(back.water_content.len(), 7);
