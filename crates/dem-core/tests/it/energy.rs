@@ -67,6 +67,7 @@ fn total_energy_is_conserved_without_damping_or_friction() {
     let last: f64 = energies[energies.len() - tenth..].iter().sum::<f64>() / tenth as f64;
     let drift = (last - first).abs() / e0.abs();
     assert!(w.contact_count() + w.wall_contact_count() > 0 || dev > 0.0);
+    eprintln!("energy: largest deviation {dev:.3e} of the total, drift {drift:.3e}");
     assert!(dev < 5e-3, "largest deviation {dev}");
     assert!(drift < 1e-3, "drift {drift}");
 }
