@@ -22,6 +22,9 @@
 //! thread 2.68 ms (4.23e7/s, 3.96–4.61e7), 2 threads 3.64 ms (3.11e7/s, 2.41–3.32e7);
 //! richards_step_sorted 2 threads 2.09 ms (5.42e7/s, 5.42–5.76e7).
 //!
+//! richards_implicit_step_60s (one backward-Euler step of 60 s from a random state, CG
+//! solves sequential): 30.9 ms on 1 thread, 30.5 ms on 2 (10 samples, load ~4).
+//!
 //! The fastest 2-thread samples (1.0 ms, 1.1e8/s) show the scaling when the second core is
 //! free. The per-stage timers ([`hydro::HydroModel::timers`]) of the column tool give
 //! ~63 ns per node (two `powf` and a `sqrt`) and ~3.5 ns per edge, so the node pass is
@@ -158,4 +161,19 @@ fn paper_step(bencher: Bencher, threads: usize) {
 #[divan::bench(args = [1, 2], sample_count = 400)]
 fn richards_step_sorted(bencher: Bencher, threads: usize) {
     bench_step(bencher, threads, false, FluxLaw::default());
+}
+
+/// One implicit (backward Euler, modified Picard) step of 60 s, Richards, shuffled
+/// numbering, from the same state each time.
+#[divan::bench(args = [1, 2], sample_count = 10, sample_size = 1)]
+fn richards_implicit_step_60s(bencher: Bencher, threads: usize) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let (m, edges) = model(true, FluxLaw::default());
+    bencher
+        .counter(ItemsCount::new(edges))
+        .with_inputs(|| m.clone())
+        .bench_local_values(|mut m| pool.install(|| m.step_implicit(60.0).map(|_| m.time_s())));
 }
