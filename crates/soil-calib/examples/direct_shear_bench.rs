@@ -6,6 +6,13 @@
 //! and prints one JSON line: particles, steps, seconds (preparation, shearing, total),
 //! peak and residual shear stress, and the servo's normal stress error over the
 //! shearing phase. `--curve` adds the τ–u records.
+//!
+//! Measured (2 cores shared with other builds, load average 4–5; 2026-12-14): 2 000
+//! particles, μ = 0.5, σₙ = 100 kPa, 34 400 consolidation + 27 384 shearing steps of
+//! 4.58·10⁻⁴ s; 30.5, 26.5 and 24.5 s (median 26.5 s), about half of it the
+//! consolidation. Every run gave the same numbers (τ_peak = 89.88 kPa at u = 0.28 m,
+//! τ_peak/σₙ = 0.899, post-peak 72.2 kPa, servo within 0.46 % in every window,
+//! solid fraction 0.600): dem-core is deterministic.
 
 use soil_calib::{prepare_sample, DirectShearSettings};
 use std::time::Instant;

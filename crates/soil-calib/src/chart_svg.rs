@@ -46,9 +46,9 @@ fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
-/// Tick values: about five "nice" steps (1, 2 or 5 × 10ᵏ) inside [lo, hi].
+/// Tick values: five to ten "nice" steps (1, 2 or 5 × 10ᵏ) inside [lo, hi].
 fn ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let raw = (hi - lo) / 5.0;
+    let raw = (hi - lo) / 8.0;
     let mag = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0]
         .iter()
@@ -201,7 +201,7 @@ mod tests {
         assert_eq!(svg.matches("class=\"test\"").count(), 1);
         assert!(!svg.contains("NaN"));
         assert!(svg.contains("R² = 0.9877"));
-        // Steps of 1, 2 or 5 × 10ᵏ, about five of them: [0, 1] → 0.2.
+        // Steps of 1, 2 or 5 × 10ᵏ, at least span/8: [0, 1] → 0.2.
         let t = ticks(0.0, 1.0);
         let want = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0];
         assert_eq!(t.len(), want.len());

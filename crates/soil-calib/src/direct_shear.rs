@@ -9,11 +9,13 @@
 //! ## Geometry (x: shear direction, z: up)
 //!
 //! ```text
-//!   platen (servo, z only) ──────────┐ z = H (moves)
-//!   │ upper box (fixed)         │━━━━━━━ upper flange x ∈ [L, L + u_max]
-//!   ├───────────────────────────┤     z = H/2: the shear plane
-//!   ━━━━━━│ lower box (moves +x at v)  │ lower flange x ∈ [−u_max, 0] (box frame)
-//!         └────────────────────────────┘ z = 0
+//!            ┌═════ platen (servo, moves in z only) ═════┐            z = H
+//!            │            upper half (fixed)             │
+//!            │                                           │═══════     upper flange
+//!     ═══════│- - - - - - - - shear plane - - - - - - - -│            z = H/2
+//!   lower    │         lower half (moves +x at v)        │
+//!   flange   └───────────────────────────────────────────┘            z = 0
+//!            x = 0 (+u)                              x = L (+u)
 //! ```
 //!
 //! Both halves are L × W in plan; the lower half (floor, four sides and a flange at
@@ -91,13 +93,13 @@
 //! uses. A box of 2 000–5 000 such spheres is ≈ 9–13 m long: the test is on the DEM
 //! soil, not on a lab-sized specimen, as PFC calibrations are. To use smaller particles
 //! scale the stiffness with the diameter, k_n ∝ d: the response depends on the
-//! dimensionless stiffness κ = k_n/(σₙ·d̄) (≈ 400–1 500 here, 200 and 50 kPa), on μ, on the size ratio
-//! and on I, and keeping κ keeps it.
+//! dimensionless stiffness κ = k_n/(σₙ·d̄) (≈ 400 at 200 kPa to 1 500 at 50 kPa
+//! here), on μ, on the size ratio and on I, and keeping κ keeps it.
 //!
 //! Preparation ([`prepare_sample`]): the loose lattice of `sample_packing.rs` in a
 //! closed box, frictionless particles and walls, compacted by the servo platen to σₙ
-//! and relaxed until the stress is within [`DirectShearSettings::consolidation_tolerance_rel`]
-//! and the mean unbalanced-force ratio is at most
+//! and relaxed until the stress is within
+//! [`DirectShearSettings::consolidation_tolerance_rel`] and the mean unbalanced-force ratio is at most
 //! [`DirectShearSettings::consolidation_ratio`]. Frictionless compaction gives the
 //! same dense fabric for every μ; the split box is then built around the compacted
 //! sample with the shear plane at half its height, and [`PreparedSample::shear`]
@@ -107,15 +109,33 @@
 //!
 //! The lower half is sheared to [`DirectShearSettings::shear_displacement_fraction`]
 //! of L; τ and σₙ are averaged over windows of the shearing phase
-//! ([`DirectShearSettings::records`] windows up to there). The peak is the largest window τ; the
-//! residual is the mean over the last fifth of the displacement. If the largest window
+//! ([`DirectShearSettings::records`] windows up to there). The peak is the largest
+//! window τ; the residual is the mean over the last fifth of the displacement. If the largest window
 //! is in the last tenth of the displacement *and* the mean τ of that tenth exceeds the
 //! mean of the tenth before it by more than [`STILL_RISING_REL`]·τ_peak, the curve has
 //! not peaked: the shear goes on, a quarter of the aim at a time, up to
 //! [`DirectShearSettings::max_shear_displacement_fraction`]; if it is still rising
 //! there the result says [`PeakStatus::StillRising`], and the oracle refuses to call
-//! the maximum a strength. (A curve that peaks, softens and hardens again — stick-slip in a small
-//! sample — has peaked; a flat plateau has too, its maximum being the strength.)
+//! the maximum a strength. (A curve that peaks, softens and hardens again — stick-slip
+//! in a small sample — has peaked; a flat plateau has too, its maximum being the
+//! strength.) The "residual" is the post-peak value at the end of the shear, ≈ 0.8 d̄
+//! of displacement: softened, not the large-displacement residual of a ring shear.
+//!
+//! ## Measured (2 000 particles, the defaults; `cargo xtask calibrate`, 2026-12-14)
+//!
+//! Mohr–Coulomb through the peaks at 50/100/200 kPa, by particle friction:
+//!
+//! ```text
+//! μ      0.02   0.05   0.10   0.15   0.20   0.25   0.30   0.40
+//! φ (°)  15.1   19.7   26.5   28.6   31.7   33.2   34.7   36.5
+//! c (kPa) 1.6   −0.3   −3.1   −1.3   −2.1   −0.6    1.0    4.1
+//! ```
+//!
+//! (R² ≥ 0.995 each.) The paper's calibrated φ = 20° corresponds to μ ≈ 0.05 in these
+//! dense, frictionlessly compacted samples; φ rises ever more slowly with μ (rolling
+//! spheres), so above μ ≈ 0.4 a strength hardly determines μ. |c| of a few kPa is the
+//! sample's scatter: the assembly is cohesionless. The servo held σₙ within 0.55 % in
+//! every averaging window of all 24 runs.
 
 use crate::inversion::ShearStrengthOracle;
 use crate::mohr_coulomb::{fit_mohr_coulomb, MohrCoulombError, MohrCoulombFit};

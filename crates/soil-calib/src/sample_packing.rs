@@ -18,8 +18,12 @@
 //!
 //! The plan L = W is chosen from the particle count so that the *compacted* sample is
 //! half as high as it is long (H/L = [`crate::DirectShearSettings::height_to_length`]):
-//! L = (N·V̄ / (φ_est·H/L))^(1/3) with V̄ = (4/3)π·E[r³], E[r³] = (r_max⁴ − r_min⁴) /
-//! (4(r_max − r_min)) for uniform radii, and φ_est = [`ESTIMATED_SOLID_FRACTION`].
+//!
+//! ```text
+//! L = (N·V̄ / (φ_est·H/L))^(1/3),   V̄ = (4/3)π·E[r³],   E[r³] = (r_max⁴ − r_min⁴) / (4(r_max − r_min))
+//! ```
+//!
+//! for uniform radii, with φ_est = [`ESTIMATED_SOLID_FRACTION`].
 
 use dem_core::DVec3;
 
