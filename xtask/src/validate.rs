@@ -80,14 +80,54 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     let quick = o.flag("quick");
     let out = PathBuf::from(o.get("out").unwrap_or("target/nanping"));
     std::fs::create_dir_all(&out)?;
-    let april = load("april27.ron", quick, ModelVariant::Proposed)?;
-    let rec = run_one(&april)?;
-    let path = out.join("april27-proposed.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&rec)?)?;
-    println!("{}", serde_json::to_string(&rec.sensors)?);
-    println!(
-        "particles {} equilibrium {} timings {:?}",
-        rec.particles, rec.equilibrium_reached, rec.timings
-    );
+    let t0 = std::time::Instant::now();
+    let mut runs = Vec::new();
+    let plan = [
+        ("april27.ron", ModelVariant::Proposed),
+        ("may12.ron", ModelVariant::Proposed),
+        ("may12.ron", ModelVariant::SaturatedWaterContent),
+        ("may12.ron", ModelVariant::SeepageForce),
+    ];
+    for (k, (file, model)) in plan.iter().enumerate() {
+        let l = load(file, quick, *model)?;
+        eprintln!(
+            "[{}/{}] {} — {}",
+            k + 1,
+            plan.len(),
+            l.scenario.name,
+            model.record_name()
+        );
+        let rec = run_one(&l)?;
+        let stem = format!("{}-{}", file.trim_end_matches(".ron"), model.record_name());
+        std::fs::write(
+            out.join(format!("{stem}.json")),
+            serde_json::to_string_pretty(&rec)?,
+        )?;
+        if let Some(why) = &rec.failure {
+            eprintln!("  the run failed: {why}");
+        } else if !rec.equilibrium_reached {
+            eprintln!("  the slope did not reach equilibrium in every relaxation (see the record)");
+        }
+        runs.push(rec);
+    }
+    let paper = report::PaperData::load(&crate::tidy::root().join("data/nanping"))?;
+    let april = runs.remove(0);
+    let summary =
+        report::write_validation(&out, &april, &runs, &paper, t0.elapsed().as_secs_f64())?;
+    print!("{}", report::terminal_tables(&summary));
+    eprintln!("wrote {}", out.join(report::SUMMARY_JSON).display());
+    eprintln!("wrote {}", out.join(report::REPORT_MD).display());
+    let failed = std::iter::once(&april)
+        .chain(&runs)
+        .filter(|r| r.failure.is_some())
+        .count();
+    if failed > 0 {
+        anyhow::bail!("{failed} of 4 runs failed (mechanical instability); report.md says why");
+    }
+    if !summary.equilibrium_reached {
+        anyhow::bail!(
+            "the slope did not reach equilibrium in every relaxation; report.md says where"
+        );
+    }
     Ok(())
 }

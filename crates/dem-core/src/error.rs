@@ -135,8 +135,8 @@ pub enum StepError {
     /// A particle moved further in one step than a stable run allows.
     #[error(
         "step {step}: runaway kinetic energy: particle {particle} moved {moved_m:e} m in one \
-         step (> {limit_m:e} m, half the smallest radius); the time step {dt_s:e} s is likely \
-         above the stability limit {dt_crit_s:e} s"
+         step (> {limit_m:e} m, half the smallest radius); time step {dt_s:e} s, stability \
+         limit {dt_crit_s:e} s: {likely_cause}"
     )]
     Runaway {
         /// Step count at which it was caught.
@@ -151,5 +151,7 @@ pub enum StepError {
         dt_s: f64,
         /// The critical step estimate, s.
         dt_crit_s: f64,
+        /// What most likely caused it, from the two steps above.
+        likely_cause: &'static str,
     },
 }

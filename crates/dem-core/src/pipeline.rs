@@ -419,13 +419,20 @@ impl World {
         }
         let limit = 0.5 * self.r_min;
         if s.max_step_disp2 > limit * limit {
+            let dt_crit = self.critical_time_step();
             return Err(StepError::Runaway {
                 step: self.step_count,
                 particle: s.max_step_particle,
                 moved_m: s.max_step_disp2.sqrt(),
                 limit_m: limit,
                 dt_s: dt,
-                dt_crit_s: self.critical_time_step(),
+                dt_crit_s: dt_crit,
+                likely_cause: if dt > dt_crit {
+                    "the time step is above the stability limit; use a smaller one"
+                } else {
+                    "the step is stable, so a force is far too large for the particles \
+                     (an external force, or a sudden change of mass or stiffness)"
+                },
             });
         }
         Ok(())
