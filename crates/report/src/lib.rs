@@ -34,8 +34,8 @@
 //!
 //! [`write_validation`] writes, in `out_dir`: `summary.json` ([`Summary`]),
 //! `report.md`, `water_content.svg` and `wall_pressure.svg`; the report links every
-//! `*.mcap` and `*.pvd` it finds in `out_dir` and its immediate subdirectories, so write
-//! the recordings there first. [`charts::speed_accuracy_chart`] draws the
+//! `*.mcap` and `*.pvd` it finds in `out_dir` and its immediate subdirectories (and the
+//! run records, `*.json` in `out_dir`), so write the recordings there first. [`charts::speed_accuracy_chart`] draws the
 //! speed-versus-accuracy study.
 //!
 //! Recordings are sinks passed to the run; finish them after it:
@@ -119,8 +119,9 @@ pub fn write_validation(
     Ok(summary)
 }
 
-/// `*.mcap` and `*.pvd` files in `dir` and its immediate subdirectories, as links
-/// relative to `dir`, sorted by path.
+/// `*.mcap` and `*.pvd` files in `dir` and its immediate subdirectories, and the run
+/// records (`*.json` in `dir` other than `summary.json`), as links relative to `dir`,
+/// sorted by path.
 pub fn find_recordings(dir: &Path) -> Result<Vec<markdown::Link>, ReportError> {
     fn scan(
         dir: &Path,
@@ -143,6 +144,9 @@ pub fn find_recordings(dir: &Path) -> Result<Vec<markdown::Link>, ReportError> {
             let label = match path.extension().and_then(|e| e.to_str()) {
                 Some("mcap") => format!("{rel} (MCAP, Foxglove)"),
                 Some("pvd") => format!("{rel} (VTK series, ParaView)"),
+                Some("json") if depth == 0 && name != SUMMARY_JSON => {
+                    format!("{rel} (run record, JSON)")
+                }
                 _ => continue,
             };
             out.push(markdown::Link { label, path: rel });

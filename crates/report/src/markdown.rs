@@ -147,7 +147,7 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
         ));
     }
 
-    md.push_str("## Recordings\n\n");
+    md.push_str("## Recordings and run records\n\n");
     if artifacts.recordings.is_empty() {
         md.push_str("(none found beside this report)\n");
     } else {

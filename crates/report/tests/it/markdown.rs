@@ -10,6 +10,8 @@ fn write_validation_writes_every_file_and_links_recordings() {
     std::fs::create_dir_all(dir.join("vtk")).unwrap();
     std::fs::write(dir.join("april.mcap"), b"").unwrap();
     std::fs::write(dir.join("vtk/april.pvd"), b"").unwrap();
+    std::fs::write(dir.join("april27-proposed.json"), b"{}").unwrap();
+    std::fs::write(dir.join("vtk/not-linked.json"), b"{}").unwrap();
     let mut a = april();
     a.assumptions
         .push("soil reading A (α = 1.76 1/m, n = 4.53)".into());
@@ -50,6 +52,9 @@ fn write_validation_writes_every_file_and_links_recordings() {
     assert!(md.contains("](wall_pressure.svg)"));
     assert!(md.contains("[april.mcap (MCAP, Foxglove)](april.mcap)"));
     assert!(md.contains("[vtk/april.pvd (VTK series, ParaView)](vtk/april.pvd)"));
+    assert!(md.contains("[april27-proposed.json (run record, JSON)](april27-proposed.json)"));
+    assert!(!md.contains("not-linked"));
+    assert!(!md.contains("(summary.json)"));
     assert!(!md.contains("## Undefined values"));
 }
 
