@@ -155,5 +155,22 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
         nu.max_relax_steps
     );
     println!("model: {}", s.model.record_name());
+    let o = s.outputs;
+    let recordings: Vec<&str> = [(o.mcap, "MCAP recording"), (o.vtk, "VTK series")]
+        .into_iter()
+        .filter_map(|(on, name)| on.then_some(name))
+        .collect();
+    println!(
+        "outputs: summary.json, sensors.csv{}, charts{}",
+        if s.wall_gauge.is_some() {
+            ", wall.csv"
+        } else {
+            ""
+        },
+        recordings
+            .iter()
+            .map(|r| format!(", {r}"))
+            .collect::<String>()
+    );
     Ok(())
 }

@@ -1,6 +1,8 @@
 //! `raindem run SCENARIO.ron [--out DIR]`: runs a scenario (scenario's coupling loop)
-//! and writes its results: the tables of [`crate::outputs`] and the recordings of
-//! [`crate::recordings`].
+//! and writes its results.
+//!
+//! Outputs: `summary.json`, `sensors.csv`, `wall.csv` ([`crate::outputs`]), the charts
+//! ([`crate::charts`]) and the recordings ([`crate::recordings`]).
 //!
 //! The run is judged after the outputs are written, so a failed run still leaves its
 //! evidence: a slope that did not reach equilibrium exits 1 with the interval where it
@@ -8,7 +10,7 @@
 
 use crate::failure::Failure;
 use crate::progress::{ctrl_c_flag, human_duration, RunProgress};
-use crate::{outputs, recordings, shown};
+use crate::{charts, outputs, recordings, shown};
 use scenario::{LoadedScenario, RunRecord};
 use std::path::{Path, PathBuf};
 
@@ -23,6 +25,9 @@ Outputs:
   summary.json  the run record: sensors' θ, wall pressure, equilibrium, water balance, timings
   sensors.csv   time_s,rain_depth_m,theta_<sensor>,… (θ volumetric, 0..1)
   wall.csv      time_s,pressure_pa,force_x_n,force_y_n,force_z_n (with a wall_gauge)
+  water_content.svg, wall_pressure.svg   charts of the same
+  recording.mcap                         particles for Foxglove (outputs: (mcap: true))
+  vtk/<name>.pvd, vtk/<name>_NNNNN.vtp   particles for ParaView (outputs: (vtk: true))
 
 Ctrl-C stops after the current coupling interval and writes what was done.
 
@@ -66,7 +71,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         s.numerics.coupling_interval_s,
         shown(&out)
     );
-    let mut recs = recordings::open(&l, &out)?;
+    let mut recs = recordings::open(&l, &a.scenario, &out)?;
     let stop = match ctrl_c_flag() {
         Ok(f) => Some(f),
         Err(note) => {
@@ -82,14 +87,21 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     );
     let result = scenario::run(&l, recs.sink(), &mut |p| progress.report(p));
     progress.finish();
-    let rec = result?;
-    let notes = recs.notes.clone();
+    // Complete the recordings whatever happened, so what was recorded stays readable.
+    let recorded = recs.finish();
+    let rec = match result {
+        Ok(rec) => rec,
+        Err(e) => {
+            if let Err(f) = recorded {
+                eprintln!("error: {f}");
+            }
+            return Err(e.into());
+        }
+    };
     let mut written = outputs::write_tables(&rec, &out)?;
-    written.extend(recs.finish(&rec, &out)?);
+    written.extend(charts::write_charts(&rec, &out)?);
+    written.extend(recorded?);
     print_summary(&rec, &written);
-    for n in &notes {
-        eprintln!("note: {n}");
-    }
     judge(&l, &rec, &out)
 }
 

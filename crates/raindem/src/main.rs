@@ -24,6 +24,7 @@ macro_rules! exit_codes {
     };
 }
 
+mod charts;
 mod cmd_calibrate;
 mod cmd_check;
 mod cmd_import;

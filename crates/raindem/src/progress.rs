@@ -31,7 +31,7 @@ pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, String> {
             std::process::exit(130);
         }
         eprintln!(
-            "\nraindem: Ctrl-C: stopping after the current step and writing what was done \
+            "\nraindem: Ctrl-C: stopping after the current interval and writing what was done \
              (Ctrl-C again to exit at once)"
         );
     })

@@ -1,58 +1,82 @@
-//! Recordings and charts of a run: the MCAP recording (Foxglove), the VTK series
-//! (ParaView) and the SVG charts. These come from the `report` crate, which provides
-//! the [`FrameSink`] writers and the chart drawing; this module is the one place the
-//! command line wires them, so `raindem run` only calls [`open`] before the run and
-//! [`Recordings::finish`] after it.
+//! Recordings of a run, written while it runs: the MCAP recording for Foxglove
+//! (`recording.mcap`, report's [`McapSink`]) and the VTK series for ParaView
+//! (`vtk/<scenario stem>.pvd` with one `.vtp` per frame, report's [`VtkSink`]), as the
+//! scenario's `outputs: (mcap: …, vtk: …)` asks. One frame per record time.
 //!
-//! Status: `report` does not provide the MCAP/VTK sinks and the charts yet, so
-//! [`open`] returns a sink that keeps nothing and says so in its notes; the tables
-//! (`summary.json`, `sensors.csv`, `wall.csv`) are written by [`crate::outputs`]
-//! regardless.
+//! `raindem run` calls [`open`] before the run, passes [`Recordings::sink`] to it, and
+//! [`Recordings::finish`] after it — also after a failed or interrupted run, so what
+//! was recorded stays readable (the `.pvd` is rewritten after every frame anyway; the
+//! MCAP file is complete only once finished).
 
 use crate::failure::Failure;
-use scenario::{FrameSink, LoadedScenario, NoFrames, RunRecord};
+use report::{McapSink, VtkSink};
+use scenario::{Frame, FrameSink, LoadedScenario};
 use std::path::{Path, PathBuf};
 
 /// The recording writers of one run.
+#[derive(Debug, Default)]
 pub struct Recordings {
-    sink: Box<dyn FrameSink>,
-    /// What was asked for and could not be written, in words.
-    pub notes: Vec<String>,
+    mcap: Option<(McapSink, PathBuf)>,
+    vtk: Option<VtkSink>,
+}
+
+impl FrameSink for Recordings {
+    fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()> {
+        if let Some((m, _)) = &mut self.mcap {
+            m.frame(frame)?;
+        }
+        if let Some(v) = &mut self.vtk {
+            v.frame(frame)?;
+        }
+        Ok(())
+    }
 }
 
 impl Recordings {
     /// The sink the run sends its frames to.
     pub fn sink(&mut self) -> &mut dyn FrameSink {
-        self.sink.as_mut()
+        self
     }
 
-    /// Closes the recordings and draws the charts of `rec` into `dir`, returning the
-    /// files written.
-    pub fn finish(self, _rec: &RunRecord, _dir: &Path) -> Result<Vec<PathBuf>, Failure> {
-        Ok(Vec::new())
+    /// Completes the files, returning those written.
+    pub fn finish(self) -> Result<Vec<PathBuf>, Failure> {
+        let mut written = Vec::new();
+        if let Some((m, path)) = self.mcap {
+            m.finish().map_err(|e| Failure::failed(e.to_string()))?;
+            written.push(path);
+        }
+        if let Some(v) = self.vtk {
+            written.push(v.finish().map_err(|e| Failure::failed(e.to_string()))?);
+        }
+        Ok(written)
     }
 }
 
-/// Opens the recordings the scenario asks for (`outputs: (mcap: …, vtk: …)`) in `dir`.
-pub fn open(l: &LoadedScenario, _dir: &Path) -> Result<Recordings, Failure> {
+/// Opens the recordings the scenario asks for in `dir`.
+pub fn open(l: &LoadedScenario, scenario_path: &Path, dir: &Path) -> Result<Recordings, Failure> {
     let o = l.scenario.outputs;
-    let mut notes = Vec::new();
-    let asked: Vec<&str> = [(o.mcap, "MCAP"), (o.vtk, "VTK")]
-        .into_iter()
-        .filter_map(|(on, name)| on.then_some(name))
-        .collect();
-    if !asked.is_empty() {
-        notes.push(format!(
-            "{} recording not written: this build of raindem has no recording writer yet (the \
-             `report` crate will provide it); set `outputs: (mcap: false, vtk: false)` in {} to \
-             silence this",
-            asked.join(" and "),
-            l.file
-        ));
+    let mut recs = Recordings::default();
+    if o.mcap {
+        let path = dir.join("recording.mcap");
+        // Full blue at the soil's θs (it is valid: the scenario was loaded).
+        let theta_s = scenario::load::soil_params(&l.scenario)
+            .build()
+            .map(|s| s.theta_s())
+            .unwrap_or(0.4);
+        let sink = McapSink::create(&path)
+            .map_err(|e| Failure::failed(e.to_string()))?
+            .with_theta_colour_max(theta_s);
+        recs.mcap = Some((sink, path));
     }
-    notes.push("charts not drawn: this build of raindem has no chart writer yet".into());
-    Ok(Recordings {
-        sink: Box::new(NoFrames),
-        notes,
-    })
+    if o.vtk {
+        let stem = scenario_path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .filter(|s| !s.is_empty())
+            .unwrap_or_else(|| "run".into());
+        recs.vtk = Some(
+            VtkSink::create(&dir.join("vtk"), &stem).map_err(|e| Failure::failed(e.to_string()))?,
+        );
+    }
+    Ok(recs)
 }

@@ -6,8 +6,13 @@ use std::io::{BufRead, BufReader};
 use std::process::Stdio;
 
 #[test]
-fn run_writes_the_record_and_the_sensor_table() {
+fn run_writes_the_record_the_tables_the_charts_and_the_recordings() {
     let dir = example("run-ok");
+    edit(
+        &dir.join("scenario.ron"),
+        "outputs: (mcap: false, vtk: false)",
+        "outputs: (mcap: true, vtk: true)",
+    );
     let out_dir = dir.join("results");
     let (out, _) = assert_code(
         &raindem([
@@ -30,8 +35,29 @@ fn run_writes_the_record_and_the_sensor_table() {
     assert_eq!(lines[0], "time_s,rain_depth_m,theta_a,theta_b");
     assert_eq!(lines.len(), 8, "{csv}");
     assert!(lines[7].starts_with("3600,0.009"), "{csv}");
-    // No wall gauge in the example: no wall table.
+    // No wall gauge in the example: no wall table, no wall chart.
     assert!(!out_dir.join("wall.csv").exists());
+    assert!(!out_dir.join("wall_pressure.svg").exists());
+    let svg = std::fs::read_to_string(out_dir.join("water_content.svg")).unwrap();
+    assert!(svg.contains("sensor a") && svg.contains("sensor b"));
+    // One VTK frame per record time, listed in the series.
+    let pvd = std::fs::read_to_string(out_dir.join("vtk/scenario.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet ").count(), 7, "{pvd}");
+    assert!(out_dir.join("vtk/scenario_00006.vtp").is_file());
+    // A complete MCAP file starts and ends with the magic bytes.
+    let mcap = std::fs::read(out_dir.join("recording.mcap")).unwrap();
+    assert!(mcap.starts_with(b"\x89MCAP0\r\n") && mcap.ends_with(b"\x89MCAP0\r\n"));
+    for f in [
+        "summary.json",
+        "sensors.csv",
+        "water_content.svg",
+        "recording.mcap",
+    ] {
+        assert!(
+            out.contains(&format!("wrote {}", out_dir.join(f).display())),
+            "{out}"
+        );
+    }
 }
 
 #[test]
