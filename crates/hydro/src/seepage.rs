@@ -8,9 +8,13 @@
 //! ∇Hᵢ = argmin_g Σⱼ (Hⱼ − Hᵢ − g·Δxᵢⱼ)²  ⇒  (Σⱼ Δx Δxᵀ) g = Σⱼ Δx (Hⱼ − Hᵢ),
 //! ```
 //!
-//! with Δxᵢⱼ = L_ij·n̂ᵢⱼ; a tiny Tikhonov term (1e-12·trace) picks the minimum-norm
-//! gradient when the neighbours span less than 3-D (a column). Boundary links do not enter
-//! the fit. Eq. 7: `F = γw·I·Vᵢ`, γw = 9.8 kN/m³, with the direction either
+//! with Δxᵢⱼ = L_ij·n̂ᵢⱼ, solved by the pseudo-inverse of the symmetric 3×3 matrix
+//! (Jacobi eigen-decomposition): directions whose eigenvalue is below
+//! [`GRADIENT_CUTOFF`] × the largest are not spanned by the neighbours and get no
+//! gradient. A node whose neighbours lie almost on a line or a plane (one or two
+//! contacts, common at the surface of a packing) would otherwise get an enormous
+//! gradient across the direction nobody measures — and an enormous seepage force.
+//! Boundary links do not enter the fit. Eq. 7: `F = γw·I·Vᵢ`, γw = 9.8 kN/m³, with the direction either
 //!
 //! - [`SeepageDirection::AlongGradient`]: `F = −γw·∇H·Vᵢ` (the physical direction);
 //! - [`SeepageDirection::Fixed`]: `F = γw·|∇H|·Vᵢ·d̂` (the paper's "toward the toe").
@@ -18,6 +22,11 @@
 use glam::{DMat3, DVec3};
 
 use crate::model::HydroModel;
+
+/// Relative eigenvalue below which a direction counts as not spanned by a node's
+/// neighbours in the gradient fit (dimensionless). 1e-2: a direction measured with a
+/// tenth of the typical lever arm is left out rather than amplified a hundredfold.
+pub const GRADIENT_CUTOFF: f64 = 1e-2;
 
 /// Unit weight of water γw, N/m³ (the paper's 9.8 kN/m³).
 pub const GAMMA_W_N_PER_M3: f64 = 9800.0;
@@ -51,16 +60,9 @@ impl HydroModel {
                 m += outer(d, d);
                 b += d * (head[other] - head[i]);
             }
-            let tr = m.x_axis.x + m.y_axis.y + m.z_axis.z;
-            if tr > 0.0 {
-                let reg = m + DMat3::from_diagonal(DVec3::splat(1e-12 * tr));
-                let det = reg.determinant();
-                if det.is_finite() && det != 0.0 {
-                    let s = reg.inverse() * b;
-                    if s.is_finite() {
-                        out[i] = s;
-                    }
-                }
+            let s = pseudo_inverse_solve(m, b, GRADIENT_CUTOFF);
+            if s.is_finite() {
+                out[i] = s;
             }
         }
         out
@@ -88,9 +90,109 @@ fn outer(a: DVec3, b: DVec3) -> DMat3 {
     DMat3::from_cols(a * b.x, a * b.y, a * b.z)
 }
 
+/// Eigenvalues and eigenvectors (columns) of a symmetric 3×3 matrix by cyclic Jacobi
+/// rotations (converges quadratically; a few sweeps reach round-off).
+fn symmetric_eigen(m: DMat3) -> ([f64; 3], DMat3) {
+    let mut a = [
+        [m.x_axis.x, m.y_axis.x, m.z_axis.x],
+        [m.x_axis.y, m.y_axis.y, m.z_axis.y],
+        [m.x_axis.z, m.y_axis.z, m.z_axis.z],
+    ];
+    let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    for _sweep in 0..32 {
+        let off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+        let diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
+        if off <= 1e-30 * diag || off == 0.0 {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+            let t = if theta == 0.0 { 1.0 } else { t };
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            for k in 0..3 {
+                let (akp, akq) = (a[k][p], a[k][q]);
+                a[k][p] = c * akp - s * akq;
+                a[k][q] = s * akp + c * akq;
+            }
+            for k in 0..3 {
+                let (apk, aqk) = (a[p][k], a[q][k]);
+                a[p][k] = c * apk - s * aqk;
+                a[q][k] = s * apk + c * aqk;
+            }
+            for row in v.iter_mut() {
+                let (vp, vq) = (row[p], row[q]);
+                row[p] = c * vp - s * vq;
+                row[q] = s * vp + c * vq;
+            }
+        }
+    }
+    let vecs = DMat3::from_cols(
+        DVec3::new(v[0][0], v[1][0], v[2][0]),
+        DVec3::new(v[0][1], v[1][1], v[2][1]),
+        DVec3::new(v[0][2], v[1][2], v[2][2]),
+    );
+    ([a[0][0], a[1][1], a[2][2]], vecs)
+}
+
+/// x = M⁺ b for symmetric positive semi-definite M, with eigenvalues below
+/// `rel_cutoff` × the largest treated as zero.
+fn pseudo_inverse_solve(m: DMat3, b: DVec3, rel_cutoff: f64) -> DVec3 {
+    let (vals, vecs) = symmetric_eigen(m);
+    let max = vals.iter().copied().fold(0.0, f64::max);
+    if max.is_nan() || max <= 0.0 {
+        return DVec3::ZERO;
+    }
+    let mut x = DVec3::ZERO;
+    for k in 0..3 {
+        if vals[k] > rel_cutoff * max {
+            let u = vecs.col(k);
+            x += u * (u.dot(b) / vals[k]);
+        }
+    }
+    x
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pseudo_inverse_solves_full_rank_and_drops_unspanned_directions() {
+        // Full rank: an SPD matrix and its exact solution.
+        let m = DMat3::from_cols(
+            DVec3::new(4.0, 1.0, 0.5),
+            DVec3::new(1.0, 3.0, 0.2),
+            DVec3::new(0.5, 0.2, 2.0),
+        );
+        let x = DVec3::new(0.3, -1.2, 2.5);
+        let got = pseudo_inverse_solve(m, m * x, 1e-2);
+        assert!((got - x).length() < 1e-12, "{got}");
+        // Two neighbours almost on a line: d1 = (1, 0, 0), d2 = (1, 1e-3, 0), true gradient
+        // (1, 0, 0) and a head error of 1e-3 on d2. Inverting the full matrix puts
+        // 1e-3 / 1e-3 = 1 of gradient across the line nobody measures; the cutoff drops
+        // that direction and keeps the measured one.
+        // A third neighbour along z (no head change) makes the matrix invertible.
+        let (d1, d2) = (DVec3::X, DVec3::new(1.0, 1e-3, 0.0));
+        let mm = outer(d1, d1) + outer(d2, d2) + outer(DVec3::Z, DVec3::Z);
+        let b = d1 * 1.0 + d2 * (1.0 + 1e-3);
+        let full = mm.inverse() * b;
+        assert!(full.y.abs() > 0.5, "the full inverse amplifies: {full}");
+        let g = pseudo_inverse_solve(mm, b, 1e-2);
+        assert!(
+            (g.x - 1.0).abs() < 1e-3 && g.y.abs() < 1e-2 && g.z == 0.0,
+            "{g}"
+        );
+        // Nothing spanned: zero.
+        assert_eq!(
+            pseudo_inverse_solve(DMat3::ZERO, DVec3::X, 1e-2),
+            DVec3::ZERO
+        );
+    }
     use crate::model::HydroConfig;
     use crate::network::OwnedNetwork;
     use crate::van_genuchten::VanGenuchtenParams;
