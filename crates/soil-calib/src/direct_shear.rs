@@ -31,12 +31,16 @@
 //!
 //! ```text
 //! σₙ = F_platen,z / (L·W)
-//! τ  = ½(−F_lower,x + F_upper,x) / (L·W)
+//! τ  = F_upper,x / (L·W)          (the fixed half's reaction)
 //! ```
 //!
-//! F are the forces the particles exert on each half (dem-core's wall resultants). The
-//! two reactions are equal in a quasi-static test; their mean halves the inertial
-//! noise. The area is not corrected for the offset u: the normal force over the plane
+//! F are the forces the particles exert on each half (dem-core's wall resultants);
+//! both halves' reactions are recorded ([`ShearRecord`]). They would be equal in a
+//! quasi-static test but for dem-core's local damping (next section), which drags
+//! the particles the lower half carries along: the lower reaction exceeds the upper
+//! by that drag, 1–3 % of τ in the tests. The particles of the fixed half are at rest
+//! on average and feel no mean drag, so the fixed half's reaction is the force the
+//! sample transmits across the shear plane. The area is not corrected for the offset u: the normal force over the plane
 //! shrinks with the same overlap W·(L − u) as the shear force (the flanges carry the
 //! rest, frictionless), so τ/σₙ — what the calibration uses — is unaffected to first
 //! order, and a lab table reduced on the nominal area compares like with like.
@@ -80,8 +84,8 @@
 //! cause is dem-core's local damping, F − α|F|·sgn(v): it is not Galilean invariant,
 //! so the particles carried along by the moving half feel a drag α·|F_unbalanced|
 //! against their motion, which grows with the force fluctuations and so with the rate
-//! (the lower half's reaction exceeds the upper's by ≈ 1 % of τ at I = 10⁻³; the test
-//! reports their mean). Lowering α instead made the peak move more, not less
+//! (the lower half's reaction exceeds the upper's by 1–3 % of τ at I = 10⁻³, which
+//! is why τ is read on the fixed half). Lowering α instead made the peak move more, not less
 //! (α = 0.2: 0.946 and 0.966). At the default the rate error is a few per cent of τ,
 //! below the scatter of a lab direct shear test; set `inertial_number` lower (cost ∝
 //! 1/I) where it matters.
@@ -342,7 +346,8 @@ pub enum DirectShearError {
 pub struct ShearRecord {
     /// Shear displacement of the lower half at the end of the window, m.
     pub shear_displacement_m: f64,
-    /// Mean shear stress on the nominal area over the window, Pa.
+    /// Shear stress on the nominal area, window mean, Pa: the fixed upper half's
+    /// reaction (module docs).
     pub shear_stress_pa: f64,
     /// The lower half's part: −F_lower,x/(L·W), window mean, Pa.
     pub lower_half_shear_stress_pa: f64,
@@ -980,7 +985,7 @@ impl PreparedSample {
                 if k.is_multiple_of(every) || k == end {
                     curve.push(ShearRecord {
                         shear_displacement_m: world.wall(self.lower).offset().x,
-                        shear_stress_pa: 0.5 * (sum_lo + sum_up) / n as f64,
+                        shear_stress_pa: sum_up / n as f64,
                         lower_half_shear_stress_pa: sum_lo / n as f64,
                         upper_half_shear_stress_pa: sum_up / n as f64,
                         normal_stress_pa: sum_sigma / n as f64,

@@ -244,3 +244,29 @@ fn a_rate_too_fast_to_be_quasi_static_is_refused() {
     };
     assert!((inertial_number - 2.0 * (1600.0f64 / 5e4).sqrt()).abs() < 1e-12);
 }
+
+#[test]
+fn the_two_halves_carry_the_same_shear_force_so_the_test_is_quasi_static() {
+    // Newton on the sample: F_lower − F_upper = d(momentum)/dt + the local-damping
+    // drag on the particles the moving half carries. A quasi-static test is one where
+    // that is a small part of the shear force; 5 % of the peak is half the 10 %
+    // scatter usually quoted for repeated lab direct shear tests, so neither inertia
+    // nor the drag can show in a calibration. (τ is read on the fixed half, which the
+    // drag does not reach.)
+    for r in runs() {
+        let n = r.curve.len() as f64;
+        let mean_gap = r
+            .curve
+            .iter()
+            .map(|c| c.lower_half_shear_stress_pa - c.upper_half_shear_stress_pa)
+            .sum::<f64>()
+            / n;
+        let rel = mean_gap / r.peak_shear_stress_pa;
+        eprintln!(
+            "μ = {}, σ = {} kPa: mean (τ_lower − τ_upper)/τ_peak = {rel:+.4}",
+            r.particle_friction,
+            r.normal_stress_pa / 1e3
+        );
+        assert!(rel.abs() <= 0.05, "{rel}");
+    }
+}
