@@ -190,13 +190,7 @@ fn judge(l: &LoadedScenario, rec: &RunRecord, out: &Path) -> Result<(), Failure>
              numerics.equilibrium_ratio = {:.0e}, budget numerics.max_settle_steps = {})",
             rec.settle.steps, rec.settle.mean_ratio, nu.equilibrium_ratio, nu.max_settle_steps
         )
-    } else {
-        let (k, r) = rec
-            .relaxations
-            .iter()
-            .enumerate()
-            .find(|(_, r)| !r.reached)
-            .expect("equilibrium_reached is false, so a relaxation failed");
+    } else if let Some((k, r)) = rec.relaxations.iter().enumerate().find(|(_, r)| !r.reached) {
         format!(
             "the relaxation after the interval ending at t = {} s stopped after {} steps at a \
              mean unbalanced-force ratio of {:.2e} (target numerics.equilibrium_ratio = {:.0e}, \
@@ -208,6 +202,8 @@ fn judge(l: &LoadedScenario, rec: &RunRecord, out: &Path) -> Result<(), Failure>
             nu.max_relax_steps,
             rec.relaxations.len()
         )
+    } else {
+        "the record says so without naming the step".to_string()
     };
     Err(Failure::failed(format!(
         "the slope did not reach equilibrium: {first}. Either the slope is failing under the rain \

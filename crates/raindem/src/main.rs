@@ -45,7 +45,6 @@ use std::process::ExitCode;
 #[command(
     name = "raindem",
     version,
-    about,
     after_help = "\
 Start from a working case:
   raindem init my-slope
@@ -85,18 +84,23 @@ fn main() -> ExitCode {
     // A panic is a bug in raindem, not the user's fault: say so in one line, without
     // a backtrace dump, and exit 101 (Rust's code for a panic).
     std::panic::set_hook(Box::new(|info| {
-        let place = info
-            .location()
-            .map(|l| format!(" at {}:{}", l.file(), l.line()))
-            .unwrap_or_default();
-        let what = info
+        let payload = info
             .payload()
             .downcast_ref::<&str>()
             .map(|s| s.to_string())
             .or_else(|| info.payload().downcast_ref::<String>().cloned())
             .unwrap_or_default();
+        // `raindem check x.ron | head`: the reader left; end quietly, as a process
+        // killed by SIGPIPE would (128 + 13).
+        if payload.contains("failed printing to std") && payload.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        let place = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
         eprintln!(
-            "error: internal error in raindem{place}: {what}\n\
+            "error: internal error in raindem{place}: {payload}\n\
              This is a bug, not a problem with your files; please report it with the command and \
              the files used."
         );

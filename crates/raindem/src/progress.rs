@@ -77,7 +77,7 @@ impl RunProgress {
                 ProgressDrawTarget::stderr(),
             );
             bar.set_style(
-                ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {msg}")
+                ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:30} {msg}")
                     .expect("the template is valid")
                     .progress_chars("=> "),
             );
