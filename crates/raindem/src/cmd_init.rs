@@ -1,6 +1,7 @@
 //! `raindem init DIR`: a working case to start from — a commented scenario, a tiny
-//! terrain (an 8 m × 8 m basin as two ESRI ASCII grids, bed and ground) and a lab
-//! table for `raindem calibrate`. `raindem check DIR/scenario.ron` and `raindem run
+//! terrain (an 8 m × 8 m basin: the bed as an OBJ whose south rim is the wall gauge's
+//! facet group, the ground as an ESRI ASCII grid) and a lab table for `raindem
+//! calibrate`. `raindem check DIR/scenario.ron` and `raindem run
 //! DIR/scenario.ron` work on it as written; the run takes seconds.
 //!
 //! The files are compiled into the binary (`src/init/`), so an installed `raindem`
@@ -18,7 +19,7 @@ pub const AFTER_HELP: &str = concat!(
 
 Writes:
   scenario.ron  a commented scenario (every field explained, defaults shown)
-  bed.asc       the bed of an 8 m × 8 m basin (ESRI ASCII grid, metres)
+  bed.obj       the bed of an 8 m × 8 m basin (OBJ, metres), its south rim a wall
   ground.asc    its ground surface, 1.2 m above the bed
   lab.csv       a (synthetic) lab direct shear table for `raindem calibrate`
 
@@ -39,7 +40,7 @@ pub struct InitArgs {
 /// The files of the example, by name.
 pub const FILES: [(&str, &str); 4] = [
     ("scenario.ron", include_str!("init/scenario.ron")),
-    ("bed.asc", include_str!("init/bed.asc")),
+    ("bed.obj", include_str!("init/bed.obj")),
     ("ground.asc", include_str!("init/ground.asc")),
     ("lab.csv", include_str!("init/lab.csv")),
 ];

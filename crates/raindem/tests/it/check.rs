@@ -9,7 +9,8 @@ fn check_passes_on_the_example_and_prints_what_it_would_build() {
     let (out, _) = assert_code(&raindem([Path::new("check"), &dir.join("scenario.ron")]), 0);
     for needle in [
         "is valid",
-        "bed: 128 facets",
+        "bed: 128 facets in groups [0, 1]",
+        "wall gauge: facet group 1 of the bed, ",
         "particles: ",
         "sensor        a",
         "rain: 9.00 mm",
@@ -40,10 +41,10 @@ fn a_ron_typo_exits_2_with_its_line_and_column() {
 #[test]
 fn a_missing_terrain_file_exits_2_naming_the_field_and_the_path() {
     let dir = example("check-missing");
-    std::fs::remove_file(dir.join("bed.asc")).unwrap();
+    std::fs::remove_file(dir.join("bed.obj")).unwrap();
     let (_, err) = assert_code(&raindem([Path::new("check"), &dir.join("scenario.ron")]), 2);
     assert!(err.contains("terrain.bed"), "{err}");
-    assert!(err.contains("bed.asc"), "{err}");
+    assert!(err.contains("bed.obj"), "{err}");
     assert!(err.contains("no such file"), "{err}");
 }
 

@@ -35,7 +35,7 @@ fn unit_scale_and_y_up_are_applied() {
     let (out, _) = assert_code(
         &raindem([
             Path::new("import"),
-            &dir.join("bed.asc"),
+            &dir.join("ground.asc"),
             Path::new("--unit-scale"),
             Path::new("0.001"),
             Path::new("--y-up"),
@@ -44,8 +44,8 @@ fn unit_scale_and_y_up_are_applied() {
         ]),
         0,
     );
-    // 8 m × 8 m in file units → 8 mm; the grid's y becomes z.
-    assert!(out.contains("size: 0.008 × 0.002 × 0.008 m"), "{out}");
+    // 8 m × 8 m × 0.4 m in file units → mm; the grid's y becomes z, its z becomes -y.
+    assert!(out.contains("size: 0.008 × 0.000 × 0.008 m"), "{out}");
     assert!(out_file.is_file());
 }
 
@@ -80,4 +80,27 @@ fn an_unreadable_mesh_exits_2_naming_the_file() {
         2,
     );
     assert!(err.contains("--unit-scale"), "{err}");
+}
+
+#[test]
+fn facet_groups_survive_the_round_trip_through_binary_stl() {
+    let dir = example("import-groups");
+    let (out, _) = assert_code(&raindem([Path::new("import"), &dir.join("bed.obj")]), 0);
+    assert!(
+        out.contains("facet groups: 0: 112 facets, 1: 16 facets"),
+        "{out}"
+    );
+    assert!(out.contains("stl_groups: true"), "{out}");
+    let stl = dir.join("bed.stl");
+    let (again, _) = assert_code(
+        &raindem([Path::new("import"), &stl, Path::new("--stl-groups")]),
+        0,
+    );
+    assert!(
+        again.contains("facet groups: 0: 112 facets, 1: 16 facets"),
+        "{again}"
+    );
+    // Without --stl-groups the attribute words are ignored.
+    let (plain, _) = assert_code(&raindem([Path::new("import"), &stl]), 0);
+    assert!(!plain.contains("facet groups"), "{plain}");
 }

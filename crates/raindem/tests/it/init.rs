@@ -6,7 +6,7 @@ use crate::*;
 fn init_writes_the_example_and_refuses_to_overwrite_it() {
     let dir = scratch("init");
     let (out, _) = assert_code(&raindem([Path::new("init"), &dir]), 0);
-    for f in ["scenario.ron", "bed.asc", "ground.asc", "lab.csv"] {
+    for f in ["scenario.ron", "bed.obj", "ground.asc", "lab.csv"] {
         assert!(dir.join(f).is_file(), "{f} missing");
         assert!(out.contains(f), "{out}");
     }

@@ -35,9 +35,18 @@ fn run_writes_the_record_the_tables_the_charts_and_the_recordings() {
     assert_eq!(lines[0], "time_s,rain_depth_m,theta_a,theta_b");
     assert_eq!(lines.len(), 8, "{csv}");
     assert!(lines[7].starts_with("3600,0.009"), "{csv}");
-    // No wall gauge in the example: no wall table, no wall chart.
-    assert!(!out_dir.join("wall.csv").exists());
-    assert!(!out_dir.join("wall_pressure.svg").exists());
+    // The south wall's gauge: one row per record time, a pressure > 0 against the
+    // wall (the soil pushes on it).
+    let wall = std::fs::read_to_string(out_dir.join("wall.csv")).unwrap();
+    let rows: Vec<&str> = wall.lines().collect();
+    assert_eq!(rows[0], "time_s,pressure_pa,force_x_n,force_y_n,force_z_n");
+    assert_eq!(rows.len(), 8, "{wall}");
+    for row in &rows[1..] {
+        let p: f64 = row.split(',').nth(1).unwrap().parse().unwrap();
+        assert!(p > 0.0, "{wall}");
+    }
+    assert!(out.contains("wall south wall: earth pressure"), "{out}");
+    assert!(out_dir.join("wall_pressure.svg").is_file());
     let svg = std::fs::read_to_string(out_dir.join("water_content.svg")).unwrap();
     assert!(svg.contains("sensor a") && svg.contains("sensor b"));
     // One VTK frame per record time, listed in the series.
