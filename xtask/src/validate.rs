@@ -33,9 +33,59 @@ pub(crate) fn load(name: &str, quick: bool, model: ModelVariant) -> anyhow::Resu
     Ok(l)
 }
 
+/// The recordings a run asked for: MCAP for Foxglove, a VTK series for ParaView.
+struct Recordings {
+    mcap: Option<report::McapSink>,
+    vtk: Option<report::VtkSink>,
+}
+
+impl scenario::FrameSink for Recordings {
+    fn frame(&mut self, frame: &scenario::Frame<'_>) -> std::io::Result<()> {
+        if let Some(m) = &mut self.mcap {
+            m.frame(frame)?;
+        }
+        if let Some(v) = &mut self.vtk {
+            v.frame(frame)?;
+        }
+        Ok(())
+    }
+}
+
+/// Runs a scenario, writing the recordings it asks for as `dir/stem.mcap` and
+/// `dir/stem/stem.pvd` when `dir` is given.
+pub(crate) fn run_recorded(
+    l: &LoadedScenario,
+    dir: Option<(&std::path::Path, &str)>,
+) -> anyhow::Result<RunRecord> {
+    let outputs = l.scenario.outputs;
+    let mut rec = Recordings {
+        mcap: None,
+        vtk: None,
+    };
+    if let Some((dir, stem)) = dir {
+        if outputs.mcap {
+            rec.mcap = Some(report::McapSink::create(&dir.join(format!("{stem}.mcap")))?);
+        }
+        if outputs.vtk {
+            rec.vtk = Some(report::VtkSink::create(&dir.join(stem), stem)?);
+        }
+    }
+    let record = run_with(l, &mut rec)?;
+    if let Some(m) = rec.mcap.take() {
+        m.finish()?;
+    }
+    if let Some(v) = rec.vtk.take() {
+        v.finish()?;
+    }
+    Ok(record)
+}
+
 pub(crate) fn run_one(l: &LoadedScenario) -> anyhow::Result<RunRecord> {
-    let mut sink = NoFrames;
-    let rec = scenario::run(l, &mut sink, &mut |p| {
+    run_with(l, &mut NoFrames)
+}
+
+fn run_with(l: &LoadedScenario, sink: &mut dyn scenario::FrameSink) -> anyhow::Result<RunRecord> {
+    let rec = scenario::run(l, sink, &mut |p| {
         eprintln!(
             "  t = {:>7.0} s  rain {:>5.1} mm  ratio {:.2e}  {} steps  {} particles  ({})",
             p.time_s,
@@ -97,8 +147,8 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             l.scenario.name,
             model.record_name()
         );
-        let rec = run_one(&l)?;
         let stem = format!("{}-{}", file.trim_end_matches(".ron"), model.record_name());
+        let rec = run_recorded(&l, Some((&out, &stem)))?;
         std::fs::write(
             out.join(format!("{stem}.json")),
             serde_json::to_string_pretty(&rec)?,
