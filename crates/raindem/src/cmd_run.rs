@@ -71,6 +71,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         s.numerics.coupling_interval_s,
         shown(&out)
     );
+    outputs::remove_previous(&out, &recordings::vtk_stem(&a.scenario))?;
     let mut recs = recordings::open(&l, &a.scenario, &out)?;
     let stop = match ctrl_c_flag() {
         Ok(f) => Some(f),

@@ -75,6 +75,47 @@ pub fn wall_csv(rec: &RunRecord) -> Option<String> {
     Some(out)
 }
 
+/// The files a run writes into its folder (besides `vtk/`).
+pub const RUN_FILES: [&str; 6] = [
+    "summary.json",
+    "sensors.csv",
+    "wall.csv",
+    "water_content.svg",
+    "wall_pressure.svg",
+    "recording.mcap",
+];
+
+/// Removes what an earlier run left in `dir` under the names a run writes (and the VTK
+/// frames of the same scenario), so no stale file — a `wall.csv` of a scenario that
+/// has since lost its gauge, frames past the new run's end — is taken for this run's.
+/// Other files are left alone.
+pub fn remove_previous(dir: &Path, vtk_stem: &str) -> Result<(), Failure> {
+    let remove = |p: &Path| match std::fs::remove_file(p) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Failure::bad(format!(
+            "{}: cannot remove the result of an earlier run: {e}; remove it or choose another \
+             folder with --out",
+            p.display()
+        ))),
+        _ => Ok(()),
+    };
+    for f in RUN_FILES {
+        remove(&dir.join(f))?;
+    }
+    let vtk = dir.join("vtk");
+    if let Ok(entries) = std::fs::read_dir(&vtk) {
+        let frame_prefix = format!("{vtk_stem}_");
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let ours = name == format!("{vtk_stem}.pvd")
+                || (name.starts_with(&frame_prefix) && name.ends_with(".vtp"));
+            if ours {
+                remove(&e.path())?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Writes `summary.json`, `sensors.csv` and (with a gauge) `wall.csv` into `dir`,
 /// returning the paths written.
 pub fn write_tables(rec: &RunRecord, dir: &Path) -> Result<Vec<PathBuf>, Failure> {

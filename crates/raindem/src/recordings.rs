@@ -52,6 +52,15 @@ impl Recordings {
     }
 }
 
+/// The file stem of the VTK series: the scenario file's stem.
+pub fn vtk_stem(scenario_path: &Path) -> String {
+    scenario_path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "run".into())
+}
+
 /// Opens the recordings the scenario asks for in `dir`.
 pub fn open(l: &LoadedScenario, scenario_path: &Path, dir: &Path) -> Result<Recordings, Failure> {
     let o = l.scenario.outputs;
@@ -69,11 +78,7 @@ pub fn open(l: &LoadedScenario, scenario_path: &Path, dir: &Path) -> Result<Reco
         recs.mcap = Some((sink, path));
     }
     if o.vtk {
-        let stem = scenario_path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .filter(|s| !s.is_empty())
-            .unwrap_or_else(|| "run".into());
+        let stem = vtk_stem(scenario_path);
         recs.vtk = Some(
             VtkSink::create(&dir.join("vtk"), &stem).map_err(|e| Failure::failed(e.to_string()))?,
         );

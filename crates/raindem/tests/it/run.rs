@@ -14,6 +14,10 @@ fn run_writes_the_record_the_tables_the_charts_and_the_recordings() {
         "outputs: (mcap: true, vtk: true)",
     );
     let out_dir = dir.join("results");
+    // Results of an earlier run under the same names are replaced, others kept.
+    std::fs::create_dir_all(out_dir.join("vtk")).unwrap();
+    std::fs::write(out_dir.join("vtk/scenario_00099.vtp"), "old").unwrap();
+    std::fs::write(out_dir.join("notes.txt"), "mine").unwrap();
     let (out, _) = assert_code(
         &raindem([
             Path::new("run"),
@@ -53,6 +57,8 @@ fn run_writes_the_record_the_tables_the_charts_and_the_recordings() {
     let pvd = std::fs::read_to_string(out_dir.join("vtk/scenario.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet ").count(), 7, "{pvd}");
     assert!(out_dir.join("vtk/scenario_00006.vtp").is_file());
+    assert!(!out_dir.join("vtk/scenario_00099.vtp").exists());
+    assert!(out_dir.join("notes.txt").is_file());
     // A complete MCAP file starts and ends with the magic bytes.
     let mcap = std::fs::read(out_dir.join("recording.mcap")).unwrap();
     assert!(mcap.starts_with(b"\x89MCAP0\r\n") && mcap.ends_with(b"\x89MCAP0\r\n"));
