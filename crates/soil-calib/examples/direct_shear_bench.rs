@@ -1,18 +1,19 @@
 //! Benchmark: one full-size virtual direct shear test (Gu et al. 2022, sect. 3.3).
 //!
 //! `cargo run --release -p soil-calib --example direct_shear_bench [-- --particles N]
-//! [--mu 0.5] [--sigma-kpa 100] [--inertial I] [--seed S] [--shear-fraction F] [--curve]` prepares a sample of N spheres (default
-//! 2 000, the paper's 0.25–0.40 m particles) at σₙ, shears it at particle friction μ,
+//! [--mu 0.5] [--sigma-kpa 100] [--inertial I] [--seed S] [--shear-fraction F]
+//! [--rolling μ_r] [--curve]` prepares a sample of N spheres (default 2 000, the
+//! paper's 0.25–0.40 m particles) at σₙ, shears it at particle friction μ,
 //! and prints one JSON line: particles, steps, seconds (preparation, shearing, total),
 //! peak and residual shear stress, and the servo's normal stress error over the
 //! shearing phase. `--curve` adds the τ–u records.
 //!
-//! Measured (2 cores shared with other builds, load average 4–5; 2026-12-14): 2 000
-//! particles, μ = 0.5, σₙ = 100 kPa, 34 400 consolidation + 27 384 shearing steps of
-//! 4.58·10⁻⁴ s; 30.5, 26.5 and 24.5 s (median 26.5 s), about half of it the
-//! consolidation. Every run gave the same numbers (τ_peak = 89.88 kPa at u = 0.28 m,
-//! τ_peak/σₙ = 0.899, post-peak 72.2 kPa, servo within 0.46 % in every window,
-//! solid fraction 0.600): dem-core is deterministic.
+//! Measured (2 cores shared with other engineers' builds, load average 4.6–5.6;
+//! 2026-12-14): 2 000 particles, μ = 0.5, σₙ = 100 kPa, 34 400 consolidation +
+//! 27 384 shearing steps of 4.58·10⁻⁴ s; 22.0, 16.9 and 19.7 s (median 19.7 s), about
+//! half of it the consolidation. Every run gave the same numbers (τ_peak = 88.94 kPa
+//! at u = 0.279 m, τ_peak/σₙ = 0.889, post-peak 70.9 kPa, servo within 0.46 % in every
+//! window, solid fraction 0.600): dem-core is deterministic.
 
 use soil_calib::{prepare_sample, DirectShearSettings};
 use std::time::Instant;
@@ -44,6 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "--shear-fraction",
             DirectShearSettings::default().shear_displacement_fraction,
         ),
+        rolling_resistance: arg(&args, "--rolling", 0.0),
         local_damping: arg(
             &args,
             "--alpha",

@@ -80,7 +80,8 @@
 //!
 //! **Rate check, and a caveat.** The measured peak is more rate-sensitive than μ(I)
 //! says: at μ = 0.5, σₙ = 100 kPa, 500 particles, τ_peak/σₙ = 0.914, 0.874, 0.850 at
-//! I = 2·10⁻³, 10⁻³, 5·10⁻⁴ (one sample, so part of it is the sample's own noise). One
+//! I = 2·10⁻³, 10⁻³, 5·10⁻⁴ (mean of the two halves' reactions; one sample, so part
+//! of it is the sample's own noise). One
 //! cause is dem-core's local damping, F − α|F|·sgn(v): it is not Galilean invariant,
 //! so the particles carried along by the moving half feel a drag α·|F_unbalanced|
 //! against their motion, which grows with the force fluctuations and so with the rate
@@ -106,8 +107,9 @@
 //! [`DirectShearSettings::consolidation_tolerance_rel`] and the mean unbalanced-force ratio is at most
 //! [`DirectShearSettings::consolidation_ratio`]. Frictionless compaction gives the
 //! same dense fabric for every μ; the split box is then built around the compacted
-//! sample with the shear plane at half its height, and [`PreparedSample::shear`]
-//! copies it, sets μ on every particle, and shears.
+//! sample with the shear plane at half its height (with the rolling resistance
+//! [`DirectShearSettings::rolling_resistance`], which the compaction does without),
+//! and [`PreparedSample::shear`] copies it, sets μ on every particle, and shears.
 //!
 //! ## Peak and residual
 //!
@@ -131,14 +133,14 @@
 //!
 //! ```text
 //! μ      0.02   0.05   0.10   0.15   0.20   0.25   0.30   0.40
-//! φ (°)  15.1   19.7   26.5   28.6   31.7   33.2   34.7   36.5
-//! c (kPa) 1.6   −0.3   −3.1   −1.3   −2.1   −0.6    1.0    4.1
+//! φ (°)  14.8   19.6   26.3   28.5   31.6   33.1   34.7   36.4
+//! c (kPa) 1.6   −0.5   −3.1   −1.5   −2.3   −0.8    0.6    3.7
 //! ```
 //!
-//! (R² ≥ 0.995 each.) The paper's calibrated φ = 20° corresponds to μ ≈ 0.05 in these
+//! (R² ≥ 0.994 each; τ read on the fixed half; no rolling resistance.) The paper's calibrated φ = 20° corresponds to μ ≈ 0.05 in these
 //! dense, frictionlessly compacted samples; φ rises ever more slowly with μ (rolling
 //! spheres), so above μ ≈ 0.4 a strength hardly determines μ. |c| of a few kPa is the
-//! sample's scatter: the assembly is cohesionless. The servo held σₙ within 0.55 % in
+//! sample's scatter: the assembly is cohesionless. The servo held σₙ within 0.56 % in
 //! every averaging window of all 24 runs.
 
 use crate::inversion::ShearStrengthOracle;
@@ -180,6 +182,11 @@ pub struct DirectShearSettings {
     pub ks_n_per_m: f64,
     /// Friction of the box walls during shearing. Default 0.
     pub wall_friction: f64,
+    /// Rolling resistance μ_r of the contacts while shearing (dem-core's PFC
+    /// `rrlinear`), ≥ 0. Default 0: the paper's plain linear model. Give the value the
+    /// slope model uses: μ_r raises φ at a given μ, so a μ calibrated without it does
+    /// not belong to a soil simulated with it.
+    pub rolling_resistance: f64,
     /// Height of the compacted sample over its length (sizes the box). Default 0.5.
     pub height_to_length: f64,
     /// Seed of the packing. Default 1.
@@ -229,6 +236,7 @@ impl Default for DirectShearSettings {
             kn_n_per_m: 5e7,
             ks_n_per_m: 5e7,
             wall_friction: 0.0,
+            rolling_resistance: 0.0,
             height_to_length: 0.5,
             seed: 1,
             local_damping: 0.7,
@@ -511,6 +519,13 @@ impl DirectShearSettings {
                 "DirectShearSettings.height_to_length",
                 self.height_to_length,
                 "must be in [0.1, 2]",
+            ));
+        }
+        if !(self.rolling_resistance.is_finite() && self.rolling_resistance >= 0.0) {
+            return Err(invalid(
+                "DirectShearSettings.rolling_resistance",
+                self.rolling_resistance,
+                "must be a finite coefficient ≥ 0",
             ));
         }
         if !(self.contact_damping_ratio.is_finite()
@@ -864,7 +879,11 @@ pub fn prepare_sample(
     let half = 0.5 * height;
     let z_top = height + 4.0 * s.radius_max_m;
     let mat = s.wall(s.wall_friction);
-    let mut world = World::new(s.model(), s.params())?;
+    let shear_model = ContactModel {
+        rolling_resistance: s.rolling_resistance,
+        ..s.model()
+    };
+    let mut world = World::new(shear_model, s.params())?;
     let mut lower_q = box_quads(0.0, l, w, 0.0, half, true);
     lower_q.push((
         DVec3::new(-u_max, 0.0, half),
