@@ -29,6 +29,8 @@ pub const AFTER_HELP: &str = concat!(
   raindem calibrate my-slope/lab.csv
       writes my-slope/lab-calibration/{friction_law.ron,friction_fit.svg,calibration.json}
   raindem calibrate lab.csv --out calib --particles 1000 --grid 0.05,0.1,0.2,0.3
+  raindem calibrate lab.csv --rolling-resistance 0.05
+      for a scenario with mechanics: (rolling_resistance: 0.05, …)
 
 The lab table is CSV with the header
   water_content_pct,normal_stress_kpa,shear_strength_kpa
@@ -62,6 +64,11 @@ pub struct CalibrateArgs {
     /// Degree of the fitted polynomial μ(w) (eq. 10 is 2).
     #[arg(long, value_name = "D", default_value_t = 2)]
     pub degree: usize,
+    /// Rolling resistance coefficient μ_r of the shear box's particles: use the
+    /// scenario's `mechanics.rolling_resistance`, since a μ calibrated without it does
+    /// not belong to a slope simulated with it.
+    #[arg(long, value_name = "MU_R", default_value_t = DirectShearSettings::default().rolling_resistance)]
+    pub rolling_resistance: f64,
     /// Seed of the shear box's packing.
     #[arg(long, value_name = "S", default_value_t = DirectShearSettings::default().seed)]
     pub seed: u64,
@@ -110,11 +117,12 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
     let settings = DirectShearSettings {
         particle_count: a.particles,
         seed: a.seed,
+        rolling_resistance: a.rolling_resistance,
         ..DirectShearSettings::default()
     };
     settings
         .validate()
-        .map_err(|e| Failure::bad(format!("--particles/--seed: {e}")))?;
+        .map_err(|e| Failure::bad(format!("--particles/--seed/--rolling-resistance: {e}")))?;
     let grid = a.grid.clone().unwrap_or_else(|| DEFAULT_GRID.to_vec());
     let increasing = grid.windows(2).all(|w| w[0] < w[1]);
     let positive = grid.iter().all(|m| m.is_finite() && *m > 0.0);

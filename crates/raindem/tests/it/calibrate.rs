@@ -71,4 +71,14 @@ fn bad_lab_tables_exit_2_with_the_line() {
         2,
     );
     assert!(err.contains("--grid"), "{err}");
+
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("calibrate"),
+            &one,
+            Path::new("--rolling-resistance=-1"),
+        ]),
+        2,
+    );
+    assert!(err.contains("rolling_resistance"), "{err}");
 }
