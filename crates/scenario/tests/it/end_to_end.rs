@@ -17,7 +17,11 @@ fn tiny_basin_runs_end_to_end_and_closes_its_water_balance() {
     assert_eq!(rec.failure, None);
     assert!(steps > 0, "progress was never reported");
     assert!(rec.particles > 100, "{} particles", rec.particles);
-    assert!(rec.settle.reached, "the tiny basin did not settle: {:?}", rec.settle);
+    assert!(
+        rec.settle.reached,
+        "the tiny basin did not settle: {:?}",
+        rec.settle
+    );
     assert!(rec.equilibrium_reached, "{:?}", rec.relaxations);
     // 3600 s in 600 s intervals: 6 intervals and the initial state.
     assert_eq!(rec.times_s.len(), 7);
