@@ -3,25 +3,22 @@
 //!
 //! 1. read the lab table (`water_content_pct,normal_stress_kpa,shear_strength_kpa`,
 //!    [`LabTable::read`]);
-//! 2. run the virtual direct shear test ([`DirectShearOracle`]) at every μ of the grid
-//!    and every normal stress of the table, tabulated once ([`TabulatedOracle`]): water
-//!    content does not enter the DEM, so one table serves every group;
-//! 3. invert every lab test for μ, fit μ(w) ([`calibrate`]);
+//! 2. run the virtual direct shear test at every μ of the grid and every normal stress
+//!    of the table, invert every lab test for μ and fit μ(w) — all of it
+//!    [`soil_calib::calibrate_on_dem`], which `cargo xtask calibrate` calls too;
 //! 4. write `friction_law.ron` (paste it into a scenario's `friction_law:`),
 //!    `friction_fit.svg` (the chart) and `calibration.json` (the DEM table, every
 //!    inversion and every shear run).
 //!
-//! `cargo xtask calibrate` drives the same library calls for the project's own data.
 
 use crate::failure::Failure;
 use crate::progress::human_duration;
 use crate::shown;
 use soil_calib::{
-    calibrate as fit_law, fit_chart_svg, CalibrationError, CalibrationSettings, DirectShearOracle,
-    DirectShearSettings, InversionSettings, LabTable, ShearStrengthOracle, TabulatedOracle,
+    calibrate_on_dem, fit_chart_svg, lab_stresses_pa, CalibrationError, DemCalibrationError,
+    DirectShearSettings, LabTable, DEFAULT_MU_GRID,
 };
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// Examples and exit codes for `raindem calibrate --help`.
 pub const AFTER_HELP: &str = concat!(
@@ -41,10 +38,6 @@ fewer --particles is faster and rougher.
 ",
     exit_codes!()
 );
-
-/// Default μ grid (as `cargo xtask calibrate`): dense where the lab strengths of a soil
-/// like the paper's land, up to 0.4, above which rolling spheres hardly gain strength.
-const DEFAULT_GRID: [f64; 8] = [0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4];
 
 /// Arguments of `raindem calibrate`.
 #[derive(Debug, clap::Args)]
@@ -74,33 +67,6 @@ pub struct CalibrateArgs {
     pub seed: u64,
 }
 
-/// Prints one line per DEM run to stderr.
-struct Reporting<'a> {
-    dem: &'a mut DirectShearOracle,
-    runs: usize,
-    total: usize,
-    started: Instant,
-}
-
-impl ShearStrengthOracle for Reporting<'_> {
-    type Error = soil_calib::DirectShearError;
-
-    fn peak_shear_strength_pa(&mut self, mu: f64, sigma_pa: f64) -> Result<f64, Self::Error> {
-        let tau = self.dem.peak_shear_strength_pa(mu, sigma_pa)?;
-        self.runs += 1;
-        eprintln!(
-            "  [{:>2}/{}] μ = {mu:<5} σₙ = {:>5.0} kPa: τ_peak = {:>7.2} kPa (τ/σₙ = {:.3}), {} so far",
-            self.runs,
-            self.total,
-            sigma_pa / 1e3,
-            tau / 1e3,
-            tau / sigma_pa,
-            human_duration(self.started.elapsed().as_secs_f64())
-        );
-        Ok(tau)
-    }
-}
-
 fn default_out(lab: &Path) -> PathBuf {
     let stem = lab
         .file_stem()
@@ -123,7 +89,7 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
     settings
         .validate()
         .map_err(|e| Failure::bad(format!("--particles/--seed/--rolling-resistance: {e}")))?;
-    let grid = a.grid.clone().unwrap_or_else(|| DEFAULT_GRID.to_vec());
+    let grid = a.grid.clone().unwrap_or_else(|| DEFAULT_MU_GRID.to_vec());
     let increasing = grid.windows(2).all(|w| w[0] < w[1]);
     let positive = grid.iter().all(|m| m.is_finite() && *m > 0.0);
     if grid.len() < 2 || !increasing || !positive {
@@ -149,9 +115,7 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
     let out = a.out.clone().unwrap_or_else(|| default_out(&a.lab));
     crate::create_out_dir(&out)?;
 
-    let mut stresses: Vec<f64> = table.tests.iter().map(|t| t.normal_stress_pa).collect();
-    stresses.sort_by(f64::total_cmp);
-    stresses.dedup();
+    let stresses = lab_stresses_pa(&table);
     let total = grid.len() * stresses.len();
     eprintln!(
         "raindem calibrate: {} lab tests at {} water contents, σₙ = {:?} kPa; DEM shear box of {} \
@@ -162,18 +126,30 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
         settings.particle_count,
         grid
     );
-    let started = Instant::now();
-    let mut dem = DirectShearOracle::new(settings);
-    let mut reporting = Reporting {
-        dem: &mut dem,
-        runs: 0,
-        total,
-        started,
-    };
-    let mut tab = TabulatedOracle::sample(&mut reporting, &grid, &stresses)
-        .map_err(|e| Failure::failed(format!("the DEM direct shear test failed: {e}")))?;
-    let decreasing = tab.decreasing_segments();
-    for (s, lo, hi) in &decreasing {
+    let dem = calibrate_on_dem(&table, settings, &grid, a.degree, &mut |r| {
+        eprintln!(
+            "  [{:>2}/{}] μ = {:<5} σₙ = {:>5.0} kPa: τ_peak = {:>7.2} kPa (τ/σₙ = {:.3}), {} so far",
+            r.index,
+            r.total,
+            r.mu,
+            r.normal_stress_pa / 1e3,
+            r.result.peak_shear_stress_pa / 1e3,
+            r.result.peak_shear_stress_pa / r.normal_stress_pa,
+            human_duration(r.elapsed_s)
+        );
+    })
+    .map_err(|e| {
+        let m = e.to_string();
+        match e {
+            DemCalibrationError::Calibration(CalibrationError::TooFewGroups { .. }) => Failure::bad(m),
+            DemCalibrationError::Sampling(_) => Failure::failed(m),
+            DemCalibrationError::Calibration(_) => Failure::failed(format!(
+                "the calibration failed: {m}. If a lab strength lies outside what the DEM \
+                 reaches on the μ grid, widen --grid."
+            )),
+        }
+    })?;
+    for (s, lo, hi) in &dem.decreasing_segments {
         eprintln!(
             "warning: the DEM peak strength at σₙ = {} kPa falls from μ = {lo} to μ = {hi}; a lab \
              strength in that range may invert to either side (a denser --grid or more \
@@ -181,26 +157,7 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
             s / 1e3
         );
     }
-    let (mu_min, mu_max) = tab.bracket();
-    let cal_settings = CalibrationSettings {
-        inversion: InversionSettings {
-            mu_min,
-            mu_max,
-            ..InversionSettings::default()
-        },
-        degree: a.degree,
-        ..CalibrationSettings::default()
-    };
-    let cal = fit_law(&table, &mut tab, &cal_settings).map_err(|e| {
-        let m = e.to_string();
-        match e {
-            CalibrationError::TooFewGroups { .. } => Failure::bad(m),
-            _ => Failure::failed(format!(
-                "the calibration failed: {m}. If a lab strength lies outside what the DEM \
-                 reaches on the μ grid, widen --grid."
-            )),
-        }
-    })?;
+    let cal = &dem.calibration;
 
     let law_path = out.join("friction_law.ron");
     let ron = cal
@@ -214,17 +171,7 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
     );
     crate::outputs::write_atomically(&svg_path, &fit_chart_svg(&cal.chart, &title))?;
     let json_path = out.join("calibration.json");
-    let report = serde_json::json!({
-        "lab": table.source_name,
-        "settings": settings,
-        "mu_grid": grid,
-        "dem_table": tab,
-        "decreasing_segments": decreasing,
-        "calibration": cal,
-        "runs": dem.runs(),
-        "seconds": started.elapsed().as_secs_f64(),
-    });
-    let json = serde_json::to_string_pretty(&report)
+    let json = serde_json::to_string_pretty(&dem)
         .map_err(|e| Failure::failed(format!("serialising the calibration: {e}")))?;
     crate::outputs::write_atomically(&json_path, &json)?;
 
@@ -240,8 +187,8 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
     }
     println!(
         "{} DEM runs in {}",
-        dem.runs().len(),
-        human_duration(started.elapsed().as_secs_f64())
+        dem.runs.len(),
+        human_duration(dem.seconds)
     );
     for p in [&law_path, &svg_path, &json_path] {
         println!("wrote {}", p.display());

@@ -59,6 +59,7 @@
 //! [`direct_shear`] uses dem-core; everything else is plain numerics.
 
 pub mod chart_svg;
+pub mod dem_calibration;
 pub mod direct_shear;
 pub mod fit_chart;
 pub mod friction_law;
@@ -70,6 +71,10 @@ pub mod sample_packing;
 pub mod tabulated_oracle;
 
 pub use chart_svg::fit_chart_svg;
+pub use dem_calibration::{
+    calibrate_on_dem, lab_stresses_pa, DemCalibration, DemCalibrationError, DemEnvelope, DemRun,
+    DEFAULT_MU_GRID,
+};
 pub use direct_shear::{
     envelope_of, prepare_sample, run_direct_shear, Consolidation, DirectShearError,
     DirectShearOracle, DirectShearResult, DirectShearSettings, PeakStatus, PreparedSample,
