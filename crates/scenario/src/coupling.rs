@@ -358,6 +358,9 @@ pub fn run(
     let mut hydro_s = 0.0;
     let mut mech_s = 0.0;
     let storage0 = hydro.storage_m3();
+    // The water balance as of the last recorded state: a run that fails mid-interval
+    // reports the balance its series end at, not that of the interval it lost.
+    let mut balance = (hydro.mass_balance(), storage0);
     while !stopped && t < s.duration_s * (1.0 - 1e-12) {
         let step = nu.coupling_interval_s.min(s.duration_s - t);
         let th = Instant::now();
@@ -403,6 +406,7 @@ pub fn run(
         rec.relaxations.push(relax_record(&out));
         rec.equilibrium_reached &= out.reached();
         record_state(&mut rec, world, &theta, &seepage, t)?;
+        balance = (hydro.mass_balance(), hydro.storage_m3());
         if variant != ModelVariant::SaturatedWaterContent {
             let net = contact_network(world, porosity);
             hydro.set_network(&net).map_err(hydro_err("network"))?;
@@ -441,8 +445,8 @@ pub fn run(
             closure_relative: 0.0,
         }
     } else {
-        let b = hydro.mass_balance();
-        let storage_change = hydro.storage_m3() - storage0;
+        let (b, storage) = balance;
+        let storage_change = storage - storage0;
         let residual =
             b.rain_in_m3 + b.boundary_in_m3 - storage_change - b.runoff_m3 - b.boundary_out_m3;
         let scale = b.rain_in_m3.abs().max(storage_change.abs());
