@@ -7,11 +7,13 @@
 //!   drops the spheres into an open box and times two phases, printing one JSON line
 //!   per phase.
 //! - `tidy`: checks that the docs name only paths that exist.
+//! - `validate-nanping`, `run-scenario`, `speed-accuracy`, `calibrate`: see their files.
 
 mod bench_settle;
 mod calibrate;
 mod gen_spheres;
 mod rng;
+mod speed_accuracy;
 mod tidy;
 mod validate;
 
@@ -33,6 +35,7 @@ fn main() -> anyhow::Result<()> {
         "tidy" => tidy::run(&args),
         "validate-nanping" => validate::run(&args),
         "run-scenario" => validate::run_scenario(&args),
+        "speed-accuracy" => speed_accuracy::run(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }
@@ -49,7 +52,13 @@ fn print_help() {
          drops the spheres into an open box; prints one JSON line per phase\n  \
          tidy         checks that every path docs/ARCHITECTURE.md names exists\n  \
          calibrate    --lab FILE.csv [--out target/calibrate] [--particles 2000] [--grid μ,…]\n               \
-         fits μ(w) on the DEM direct shear test; writes the law (RON) and a chart (SVG)"
+         fits μ(w) on the DEM direct shear test; writes the law (RON) and a chart (SVG)\n  \
+         validate-nanping [--quick] [--out target/nanping]\n               \
+         both events, three models; summary.json, report.md, charts, recordings\n  \
+         run-scenario FILE.ron [--quick] [--out FILE.json]\n               \
+         runs one scenario and writes its record\n  \
+         speed-accuracy [--scenario FILE.ron] [--quick] [--out target/speed-accuracy]\n               \
+         wall time against error over particle size, interval, ratio, hydro scheme"
     );
 }
 
