@@ -43,8 +43,12 @@ pub enum SeepageDirection {
 impl HydroModel {
     /// Least-squares gradient of the total head per node (dimensionless, m/m).
     pub fn hydraulic_gradients(&self) -> Vec<DVec3> {
+        self.gradients_of(&self.total_head_m())
+    }
+
+    /// Least-squares gradient of a per-node field (per m) by the fit of the module doc.
+    fn gradients_of(&self, head: &[f64]) -> Vec<DVec3> {
         let g = &self.geo;
-        let head = self.total_head_m();
         let n = head.len();
         let mut out = vec![DVec3::ZERO; n];
         for i in 0..n {
@@ -66,6 +70,36 @@ impl HydroModel {
             }
         }
         out
+    }
+
+    /// The force of the pore water on each node when the node's weight already includes
+    /// its water (m = ρ_dry V_s + ρ_w θ V), N:
+    ///
+    /// ```text
+    /// F = −γw ∇(Se·h) V
+    /// ```
+    ///
+    /// the gradient of the pore-water pressure γw·h weighted by the effective
+    /// saturation (Bishop's χ = Se), over the equivalent volume. It is the form eq. 7 must
+    /// take to be consistent with wet weights: in a hydrostatic saturated body it is the
+    /// buoyancy γw V upward, under unit-gradient drainage at uniform θ it is zero (the
+    /// water's weight is already carried by the particle), and it stays bounded in dry
+    /// soil (Se·|h| → 0 as Se → 0 for van Genuchten soils with m·n > 1). Eq. 7 as printed
+    /// ([`HydroModel::seepage_forces_n`]) adds γw·I·V on top of the wet weight, which under
+    /// gravity drainage (I ≈ 1) is a second copy of a saturated volume's water weight.
+    pub fn pore_pressure_forces_n(&self) -> Vec<DVec3> {
+        let field: Vec<f64> = (0..self.theta.len())
+            .map(|i| {
+                let soil = self.soil(i);
+                let t = self.theta[i];
+                soil.effective_saturation(t) * soil.head_m(t)
+            })
+            .collect();
+        self.gradients_of(&field)
+            .iter()
+            .zip(&self.geo.volume_m3)
+            .map(|(g, &v)| -*g * (GAMMA_W_N_PER_M3 * v))
+            .collect()
     }
 
     /// Seepage force per node, N (eq. 7).
@@ -227,6 +261,51 @@ mod tests {
         let model = HydroModel::new(&net, soil, &theta, HydroConfig::default()).unwrap();
         for f in model.seepage_forces_n(SeepageDirection::AlongGradient) {
             assert!(f.length() < 1e-6, "{f}");
+        }
+    }
+
+    #[test]
+    fn pore_pressure_force_vanishes_at_uniform_theta_and_follows_the_pressure_gradient() {
+        let soil = VanGenuchtenParams {
+            theta_r: 0.1,
+            theta_s: 0.4,
+            alpha_per_m: 2.0,
+            n: 2.0,
+            m: None,
+            ks_m_per_s: 1e-5,
+        }
+        .build()
+        .unwrap();
+        let net = OwnedNetwork::column(10, 0.1, 1.0);
+        // Uniform θ: the pressure is uniform, so no force, however fast the water drains
+        // (eq. 7 as printed gives γw·V downward here).
+        let model = HydroModel::new(&net, soil, &[0.25; 10], HydroConfig::default()).unwrap();
+        for f in model.pore_pressure_forces_n() {
+            assert!(f.length() < 1e-9, "{f}");
+        }
+        // Hydrostatic suction profile h = −0.5 − z: interior nodes of a column see the
+        // central difference of Se·h, times −γw·V (V = 0.1 m³ here), pointing up where
+        // Se·h grows downward.
+        let theta: Vec<f64> = (0..10)
+            .map(|k| soil.theta_of_head(-0.5 - (k as f64 + 0.5) * 0.1))
+            .collect();
+        let model = HydroModel::new(&net, soil, &theta, HydroConfig::default()).unwrap();
+        let phi = |t: f64| soil.effective_saturation(t) * soil.head_m(t);
+        let f = model.pore_pressure_forces_n();
+        for k in 1..9 {
+            let dphi_dz = (phi(theta[k + 1]) - phi(theta[k - 1])) / 0.2;
+            let expect = -dphi_dz * GAMMA_W_N_PER_M3 * 0.1;
+            assert!(
+                (f[k].z - expect).abs() < 1e-9 * expect.abs().max(1.0),
+                "node {k}: {} vs {expect}",
+                f[k].z
+            );
+            assert!(
+                f[k].z > 0.0,
+                "drier above: the suction pulls the node up ({})",
+                f[k].z
+            );
+            assert!(f[k].truncate().length() < 1e-12);
         }
     }
 }

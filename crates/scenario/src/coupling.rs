@@ -379,7 +379,10 @@ pub fn run(
             }
         }
         if seepage_on {
-            seepage = hydro.seepage_forces_n(direction);
+            seepage = match s.physics.seepage_form {
+                SeepageForm::PorePressure => hydro.pore_pressure_forces_n(),
+                SeepageForm::TotalHead => hydro.seepage_forces_n(direction),
+            };
         }
         hydro_s += th.elapsed().as_secs_f64();
         t += step;

@@ -270,6 +270,19 @@ pub enum SeepageDirectionSpec {
     Fixed((f64, f64, f64)),
 }
 
+/// Which force the pore water exerts on a particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SeepageForm {
+    /// −γw ∇(Se·h) V: the pore-pressure force, consistent with particles whose weight
+    /// includes their water (hydro `pore_pressure_forces_n`); zero under unit-gradient
+    /// drainage. The default; it ignores `seepage_direction`.
+    PorePressure,
+    /// Eq. 7 as printed: γw·I·V with I the total-head gradient, along −∇H or a fixed
+    /// direction (`seepage_direction`). With wet weights it counts the draining water's
+    /// weight a second time.
+    TotalHead,
+}
+
 /// The flux law of the moisture transfer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum FluxLawSpec {
@@ -285,8 +298,10 @@ pub enum FluxLawSpec {
 pub struct Physics {
     /// Flux law. Default `Richards`.
     pub flux_law: FluxLawSpec,
-    /// Seepage direction. Default along −∇H.
+    /// Seepage direction (for `seepage_form: TotalHead`). Default along −∇H.
     pub seepage_direction: SeepageDirectionSpec,
+    /// Which force the water exerts. Default `PorePressure`.
+    pub seepage_form: SeepageForm,
     /// Whether a wetter particle is heavier (m = ρ_dry V_s + ρ_w θ V). Default true.
     pub weight_with_water: bool,
     /// Whether seepage forces act (switched off by the saturated model). Default true.
@@ -301,6 +316,7 @@ impl Default for Physics {
         Self {
             flux_law: FluxLawSpec::Richards,
             seepage_direction: SeepageDirectionSpec::AlongGradient,
+            seepage_form: SeepageForm::PorePressure,
             weight_with_water: true,
             seepage_force: true,
             rain_by_rays: true,
