@@ -195,6 +195,20 @@ fn pseudo_inverse_solve(m: DMat3, b: DVec3, rel_cutoff: f64) -> DVec3 {
 mod tests {
     use super::*;
 
+    /// A loam-like soil for the gradient tests.
+    fn test_soil() -> crate::van_genuchten::VanGenuchten {
+        VanGenuchtenParams {
+            theta_r: 0.1,
+            theta_s: 0.4,
+            alpha_per_m: 2.0,
+            n: 2.0,
+            m: None,
+            ks_m_per_s: 1e-5,
+        }
+        .build()
+        .unwrap()
+    }
+
     #[test]
     fn pseudo_inverse_solves_full_rank_and_drops_unspanned_directions() {
         // Full rank: an SPD matrix and its exact solution.
@@ -233,16 +247,7 @@ mod tests {
 
     #[test]
     fn gradient_of_hydrostatic_column_is_zero_and_of_uniform_theta_is_ez() {
-        let soil = VanGenuchtenParams {
-            theta_r: 0.1,
-            theta_s: 0.4,
-            alpha_per_m: 2.0,
-            n: 2.0,
-            m: None,
-            ks_m_per_s: 1e-5,
-        }
-        .build()
-        .unwrap();
+        let soil = test_soil();
         let net = OwnedNetwork::column(10, 0.1, 1.0);
         // Uniform θ: H = z + const, ∇H = e_z, force along −e_z of γw·V.
         let model = HydroModel::new(&net, soil, &[0.25; 10], HydroConfig::default()).unwrap();
@@ -266,16 +271,7 @@ mod tests {
 
     #[test]
     fn pore_pressure_force_vanishes_at_uniform_theta_and_follows_the_pressure_gradient() {
-        let soil = VanGenuchtenParams {
-            theta_r: 0.1,
-            theta_s: 0.4,
-            alpha_per_m: 2.0,
-            n: 2.0,
-            m: None,
-            ks_m_per_s: 1e-5,
-        }
-        .build()
-        .unwrap();
+        let soil = test_soil();
         let net = OwnedNetwork::column(10, 0.1, 1.0);
         // Uniform θ: the pressure is uniform, so no force, however fast the water drains
         // (eq. 7 as printed gives γw·V downward here).
