@@ -337,15 +337,7 @@ impl HeightRaster {
 /// Volume between the bed group of `bed` and `ground`, m³, by the midpoint rule on a
 /// `cell_m` plan grid over the ground's extent (thickness clipped at zero).
 pub fn volume_between_m3(bed: &TriMesh, ground: &TriMesh, cell_m: f64) -> f64 {
-    let bed_only = TriMesh {
-        vertices: bed.vertices.clone(),
-        triangles: bed
-            .triangles_in_group(GROUP_BED)
-            .iter()
-            .map(|&t| bed.triangles[t])
-            .collect(),
-        groups: None,
-    };
+    let bed_only = bed.group_only(GROUP_BED);
     let bi = PlanIndex::new(&bed_only, 2.0);
     let gi = PlanIndex::new(ground, 2.0);
     let Some((lo, hi)) = ground.bounds() else {

@@ -90,6 +90,19 @@ impl TriMesh {
             .collect()
     }
 
+    /// The facets of one group as a mesh of their own (all vertices kept, no groups).
+    pub fn group_only(&self, group: u32) -> TriMesh {
+        TriMesh {
+            vertices: self.vertices.clone(),
+            triangles: self
+                .triangles_in_group(group)
+                .iter()
+                .map(|&t| self.triangles[t])
+                .collect(),
+            groups: None,
+        }
+    }
+
     /// Axis-aligned bounds (min, max) in metres; `None` for a mesh without vertices.
     pub fn bounds(&self) -> Option<(DVec3, DVec3)> {
         let first = *self.vertices.first()?;

@@ -649,15 +649,7 @@ pub fn measure(bed: &TriMesh, ground: &TriMesh, shape: &NanpingShape) -> Nanping
         .map(|v| v.z)
         .fold(f64::INFINITY, f64::min);
     // Body extent: ground vertices where the body is thicker than 1 cm.
-    let bed_only = TriMesh {
-        vertices: bed.vertices.clone(),
-        triangles: bed
-            .triangles_in_group(GROUP_BED)
-            .iter()
-            .map(|&t| bed.triangles[t])
-            .collect(),
-        groups: None,
-    };
+    let bed_only = bed.group_only(GROUP_BED);
     let bi = PlanIndex::new(&bed_only, 2.0);
     let mut lo = DVec2::splat(f64::INFINITY);
     let mut hi = DVec2::splat(f64::NEG_INFINITY);

@@ -262,19 +262,6 @@ fn check_params(p: &FillParams) -> Result<(), ImportError> {
     Ok(())
 }
 
-/// The bed-group triangles of `bed` (all of them if it has no groups).
-fn bed_group(bed: &TriMesh) -> TriMesh {
-    TriMesh {
-        vertices: bed.vertices.clone(),
-        triangles: bed
-            .triangles_in_group(GROUP_BED)
-            .iter()
-            .map(|&t| bed.triangles[t])
-            .collect(),
-        groups: None,
-    }
-}
-
 /// Fills the region between `bed` (its [`GROUP_BED`] facets bound the body from below;
 /// all its facets, wall included, must keep their distance) and `ground` (the top) with
 /// non-overlapping spheres, as described in the module doc.
@@ -289,7 +276,7 @@ pub fn fill_body(
     let (glo, ghi) = ground.bounds().ok_or_else(|| {
         ImportError::param("ground", "empty mesh", "the ground surface has no vertices")
     })?;
-    let bed_only = bed_group(bed);
+    let bed_only = bed.group_only(GROUP_BED);
     if bed_only.triangles.is_empty() {
         return Err(ImportError::param(
             "bed",
