@@ -93,29 +93,27 @@ impl VtkSink {
 }
 
 fn check_scalars(name: &str, v: &[f64], n: usize) -> std::io::Result<()> {
-    if v.len() != n {
-        return Err(invalid(format!(
-            "VTK frame: `{name}` has {} values for {n} particles",
-            v.len()
-        )));
-    }
-    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Err(invalid(format!(
-            "VTK frame: `{name}` of particle {i} is {}",
-            v[i]
-        )));
-    }
-    Ok(())
+    check_array(name, v, n, |x| x.is_finite())
 }
 
 fn check_vectors(name: &str, v: &[DVec3], n: usize) -> std::io::Result<()> {
+    check_array(name, v, n, |x| x.is_finite())
+}
+
+/// One value per particle, every one finite; the error names the array and particle.
+fn check_array<T: std::fmt::Display>(
+    name: &str,
+    v: &[T],
+    n: usize,
+    finite: impl Fn(&T) -> bool,
+) -> std::io::Result<()> {
     if v.len() != n {
         return Err(invalid(format!(
             "VTK frame: `{name}` has {} values for {n} particles",
             v.len()
         )));
     }
-    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+    if let Some(i) = v.iter().position(|x| !finite(x)) {
         return Err(invalid(format!(
             "VTK frame: `{name}` of particle {i} is {}",
             v[i]
