@@ -17,6 +17,11 @@
 //! Tᵢ    = L_ic n × Fᵢ,               Tⱼ = L_jc n × Fᵢ
 //! ```
 //!
+//! **Bonds** (`params.rs`, [`crate::ContactModel::bond`]): a bonded pair acts while
+//! apart too (δ < 0 gives tension k_n δ) and is not capped by Coulomb; the bond breaks
+//! when −F_n > σ_t π r̄² or k_s|u_s| > τ_b π r̄², r̄ = min(rᵢ, rⱼ), and from then on the
+//! contact is frictional as above.
+//!
 //! The projection with the length kept is the "rotate the shear history with the
 //! contact frame" step of LAMMPS' `hooke/history` and PFC's linear model, to first
 //! order in the rotation of n over one step.
@@ -31,6 +36,12 @@ pub(crate) struct PairLaw {
     /// 2ζ√k_n, or 0 without viscous damping; c_n = this · √m_eff.
     pub damping: f64,
     pub dt: f64,
+    /// Bond tensile strength σ_t, Pa (0: none).
+    pub bond_tensile_pa: f64,
+    /// Bond shear strength τ_b, Pa (0: none).
+    pub bond_shear_pa: f64,
+    /// Bond every touching pair (bonding switched on).
+    pub auto_bond: bool,
 }
 
 /// Force on i, moment on i and moment on j of one touching pair.
@@ -63,7 +74,9 @@ pub(crate) fn rotate_shear(u: DVec3, n: DVec3) -> DVec3 {
 }
 
 /// The pair law. `shear` is the contact's stored displacement; it is updated, or
-/// reset to zero when the spheres do not touch (then `None`).
+/// reset to zero when the spheres do not touch (then `None`). `bond` is the
+/// contact's bond flag (a bonded pair also acts while apart, in tension, until the
+/// bond breaks); pass a scratch `false` when the model has no bonds.
 #[inline(always)]
 pub(crate) fn pair_force(
     law: &PairLaw,
@@ -78,11 +91,13 @@ pub(crate) fn pair_force(
     mu: f64,
     m_eff: impl FnOnce() -> f64,
     shear: &mut DVec3,
+    bond: &mut bool,
 ) -> Option<PairForce> {
     let d = xj - xi;
     let dist2 = d.length_squared();
     let rsum = ri + rj;
-    if dist2 >= rsum * rsum {
+    let touching = dist2 < rsum * rsum;
+    if !touching && !*bond {
         *shear = DVec3::ZERO;
         return None;
     }
@@ -91,6 +106,7 @@ pub(crate) fn pair_force(
         // Coincident centres: no normal can be defined; the pair is skipped (a
         // packing that puts two centres on one point is a broken input).
         *shear = DVec3::ZERO;
+        *bond = false;
         return None;
     }
     let n = d / dist;
@@ -105,10 +121,27 @@ pub(crate) fn pair_force(
         fn_mag -= law.damping * m_eff().sqrt() * vn;
     }
     let mut u = rotate_shear(*shear, n) + vt * law.dt;
-    let limit = mu * fn_mag.max(0.0);
     let fs2 = law.ks * law.ks * u.length_squared();
-    if fs2 > limit * limit {
-        u *= limit / fs2.sqrt();
+    if law.auto_bond && touching {
+        *bond = true;
+    }
+    if *bond {
+        let r = ri.min(rj);
+        let area = std::f64::consts::PI * r * r;
+        let (t_max, s_max) = (law.bond_tensile_pa * area, law.bond_shear_pa * area);
+        if -fn_mag > t_max || fs2 > s_max * s_max {
+            *bond = false;
+        }
+    }
+    if !*bond {
+        if !touching {
+            *shear = DVec3::ZERO;
+            return None;
+        }
+        let limit = mu * fn_mag.max(0.0);
+        if fs2 > limit * limit {
+            u *= limit / fs2.sqrt();
+        }
     }
     *shear = u;
     let fs = law.ks * u;
@@ -161,6 +194,9 @@ mod tests {
         ks: 5e5,
         damping: 0.0,
         dt: 1e-4,
+        bond_tensile_pa: 0.0,
+        bond_shear_pa: 0.0,
+        auto_bond: false,
     };
 
     #[test]
@@ -179,6 +215,7 @@ mod tests {
             0.5,
             || 1.0,
             &mut u,
+            &mut false,
         )
         .unwrap();
         assert!((f.f_i.x + 1e6 * 0.01).abs() < 1e-6);
@@ -203,6 +240,7 @@ mod tests {
                 0.3,
                 || 1.0,
                 &mut u,
+                &mut false,
             );
         }
         let f = last.unwrap();

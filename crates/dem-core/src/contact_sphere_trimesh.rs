@@ -35,6 +35,10 @@
 //! `contact_sphere_sphere.rs` with R̄ = r, the particle's rotation relative to the
 //! (non-rotating) wall, and the wall's k_s.
 //!
+//! **Bonds** (when the model bonds to walls): a bonded wall contact is not capped by
+//! Coulomb until k_s|u_s| > τ_b π r²; it ends, like any wall contact, when the sphere
+//! lifts off.
+//!
 //! **History.** A contact keeps its shear displacement while it stays on the same
 //! facet; when it moves to another facet of the same wall whose normal differs by less
 //! than about 18° (n·n' > 0.95: rolling across a tessellated surface), it inherits the
@@ -65,6 +69,23 @@ pub(crate) struct WallContact {
     pub roll: DVec3,
     /// Force on the particle in the last step, N.
     pub force: DVec3,
+    /// Bonded to the wall (shear only: see [`crate::params::BondStrength`]).
+    pub bonded: bool,
+}
+
+/// The constants of the sphere–wall law for one step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WallLaw {
+    pub rule: FrictionRule,
+    /// Rolling resistance μ_r (0: none).
+    pub mu_r: f64,
+    pub dt: f64,
+    /// 1/F: the strength-reduction factor's inverse, applied to μ and bonds.
+    pub strength_scale: f64,
+    /// Bond shear strength τ_b, Pa, already scaled; 0 when walls do not bond.
+    pub bond_shear_pa: f64,
+    /// Bond every touching contact (bonding switched on, walls bond).
+    pub auto_bond: bool,
 }
 
 /// A raw hit before the feature rule.
@@ -211,6 +232,7 @@ pub(crate) fn detect(
             shear: DVec3::ZERO,
             roll: DVec3::ZERO,
             force: DVec3::ZERO,
+            bonded: false,
         });
     }
     // Histories: same facet first, then the closest-normal unused contact of the
@@ -223,6 +245,7 @@ pub(crate) fn detect(
                 used[k] = true;
                 c.shear = prev[k].shear;
                 c.roll = prev[k].roll;
+                c.bonded = prev[k].bonded;
             }
         }
     }
@@ -243,12 +266,13 @@ pub(crate) fn detect(
             used[k] = true;
             c.shear = prev[k].shear;
             c.roll = prev[k].roll;
+            c.bonded = prev[k].bonded;
         }
     }
 }
 
 /// Force and moment on the sphere from one wall contact; updates the contact's shear
-/// displacement and stores the force in it.
+/// displacement and bond, and stores the force in it.
 #[inline]
 pub(crate) fn wall_force(
     c: &mut WallContact,
@@ -258,11 +282,10 @@ pub(crate) fn wall_force(
     mass: f64,
     mu_particle: f64,
     wall: &TriMeshWall,
-    rule: FrictionRule,
-    mu_r: f64,
+    law: &WallLaw,
     radius: f64,
-    dt: f64,
 ) -> (DVec3, DVec3) {
+    let dt = law.dt;
     let n = c.normal;
     let lever = c.point - x;
     let v_c = v + w.cross(lever) - wall.velocity;
@@ -273,19 +296,39 @@ pub(crate) fn wall_force(
     if m.normal_damping_ratio != 0.0 {
         fn_mag -= 2.0 * m.normal_damping_ratio * (mass * m.kn_n_per_m).sqrt() * vn;
     }
-    let mu = rule.combine(mu_particle, m.friction);
+    let mu = law.rule.combine(mu_particle, m.friction) * law.strength_scale;
     let mut u = rotate_shear(c.shear, n) + vt * dt;
-    let limit = mu * fn_mag.max(0.0);
     let fs2 = m.ks_n_per_m * m.ks_n_per_m * u.length_squared();
-    if fs2 > limit * limit {
-        u *= limit / fs2.sqrt();
+    if law.auto_bond {
+        c.bonded = true;
+    }
+    if c.bonded {
+        let s_max = law.bond_shear_pa * std::f64::consts::PI * radius * radius;
+        if fs2 > s_max * s_max {
+            c.bonded = false;
+        }
+    }
+    if !c.bonded {
+        let limit = mu * fn_mag.max(0.0);
+        if fs2 > limit * limit {
+            u *= limit / fs2.sqrt();
+        }
     }
     c.shear = u;
     let f = fn_mag * n - m.ks_n_per_m * u;
     c.force = f;
     let mut t = lever.cross(f);
-    if mu_r != 0.0 {
-        t += rolling_moment(m.ks_n_per_m, mu_r, radius, n, fn_mag, w, dt, &mut c.roll);
+    if law.mu_r != 0.0 {
+        t += rolling_moment(
+            m.ks_n_per_m,
+            law.mu_r,
+            radius,
+            n,
+            fn_mag,
+            w,
+            dt,
+            &mut c.roll,
+        );
     }
     (f, t)
 }

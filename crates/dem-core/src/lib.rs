@@ -27,7 +27,7 @@ mod world;
 pub use counters::Counters;
 pub use equilibrium::{RelaxOutcome, RelaxStop, UnbalancedForce};
 pub use error::{DemError, StepError};
-pub use params::{ContactModel, FrictionRule, IntegrationParameters, WallMaterial};
+pub use params::{BondStrength, ContactModel, FrictionRule, IntegrationParameters, WallMaterial};
 pub use particles::{Fixity, ParticleSet, ParticleSpec};
 pub use view::{ContactInfo, Energy, WallContactInfo};
 pub use wall::{TriMeshWall, WallId};

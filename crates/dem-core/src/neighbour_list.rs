@@ -7,7 +7,9 @@
 //! j > i, sorted, and beside each entry the contact's shear displacement, so the
 //! force loop walks memory in order. On a rebuild, shear displacements are carried
 //! over by merging the old and new sorted rows (a pair that stays listed keeps its
-//! history; a pair that was not touching has none).
+//! history; a pair that was not touching has none). Rolling moments and bond flags
+//! are carried the same way; a bonded pair that leaves the list (apart by more than
+//! the skin) loses its bond.
 //!
 //! The grid has cells of edge 2·r_max + s, so every partner of i lies in the 27
 //! cells around i's cell. The grid is dense over the particles' bounding box; if that
@@ -36,6 +38,8 @@ pub(crate) struct NeighbourList {
     /// Rolling-resistance moment of each entry's contact, N·m; empty when the model
     /// has no rolling resistance.
     pub roll: Vec<DVec3>,
+    /// Whether each entry's contact is bonded; empty when the model has no bonds.
+    pub bond: Vec<bool>,
     /// Positions when built, m.
     pub ref_pos: Vec<DVec3>,
     /// Wall offsets when built, m.
@@ -82,6 +86,7 @@ impl NeighbourList {
         walls: &[TriMeshWall],
         skin: f64,
         rolling: bool,
+        bonds: bool,
     ) {
         let n = pos.len();
         let grid = CellGrid::new(pos, radius, skin);
@@ -91,7 +96,16 @@ impl NeighbourList {
             .map(|b| {
                 let lo = b * BUILD_BLOCK;
                 let hi = (lo + BUILD_BLOCK).min(n);
-                build_block(lo..hi, pos, radius, walls, skin, &grid, &old, rolling)
+                build_block(
+                    lo..hi,
+                    pos,
+                    radius,
+                    walls,
+                    skin,
+                    &grid,
+                    &old,
+                    Carry { rolling, bonds },
+                )
             })
             .collect();
         let mut start = Vec::with_capacity(n + 1);
@@ -101,6 +115,7 @@ impl NeighbourList {
         let mut j = Vec::with_capacity(total);
         let mut shear = Vec::with_capacity(total);
         let mut roll = Vec::with_capacity(if rolling { total } else { 0 });
+        let mut bond = Vec::with_capacity(if bonds { total } else { 0 });
         let mut wall_cand = Vec::with_capacity(total_w);
         start.push(0u32);
         wall_start.push(0u32);
@@ -112,6 +127,7 @@ impl NeighbourList {
             j.extend_from_slice(&b.j);
             shear.extend_from_slice(&b.shear);
             roll.extend_from_slice(&b.roll);
+            bond.extend_from_slice(&b.bond);
             wall_cand.extend_from_slice(&b.wall_cand);
         }
         let (bounds, chunk_of) = cut_chunks(&start, &wall_start);
@@ -120,6 +136,7 @@ impl NeighbourList {
             j,
             shear,
             roll,
+            bond,
             ref_pos: pos.to_vec(),
             ref_wall_offset: walls.iter().map(|w| w.offset).collect(),
             skin,
@@ -137,10 +154,19 @@ struct Block {
     j: Vec<u32>,
     shear: Vec<DVec3>,
     roll: Vec<DVec3>,
+    bond: Vec<bool>,
     wall_row_end: Vec<u32>,
     wall_cand: Vec<(u16, u32)>,
 }
 
+/// Which per-entry histories besides the shear displacement a rebuild carries.
+#[derive(Clone, Copy)]
+struct Carry {
+    rolling: bool,
+    bonds: bool,
+}
+
+#[allow(clippy::too_many_arguments)]
 fn build_block(
     range: std::ops::Range<usize>,
     pos: &[DVec3],
@@ -149,18 +175,21 @@ fn build_block(
     skin: f64,
     grid: &CellGrid,
     old: &NeighbourList,
-    rolling: bool,
+    carry: Carry,
 ) -> Block {
+    let Carry { rolling, bonds } = carry;
     let mut b = Block {
         row_end: Vec::with_capacity(range.len()),
         j: Vec::with_capacity(range.len() * 8),
         shear: Vec::with_capacity(range.len() * 8),
         roll: Vec::new(),
+        bond: Vec::new(),
         wall_row_end: Vec::with_capacity(range.len()),
         wall_cand: Vec::new(),
     };
     let old_ok = old.valid && old.start.len() == pos.len() + 1;
     let old_roll = old_ok && old.roll.len() == old.j.len();
+    let old_bond = old_ok && old.bond.len() == old.j.len();
     let mut tris = Vec::new();
     for i in range {
         let row0 = b.j.len();
@@ -195,11 +224,17 @@ fn build_block(
                         DVec3::ZERO
                     });
                 }
+                if bonds {
+                    b.bond.push(same && old_bond && old.bond[o0 + k]);
+                }
             }
         } else {
             b.shear.resize(b.j.len(), DVec3::ZERO);
             if rolling {
                 b.roll.resize(b.j.len(), DVec3::ZERO);
+            }
+            if bonds {
+                b.bond.resize(b.j.len(), false);
             }
         }
         b.row_end.push(b.j.len() as u32);

@@ -67,6 +67,41 @@ pub struct ContactModel {
     /// the step, and |M_r| ≤ μ_r R̄ max(F_n, 0). Spheres without it roll down any
     /// slope; geomechanical slopes of spheres need it.
     pub rolling_resistance: f64,
+    /// Contact bonds (cohesion). Default: none (both strengths 0).
+    pub bond: BondStrength,
+}
+
+/// Contact bonds: PFC's linear contact bond, with its strengths given as stresses on
+/// a bond area so that the cohesion they give does not depend on the particle size.
+///
+/// A bonded contact carries tension and is not limited by Coulomb friction. With the
+/// bond area A = π·r̄², r̄ = min(rᵢ, rⱼ) (r for a wall contact):
+///
+/// ```text
+/// F_n = k_n δ            (δ < 0 allowed: tension, while the pair is listed)
+/// breaks in tension when −F_n > σ_t A,   breaks in shear when k_s|u_s| > τ_b A
+/// ```
+///
+/// A broken bond is gone for good; the contact is then frictional (and drops when the
+/// spheres part). Wall contacts bond in shear only: a wall bond holds the particle
+/// against sliding up to τ_b A but breaks when the particle lifts off (the wall
+/// contact ends at δ = 0). Bonds are made by [`crate::World::set_bonding`]: while it
+/// is on, every new touching contact becomes bonded.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BondStrength {
+    /// Tensile strength σ_t of a bond, Pa (≥ 0).
+    pub tensile_pa: f64,
+    /// Shear strength τ_b of a bond, Pa (≥ 0).
+    pub shear_pa: f64,
+    /// Whether particles bond to walls (shear only, see above).
+    pub to_walls: bool,
+}
+
+impl BondStrength {
+    /// True when bonds can exist (some strength is positive).
+    pub fn any(&self) -> bool {
+        self.tensile_pa > 0.0 || self.shear_pa > 0.0
+    }
 }
 
 impl ContactModel {
@@ -79,6 +114,7 @@ impl ContactModel {
             normal_damping_ratio: 0.0,
             friction_rule: FrictionRule::Minimum,
             rolling_resistance: 0.0,
+            bond: BondStrength::default(),
         }
     }
 
@@ -101,6 +137,18 @@ impl ContactModel {
                 value: r,
                 expected: "a finite coefficient >= 0",
             });
+        }
+        for (field, v) in [
+            ("bond.tensile_pa", self.bond.tensile_pa),
+            ("bond.shear_pa", self.bond.shear_pa),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(DemError::InvalidContactParameter {
+                    field,
+                    value: v,
+                    expected: "a finite strength >= 0 (Pa)",
+                });
+            }
         }
         Ok(())
     }

@@ -18,6 +18,11 @@
 //!
 //! Each stage is timed into [`crate::Counters`].
 //!
+//! **Strength reduction.** The forces stage divides every contact's friction
+//! coefficient (sphere–sphere and sphere–wall) and both bond strengths by the world's
+//! strength factor F ([`World::set_strength_factor`], 1 by default); rolling
+//! resistance and stiffnesses are not reduced.
+//!
 //! **Parallelism and determinism.** Stages 1–4 run on rayon's current pool. The
 //! force loop is cut into chunks of the particle index range
 //! (`neighbour_list.rs`, a cut that depends on the list only): a chunk adds the forces
@@ -27,7 +32,7 @@
 //! threads: results are **bitwise identical on 1 and on N threads**.
 
 use crate::contact_sphere_sphere::{pair_force, rolling_moment, PairLaw};
-use crate::contact_sphere_trimesh::{self, detect, Hit, WallContact};
+use crate::contact_sphere_trimesh::{self, detect, Hit, WallContact, WallLaw};
 use crate::error::StepError;
 use crate::integrate::{integrate_block, BlockStats, IntegrateInput, BLOCK};
 use crate::world::{StepStats, World};
@@ -48,6 +53,7 @@ pub(crate) struct ChunkScratch {
     wall_contacts: Vec<WallContact>,
     force_sum: f64,
     contacts: usize,
+    bonds: usize,
 }
 
 /// Scratch owned by the pipeline; the state is in [`World`].
@@ -126,8 +132,9 @@ impl World {
             let skin = self.skin();
             let p = &self.particles;
             let rolling = self.model.rolling_resistance != 0.0;
+            let bonds = self.model.bond.any();
             self.list
-                .rebuild(&p.position, &p.radius, &self.walls, skin, rolling);
+                .rebuild(&p.position, &p.radius, &self.walls, skin, rolling, bonds);
             self.counters.rebuilds += 1;
             let chunks = self.list.chunk_count();
             let sc = &mut self.scratch.chunks;
@@ -195,15 +202,33 @@ impl World {
     }
 
     fn stage_forces(&mut self) {
+        let scale = 1.0 / self.strength_factor;
+        let bond = self.model.bond;
         let law = PairLaw {
             kn: self.model.kn_n_per_m,
             ks: self.model.ks_n_per_m,
             damping: 2.0 * self.model.normal_damping_ratio * self.model.kn_n_per_m.sqrt(),
             dt: self.params.dt_s,
+            bond_tensile_pa: bond.tensile_pa * scale,
+            bond_shear_pa: bond.shear_pa * scale,
+            auto_bond: self.bonding && bond.any(),
         };
         let rule = self.model.friction_rule;
         let mu_r = self.model.rolling_resistance;
         let dt = self.params.dt_s;
+        let wall_law = WallLaw {
+            rule,
+            mu_r,
+            dt,
+            strength_scale: scale,
+            bond_shear_pa: if bond.to_walls {
+                bond.shear_pa * scale
+            } else {
+                0.0
+            },
+            auto_bond: self.bonding && bond.any() && bond.to_walls,
+        };
+        let bonds = bond.any();
         let list = &mut self.list;
         let p = &mut self.particles;
         let walls = &self.walls;
@@ -226,6 +251,12 @@ impl World {
             Vec::new()
         };
         rolls.resize_with(bounds.len() - 1, || &mut []);
+        let mut bond_flags = if bonds {
+            split_by(&mut list.bond, &entry_bounds)
+        } else {
+            Vec::new()
+        };
+        bond_flags.resize_with(bounds.len() - 1, || &mut []);
         let wcs = split_by(&mut self.wall_contacts, &wall_bounds);
         let (pos, vel, ang, rad, mass, fric) = (
             &p.position,
@@ -242,9 +273,10 @@ impl World {
             .zip(shears)
             .zip(wcs)
             .zip(rolls)
+            .zip(bond_flags)
             .zip(self.scratch.chunks.par_iter_mut())
             .enumerate()
-            .for_each(|(c, (((((f, t), shear), wc), roll), sc))| {
+            .for_each(|(c, ((((((f, t), shear), wc), roll), bond_flag), sc))| {
                 let (a, b) = (bounds[c], bounds[c + 1]);
                 f.fill(DVec3::ZERO);
                 t.fill(DVec3::ZERO);
@@ -253,6 +285,7 @@ impl World {
                 }
                 let mut force_sum = 0.0;
                 let mut contacts = 0usize;
+                let mut bonded_count = 0usize;
                 // Sphere–wall.
                 for contact in wc.iter_mut() {
                     let i = contact.particle as usize;
@@ -264,10 +297,8 @@ impl World {
                         mass[i],
                         fric[i],
                         &walls[contact.wall as usize],
-                        rule,
-                        mu_r,
+                        &wall_law,
                         rad[i],
-                        dt,
                     );
                     f[i - a] += fw;
                     t[i - a] += tw;
@@ -281,6 +312,12 @@ impl World {
                     let mut ti = DVec3::ZERO;
                     for e in start[i] as usize..start[i + 1] as usize {
                         let j = jj[e] as usize;
+                        let mut no_bond = false;
+                        let bonded = if bonds {
+                            &mut bond_flag[e - e_base]
+                        } else {
+                            &mut no_bond
+                        };
                         let Some(pf) = pair_force(
                             &law,
                             xi,
@@ -291,9 +328,10 @@ impl World {
                             vel[j],
                             wi,
                             ang[j],
-                            rule.combine(mui, fric[j]),
+                            rule.combine(mui, fric[j]) * scale,
                             || mass[i] * mass[j] / (mass[i] + mass[j]),
                             &mut shear[e - e_base],
+                            bonded,
                         ) else {
                             if rolling {
                                 roll[e - e_base] = DVec3::ZERO;
@@ -320,6 +358,7 @@ impl World {
                         ti += t_i;
                         force_sum += pf.f_i.length();
                         contacts += 1;
+                        bonded_count += *bonded as usize;
                         if j < b {
                             f[j - a] -= pf.f_i;
                             t[j - a] += t_j;
@@ -332,6 +371,7 @@ impl World {
                 }
                 sc.force_sum = force_sum;
                 sc.contacts = contacts;
+                sc.bonds = bonded_count;
             });
         // Deferred reactions, by target chunk, taken in source-chunk order.
         let forces = split_by(&mut p.force, &bounds);
@@ -363,11 +403,13 @@ impl World {
         }
         let mut stats = StepStats {
             wall_contact_count: self.wall_contacts.len(),
+            wall_bond_count: self.wall_contacts.iter().filter(|c| c.bonded).count(),
             ..StepStats::default()
         };
         for sc in &self.scratch.chunks {
             stats.contact_force_sum += sc.force_sum;
             stats.contact_count += sc.contacts;
+            stats.bond_count += sc.bonds;
         }
         self.stats = stats;
     }

@@ -27,6 +27,8 @@ pub struct ContactInfo {
     pub l_jc_m: f64,
     /// Force on i from j in the last step, N.
     pub force_on_i_n: DVec3,
+    /// Whether the pair is bonded.
+    pub bonded: bool,
 }
 
 /// One touching sphere–wall pair.
@@ -46,6 +48,8 @@ pub struct WallContactInfo {
     pub overlap_m: f64,
     /// Force on the particle in the last step, N.
     pub force_on_particle_n: DVec3,
+    /// Whether the contact is bonded.
+    pub bonded: bool,
 }
 
 /// Energies of the system, J.

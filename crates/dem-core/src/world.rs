@@ -21,6 +21,8 @@ pub(crate) struct StepStats {
     pub contact_force_sum: f64,
     pub contact_count: usize,
     pub wall_contact_count: usize,
+    pub bond_count: usize,
+    pub wall_bond_count: usize,
 }
 
 /// A DEM world. Cloning it saves the full state (positions, velocities, contact
@@ -43,6 +45,10 @@ pub struct World {
     pub(crate) last_max_disp2: f64,
     /// Smallest radius, m (infinite when empty).
     pub(crate) r_min: f64,
+    /// Strength-reduction factor F: μ and bond strengths are divided by it.
+    pub(crate) strength_factor: f64,
+    /// Whether touching contacts become bonded.
+    pub(crate) bonding: bool,
 }
 
 impl World {
@@ -66,6 +72,8 @@ impl World {
             scratch: Scratch::default(),
             last_max_disp2: f64::INFINITY,
             r_min: f64::INFINITY,
+            strength_factor: 1.0,
+            bonding: false,
         })
     }
 
@@ -317,6 +325,57 @@ impl World {
         }
     }
 
+    /// Switches bonding on or off. While it is on, every touching contact (sphere–sphere,
+    /// and sphere–wall when [`crate::BondStrength::to_walls`]) is bonded at each step,
+    /// so bonds broken meanwhile form again; switched off, bonds only break. A
+    /// model without bond strengths refuses it.
+    pub fn set_bonding(&mut self, on: bool) -> Result<(), DemError> {
+        if on && !self.model.bond.any() {
+            return Err(DemError::InvalidContactParameter {
+                field: "bond",
+                value: 0.0,
+                expected: "a bond tensile or shear strength > 0 before bonding is switched on",
+            });
+        }
+        self.bonding = on;
+        Ok(())
+    }
+
+    /// Whether bonding is on.
+    pub fn bonding(&self) -> bool {
+        self.bonding
+    }
+
+    /// Sets the strength-reduction factor F (> 0, 1 = full strength): every contact's
+    /// friction coefficient and both bond strengths are divided by F from the next
+    /// step on (see `pipeline.rs`).
+    pub fn set_strength_factor(&mut self, f: f64) -> Result<(), DemError> {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(DemError::InvalidContactParameter {
+                field: "strength_factor",
+                value: f,
+                expected: "a finite factor > 0 (1 = full strength)",
+            });
+        }
+        self.strength_factor = f;
+        Ok(())
+    }
+
+    /// The strength-reduction factor F.
+    pub fn strength_factor(&self) -> f64 {
+        self.strength_factor
+    }
+
+    /// Number of bonded sphere pairs after the last step.
+    pub fn bond_count(&self) -> usize {
+        self.stats.bond_count
+    }
+
+    /// Number of bonded sphere–wall contacts after the last step.
+    pub fn wall_bond_count(&self) -> usize {
+        self.stats.wall_bond_count
+    }
+
     /// Number of touching sphere pairs after the last step.
     pub fn contact_count(&self) -> usize {
         self.stats.contact_count
@@ -327,8 +386,8 @@ impl World {
         self.wall_contacts.len()
     }
 
-    /// Every touching sphere pair, by i then j, from the current positions and the
-    /// stored shear displacements.
+    /// Every touching or bonded sphere pair, by i then j, from the current positions
+    /// and the stored shear displacements (a bonded pair apart has δ < 0).
     pub fn contacts(&self) -> impl Iterator<Item = ContactInfo> + '_ {
         let p = &self.particles;
         let l = &self.list;
@@ -345,7 +404,8 @@ impl World {
                 let d = p.position[j] - p.position[i];
                 let dist = d.length();
                 let delta = p.radius[i] + p.radius[j] - dist;
-                if delta <= 0.0 || dist == 0.0 {
+                let bonded = l.bond.get(e).copied().unwrap_or(false);
+                if (delta <= 0.0 && !bonded) || dist == 0.0 {
                     return None;
                 }
                 let normal = d / dist;
@@ -359,6 +419,7 @@ impl World {
                     l_ic_m: l_ic,
                     l_jc_m: p.radius[j] - 0.5 * delta,
                     force_on_i_n: ks * l.shear[e] - kn * delta * normal,
+                    bonded,
                 })
             })
         })
@@ -374,6 +435,7 @@ impl World {
             normal: c.normal,
             overlap_m: c.overlap,
             force_on_particle_n: c.force,
+            bonded: c.bonded,
         })
     }
 
