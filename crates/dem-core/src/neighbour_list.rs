@@ -187,9 +187,12 @@ fn build_block(
         wall_row_end: Vec::with_capacity(range.len()),
         wall_cand: Vec::new(),
     };
-    let old_ok = old.valid && old.start.len() == pos.len() + 1;
-    let old_roll = old_ok && old.roll.len() == old.j.len();
-    let old_bond = old_ok && old.bond.len() == old.j.len();
+    // Histories are carried whenever the old list has a row for the particle: a
+    // list made invalid by moved or appended particles (indices never change) keeps
+    // its contacts' shear, rolling and bond state.
+    let old_rows = old.start.len().saturating_sub(1);
+    let old_roll = old.roll.len() == old.j.len();
+    let old_bond = old.bond.len() == old.j.len();
     let mut tris = Vec::new();
     for i in range {
         let row0 = b.j.len();
@@ -205,7 +208,7 @@ fn build_block(
         });
         b.j[row0..].sort_unstable();
         // Carry histories over by merging the sorted old and new rows.
-        if old_ok {
+        if i < old_rows {
             let (o0, o1) = (old.start[i] as usize, old.start[i + 1] as usize);
             let oj = &old.j[o0..o1];
             let mut k = 0;

@@ -2,6 +2,7 @@
 //! brute force, bad input against the exact error.
 
 mod bad_input;
+mod bonds;
 mod common;
 mod energy;
 mod equilibrium;
