@@ -11,6 +11,7 @@
 
 mod bench_settle;
 mod calibrate;
+mod diag;
 mod gen_spheres;
 mod rng;
 mod speed_accuracy;
@@ -36,6 +37,7 @@ fn main() -> anyhow::Result<()> {
         "validate-nanping" => validate::run(&args),
         "run-scenario" => validate::run_scenario(&args),
         "speed-accuracy" => speed_accuracy::run(&args),
+        "diag-settle" => diag::run(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }

@@ -20,7 +20,11 @@
 //! **Bonds** (`params.rs`, [`crate::ContactModel::bond`]): a bonded pair acts while
 //! apart too (δ < 0 gives tension k_n δ) and is not capped by Coulomb; the bond breaks
 //! when −F_n > σ_t π r̄² or k_s|u_s| > τ_b π r̄², r̄ = min(rᵢ, rⱼ), and from then on the
-//! contact is frictional as above.
+//! contact is frictional as above. A bonded pair also resists bending, as a parallel
+//! bond does: M ← R(M) − k_r Δθ_b with the rolling stiffness k_r = k_s R̄² (R̄ =
+//! rᵢrⱼ/(rᵢ + rⱼ)) and no cap; the bond breaks when |M| > σ_t π r̄³/4 (the bending
+//! strength of a cylinder of radius r̄, σ I/c with I = π r̄⁴/4, c = r̄). Without that,
+//! a loose bonded packing (coordination ~3) is a mechanism of pin joints that rolls.
 //!
 //! The projection with the length kept is the "rotate the shear history with the
 //! contact frame" step of LAMMPS' `hooke/history` and PFC's linear model, to first
@@ -181,6 +185,26 @@ pub(crate) fn rolling_moment(
     if m2 > limit * limit {
         m *= limit / m2.sqrt();
     }
+    *roll = m;
+    m
+}
+
+/// The bending moment of a bonded contact (a simplified parallel bond): the rolling
+/// spring k_r = k_s R̄² of [`rolling_moment`] without its cap, `roll` updated. The
+/// caller breaks the bond when the moment exceeds its strength.
+#[inline(always)]
+pub(crate) fn bond_moment(
+    ks: f64,
+    rbar: f64,
+    n: DVec3,
+    w_rel: DVec3,
+    dt: f64,
+    roll: &mut DVec3,
+) -> DVec3 {
+    let kr = ks * rbar * rbar;
+    let dtheta = w_rel * dt;
+    let bend = dtheta - dtheta.dot(n) * n;
+    let m = rotate_shear(*roll, n) - kr * bend;
     *roll = m;
     m
 }

@@ -36,8 +36,9 @@
 //! (non-rotating) wall, and the wall's k_s.
 //!
 //! **Bonds** (when the model bonds to walls): a bonded wall contact is not capped by
-//! Coulomb until k_s|u_s| > τ_b π r²; it ends, like any wall contact, when the sphere
-//! lifts off.
+//! Coulomb until k_s|u_s| > τ_b π r², and resists rolling with the uncapped bending
+//! spring of `contact_sphere_sphere.rs` until |M| > σ_t π r³/4; it carries no tension
+//! and ends, like any wall contact, when the sphere lifts off.
 //!
 //! **History.** A contact keeps its shear displacement while it stays on the same
 //! facet; when it moves to another facet of the same wall whose normal differs by less
@@ -45,7 +46,7 @@
 //! displacement of the contact it replaces.
 
 use crate::closest_point_triangle::{closest_point_on_triangle, TriangleFeature};
-use crate::contact_sphere_sphere::{rolling_moment, rotate_shear};
+use crate::contact_sphere_sphere::{bond_moment, rolling_moment, rotate_shear};
 use crate::params::FrictionRule;
 use crate::wall::TriMeshWall;
 use glam::DVec3;
@@ -84,6 +85,9 @@ pub(crate) struct WallLaw {
     pub strength_scale: f64,
     /// Bond shear strength τ_b, Pa, already scaled; 0 when walls do not bond.
     pub bond_shear_pa: f64,
+    /// Bond tensile strength σ_t, Pa, already scaled (it sets the bending strength
+    /// σ_t π r³/4); 0 when walls do not bond.
+    pub bond_tensile_pa: f64,
     /// Bond every touching contact (bonding switched on, walls bond).
     pub auto_bond: bool,
 }
@@ -318,6 +322,15 @@ pub(crate) fn wall_force(
     let f = fn_mag * n - m.ks_n_per_m * u;
     c.force = f;
     let mut t = lever.cross(f);
+    if c.bonded {
+        let mb = bond_moment(m.ks_n_per_m, radius, n, w, dt, &mut c.roll);
+        let m_max = law.bond_tensile_pa * std::f64::consts::PI * radius.powi(3) / 4.0;
+        if mb.length() <= m_max {
+            return (f, t + mb);
+        }
+        c.bonded = false;
+        c.roll = DVec3::ZERO;
+    }
     if law.mu_r != 0.0 {
         t += rolling_moment(
             m.ks_n_per_m,

@@ -79,13 +79,16 @@ pub struct ContactModel {
 ///
 /// ```text
 /// F_n = k_n δ            (δ < 0 allowed: tension, while the pair is listed)
-/// breaks in tension when −F_n > σ_t A,   breaks in shear when k_s|u_s| > τ_b A
+/// breaks in tension when −F_n > σ_t A,   in shear when k_s|u_s| > τ_b A,
+/// in bending when |M| > σ_t π r̄³/4
 /// ```
 ///
-/// A broken bond is gone for good; the contact is then frictional (and drops when the
-/// spheres part). Wall contacts bond in shear only: a wall bond holds the particle
-/// against sliding up to τ_b A but breaks when the particle lifts off (the wall
-/// contact ends at δ = 0). Bonds are made by [`crate::World::set_bonding`]: while it
+/// A bonded contact also resists bending (M up to σ_t π r̄³/4, see
+/// `contact_sphere_sphere.rs`). A broken bond is gone for good; the contact is then
+/// frictional (and drops when the spheres part). Wall bonds carry shear and bending
+/// but no tension: a wall bond holds the particle against sliding up to τ_b A and
+/// against rolling, but breaks when the particle lifts off (the wall contact ends at
+/// δ = 0). Bonds are made by [`crate::World::set_bonding`]: while it
 /// is on, every new touching contact becomes bonded.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BondStrength {

@@ -159,29 +159,59 @@ pub fn run(
     let t_settle = Instant::now();
     let nu = &s.numerics;
     let mut stopped = false;
-    let settle = relax_reporting(
-        world,
-        nu.equilibrium_ratio,
-        nu.max_settle_steps,
-        &mut |steps, ratio| {
+    let bonded = s.mechanics.bond.is_some();
+    if let Some(b) = &s.mechanics.bond {
+        // The body forms in place: every contact made while it settles is bonded.
+        world.set_bonding(true).map_err(dem_err("mechanics.bond"))?;
+        assumptions.push(format!(
+            "cohesion: contact bonds of tensile strength {} kPa and shear strength {} kPa on              π·min(r)² (particle to particle{}), made while the body settles and only broken              afterwards; they stand for the apparent cohesion that lets the field slope stand              steeper than its friction angle, which the paper's model does not state",
+            b.tensile_strength_pa / 1e3,
+            b.shear_strength_pa / 1e3,
+            if b.to_bed {
+                ", and to the bed in shear"
+            } else {
+                ""
+            }
+        ));
+    }
+    let unstable = |source| ScenarioError::Unstable {
+        file: f.into(),
+        phase: "settling".into(),
+        source,
+    };
+    let mut settle_phase = |world: &mut World,
+                            phase: &'static str,
+                            offset: u64,
+                            budget: u64|
+     -> Result<RelaxOutcome, ScenarioError> {
+        let mut out = relax_reporting(world, nu.equilibrium_ratio, budget, &mut |steps, ratio| {
             let flow = progress(&Progress {
                 time_s: 0.0,
                 duration_s: s.duration_s,
                 rain_depth_m: 0.0,
                 ratio,
-                phase: "settling",
-                steps,
+                phase,
+                steps: offset + steps,
                 particles: n,
             });
             stopped |= flow.is_break();
             flow
-        },
-    )
-    .map_err(|source| ScenarioError::Unstable {
-        file: f.into(),
-        phase: "settling".into(),
-        source,
-    })?;
+        })
+        .map_err(unstable)?;
+        out.steps += offset;
+        Ok(out)
+    };
+    let mut settle = settle_phase(world, "settling", 0, nu.max_settle_steps)?;
+    if bonded {
+        // Bonds made; from now on they only break. The body must stand on them
+        // alone: relax again with bonding off, on what is left of the budget.
+        world
+            .set_bonding(false)
+            .map_err(dem_err("mechanics.bond"))?;
+        let first = settle.steps;
+        let left = nu.max_settle_steps.saturating_sub(first).max(1000);
+        settle = settle_phase(world, "settling, bonds made", first, left)?;
+    }
     let settle_s = t_settle.elapsed().as_secs_f64();
     world.reset_counters();
     // Sensors read the settled positions.
@@ -308,6 +338,7 @@ pub fn run(
         relaxations: Vec::new(),
         equilibrium_reached: settle.reached(),
         mean_theta: Vec::new(),
+        bonds: Vec::new(),
         friction_clamped: 0,
         stopped_early: false,
         failure: None,
@@ -340,6 +371,9 @@ pub fn run(
         let total_v: f64 = volume.iter().sum();
         rec.mean_theta
             .push(theta.iter().zip(&volume).map(|(t, v)| t * v).sum::<f64>() / total_v);
+        if bonded {
+            rec.bonds.push(world.bond_count() + world.wall_bond_count());
+        }
         let p = world.particles();
         sink.frame(&Frame {
             time_s: t,

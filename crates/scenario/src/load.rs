@@ -154,6 +154,29 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             "must be a finite number >= 0 (0 switches it off)",
         ));
     }
+    if let Some(b) = &m.bond {
+        for (field, v) in [
+            ("mechanics.bond.tensile_strength_pa", b.tensile_strength_pa),
+            ("mechanics.bond.shear_strength_pa", b.shear_strength_pa),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(ScenarioError::invalid(
+                    f,
+                    field,
+                    v,
+                    "must be a finite stress >= 0 (Pa)",
+                ));
+            }
+        }
+        if b.tensile_strength_pa == 0.0 && b.shear_strength_pa == 0.0 {
+            return Err(ScenarioError::invalid(
+                f,
+                "mechanics.bond",
+                0.0,
+                "has both strengths 0; give a strength or write `bond: None`",
+            ));
+        }
+    }
     fraction(f, "mechanics.local_damping", m.local_damping, false)?;
     if !(m.time_step_safety > 0.0 && m.time_step_safety <= 1.0) {
         return Err(ScenarioError::invalid(

@@ -122,6 +122,10 @@ pub struct RunRecord {
     pub equilibrium_reached: bool,
     /// Mean θ of the whole body at each record time.
     pub mean_theta: Vec<f64>,
+    /// Intact bonds (sphere–sphere plus sphere–bed) at each record time; empty when
+    /// the scenario has no bonds.
+    #[serde(default)]
+    pub bonds: Vec<usize>,
     /// Particles whose friction law was clamped (outside its calibrated range) at
     /// the last update.
     pub friction_clamped: usize,

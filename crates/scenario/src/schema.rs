@@ -136,6 +136,8 @@ pub struct Mechanics {
     /// Rolling resistance coefficient μ_r (dem-core's `rrlinear`). Default 0 (the
     /// paper names none); spheres without it roll down any slope.
     pub rolling_resistance: f64,
+    /// Contact bonds (cohesion), made while the body settles. Default: none.
+    pub bond: Option<Bond>,
     /// Local damping α. Default 0.7.
     pub local_damping: f64,
     /// Time step as a fraction of the critical step. Default 0.2.
@@ -150,10 +152,27 @@ impl Default for Mechanics {
             ks_n_per_m: 5e7,
             wall_friction: 0.5,
             rolling_resistance: 0.0,
+            bond: None,
             local_damping: 0.7,
             time_step_safety: 0.2,
         }
     }
+}
+
+/// Contact bonds: PFC's linear contact bond (dem-core `params.rs`), with strengths as
+/// stresses on the bond area π·min(rᵢ, rⱼ)². Every contact that touches while the
+/// body settles is bonded; after settling no new bond forms, and bonds only break.
+/// They stand for the apparent cohesion (suction, roots, cementation) that lets a
+/// real slope stand steeper than its friction angle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bond {
+    /// Tensile strength of a bond, Pa.
+    pub tensile_strength_pa: f64,
+    /// Shear strength of a bond, Pa.
+    pub shear_strength_pa: f64,
+    /// Whether the particles also bond to the bed (in shear only).
+    pub to_bed: bool,
 }
 
 /// Which consistent reading of the paper's Table 1 triple "α, m, n = 1.76, 4.53, 0.22".

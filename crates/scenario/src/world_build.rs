@@ -153,6 +153,13 @@ pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
     let mut model = ContactModel::linear(m.kn_n_per_m, m.ks_n_per_m);
     model.normal_damping_ratio = 0.0;
     model.rolling_resistance = m.rolling_resistance;
+    if let Some(b) = &m.bond {
+        model.bond = dem_core::BondStrength {
+            tensile_pa: b.tensile_strength_pa,
+            shear_pa: b.shear_strength_pa,
+            to_walls: b.to_bed,
+        };
+    }
     let ip = IntegrationParameters {
         gravity_m_per_s2: DVec3::new(0.0, 0.0, -9.81),
         local_damping: m.local_damping,

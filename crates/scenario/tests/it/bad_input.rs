@@ -63,6 +63,16 @@ fn invalid_values_name_their_field() {
             "radius_m: 0.8, initial_theta: 0.5),\n        (name: \"b\"",
             "`sensors[0].initial_theta` = 0.5",
         ),
+        (
+            "mechanics: (rolling_resistance: 0.05)",
+            "mechanics: (rolling_resistance: 0.05, bond: Some((tensile_strength_pa: -1.0, shear_strength_pa: 1e3, to_bed: true)))",
+            "`mechanics.bond.tensile_strength_pa` = -1: must be a finite stress >= 0 (Pa)",
+        ),
+        (
+            "mechanics: (rolling_resistance: 0.05)",
+            "mechanics: (rolling_resistance: 0.05, bond: Some((tensile_strength_pa: 0.0, shear_strength_pa: 0.0, to_bed: false)))",
+            "`mechanics.bond` = 0: has both strengths 0",
+        ),
     ];
     for (from, to, expect) in cases {
         let e = parse_str(&tiny_with(from, to), "tiny.ron", &dir).unwrap_err();
