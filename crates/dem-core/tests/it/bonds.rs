@@ -289,3 +289,44 @@ fn bonding_needs_a_strength_and_strengths_must_be_finite_and_non_negative() {
     let e = w.set_strength_factor(0.0).unwrap_err().to_string();
     assert!(e.contains("strength_factor"), "{e}");
 }
+
+#[test]
+fn a_bonded_cantilever_breaks_in_bending_at_sigma_t_pi_r3_over_4() {
+    // Sphere b bonded to the side of a fixed sphere a, free to rotate, under gravity
+    // ramped slowly: the bond carries the shear m·g and the moment m·g·r (the
+    // weight at b's centre against the contact force at b's surface), and goes when
+    // m·g·r = σ_t π r³/4. Shear and tensile strengths are set out of the way (the
+    // tensile strength sets the bending strength, so shear is the one raised).
+    let m_max = 10.0; // N·m
+    let sigma = 4.0 * m_max / (std::f64::consts::PI * R.powi(3));
+    let bond = BondStrength {
+        tensile_pa: sigma,
+        shear_pa: 100.0 * sigma,
+        to_walls: false,
+    };
+    let mut w = bonded_world(bond, DVec3::ZERO, 0.7);
+    let a = w.add_particle(sphere(DVec3::ZERO, R, 0.5)).unwrap();
+    w.add_particle(sphere(DVec3::new(2.0 * R - 1e-7, 0.0, 0.0), R, 0.5))
+        .unwrap();
+    w.set_fixity(a, Fixity::FIXED).unwrap();
+    w.set_bonding(true).unwrap();
+    w.step().unwrap();
+    w.set_bonding(false).unwrap();
+    let mass = w.particles().masses()[1];
+    let dt = w.time_step();
+    let rate = 20.0; // m/s² per s
+    for k in 1..400_000u64 {
+        let g = rate * k as f64 * dt;
+        w.set_gravity(DVec3::new(0.0, 0.0, -g)).unwrap();
+        w.step().unwrap();
+        if w.bond_count() == 0 {
+            let moment = mass * g * R;
+            assert!(
+                (moment - m_max).abs() < 0.01 * m_max,
+                "broke at m·g·r = {moment} N·m, strength {m_max} N·m"
+            );
+            return;
+        }
+    }
+    panic!("the bond never broke");
+}
