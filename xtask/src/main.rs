@@ -14,6 +14,7 @@ mod calibrate;
 mod diag;
 mod gen_spheres;
 mod rng;
+mod settle;
 mod speed_accuracy;
 mod tidy;
 mod validate;
@@ -38,6 +39,7 @@ fn main() -> anyhow::Result<()> {
         "run-scenario" => validate::run_scenario(&args),
         "speed-accuracy" => speed_accuracy::run(&args),
         "diag-settle" => diag::run(&args),
+        "settle" => settle::run(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }
@@ -60,7 +62,11 @@ fn print_help() {
          run-scenario FILE.ron [--quick] [--out FILE.json]\n               \
          runs one scenario and writes its record\n  \
          speed-accuracy [--scenario FILE.ron] [--quick] [--out target/speed-accuracy]\n               \
-         wall time against error over particle size, interval, ratio, hydro scheme"
+         wall time against error over particle size, interval, ratio, hydro scheme\n  \
+         settle FILE.ron [--quick]\n               \
+         packs and settles a scenario's body; one JSON line (count, porosity, steps, s)\n  \
+         diag-settle FILE.ron [--quick] [--steps N] [--slice N] [--bond-steps N]\n               \
+         settles and prints where the body moves (a development aid)"
     );
 }
 

@@ -6,21 +6,14 @@
 //! the two comparisons. `--quick` runs a coarser scene for CI.
 
 use crate::Opts;
-use scenario::schema::{ModelVariant, Terrain};
+use scenario::schema::ModelVariant;
 use scenario::{LoadedScenario, NoFrames, RunRecord};
 use std::path::PathBuf;
 
 /// Applies the quick variant: the coarse terrain, larger particles (fewer of them) and
 /// a longer coupling interval.
 pub(crate) fn make_quick(l: &mut LoadedScenario) {
-    let s = &mut l.scenario;
-    s.terrain = Terrain::Nanping { quick: true };
-    s.particles.radius_min_m = 0.40;
-    s.particles.radius_max_m = 0.55;
-    s.numerics.coupling_interval_s = 1800.0;
-    s.numerics.max_settle_steps = 20_000;
-    s.numerics.max_relax_steps = 4_000;
-    s.name.push_str(" (quick)");
+    l.scenario.make_quick();
 }
 
 pub(crate) fn load(name: &str, quick: bool, model: ModelVariant) -> anyhow::Result<LoadedScenario> {
@@ -55,6 +48,7 @@ impl scenario::FrameSink for Recordings {
 /// `dir/stem/stem.pvd` when `dir` is given.
 pub(crate) fn run_recorded(
     l: &LoadedScenario,
+    cache: &mut Option<scenario::SettleCache>,
     dir: Option<(&std::path::Path, &str)>,
 ) -> anyhow::Result<RunRecord> {
     let outputs = l.scenario.outputs;
@@ -70,7 +64,7 @@ pub(crate) fn run_recorded(
             rec.vtk = Some(report::VtkSink::create(&dir.join(stem), stem)?);
         }
     }
-    let record = run_with(l, &mut rec)?;
+    let record = run_with(l, cache, &mut rec)?;
     if let Some(m) = rec.mcap.take() {
         m.finish()?;
     }
@@ -81,11 +75,15 @@ pub(crate) fn run_recorded(
 }
 
 pub(crate) fn run_one(l: &LoadedScenario) -> anyhow::Result<RunRecord> {
-    run_with(l, &mut NoFrames)
+    run_with(l, &mut None, &mut NoFrames)
 }
 
-fn run_with(l: &LoadedScenario, sink: &mut dyn scenario::FrameSink) -> anyhow::Result<RunRecord> {
-    let rec = scenario::run(l, sink, &mut |p| {
+fn run_with(
+    l: &LoadedScenario,
+    cache: &mut Option<scenario::SettleCache>,
+    sink: &mut dyn scenario::FrameSink,
+) -> anyhow::Result<RunRecord> {
+    let rec = scenario::run_cached(l, cache, sink, &mut |p| {
         eprintln!(
             "  t = {:>7.0} s  rain {:>5.1} mm  ratio {:.2e}  {} steps  {} particles  ({})",
             p.time_s,
@@ -132,6 +130,8 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     std::fs::create_dir_all(&out)?;
     let t0 = std::time::Instant::now();
     let mut runs = Vec::new();
+    // The four runs share one settled state (their settling inputs are the same).
+    let mut cache = None;
     let plan = [
         ("april27.ron", ModelVariant::Proposed),
         ("may12.ron", ModelVariant::Proposed),
@@ -148,7 +148,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             model.record_name()
         );
         let stem = format!("{}-{}", file.trim_end_matches(".ron"), model.record_name());
-        let rec = run_recorded(&l, Some((&out, &stem)))?;
+        let rec = run_recorded(&l, &mut cache, Some((&out, &stem)))?;
         std::fs::write(
             out.join(format!("{stem}.json")),
             serde_json::to_string_pretty(&rec)?,

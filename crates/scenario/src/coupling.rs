@@ -25,7 +25,7 @@ use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_position
 use crate::network::contact_network;
 use crate::record::*;
 use crate::schema::*;
-use crate::world_build::build;
+use crate::world_build::{build, Built};
 use dem_core::{DVec3, RelaxOutcome, World};
 use hydro::{FluxLaw, HydroConfig, HydroModel, Scheme, SeepageDirection};
 use std::ops::ControlFlow;
@@ -86,23 +86,74 @@ fn relax_record(o: &RelaxOutcome) -> RelaxRecord {
     }
 }
 
+/// A settled world kept for the next run whose settling inputs are the same (the
+/// Nanping events differ only in their rain: one settle serves all four runs).
+/// Settling is deterministic, so reusing it changes no number.
+#[derive(Debug, Clone)]
+pub struct SettleCache {
+    key: String,
+    built: Built,
+    settle: RelaxOutcome,
+    notes: Vec<String>,
+    /// The initial θ, set on the fill's positions (before settling moved them).
+    theta0: Vec<f64>,
+}
+
+/// Everything the settled state depends on, as text.
+fn settle_key(l: &LoadedScenario) -> String {
+    let s = &l.scenario;
+    serde_json::json!({
+        "base_dir": l.base_dir,
+        "terrain": s.terrain,
+        "particles": s.particles,
+        "mechanics": s.mechanics,
+        "soil": s.soil,
+        "friction_law": s.friction_law,
+        "initial_moisture": s.initial_moisture,
+        "sensors": s.sensors,
+        "weight_with_water": s.physics.weight_with_water,
+        "equilibrium_ratio": s.numerics.equilibrium_ratio,
+        "max_settle_steps": s.numerics.max_settle_steps,
+    })
+    .to_string()
+}
+
 /// Runs a scenario to its end; frames go to `sink`, progress to `progress`.
 pub fn run(
     l: &LoadedScenario,
     sink: &mut dyn FrameSink,
     progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
 ) -> Result<RunRecord, ScenarioError> {
+    run_cached(l, &mut None, sink, progress)
+}
+
+/// As [`run`], starting from the settled state in `cache` when it was made from the
+/// same settling inputs, and leaving this run's settled state there otherwise.
+pub fn run_cached(
+    l: &LoadedScenario,
+    cache: &mut Option<SettleCache>,
+    sink: &mut dyn FrameSink,
+    progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
+) -> Result<RunRecord, ScenarioError> {
     let t_start = Instant::now();
     let s = &l.scenario;
     let f = l.file.as_str();
-    let mut built = build(l)?;
+    let key = settle_key(l);
+    let hit = cache.as_ref().filter(|c| c.key == key).cloned();
+    let mut built = match &hit {
+        Some(c) => c.built.clone(),
+        None => build(l)?,
+    };
     let mut assumptions = built.terrain.notes.clone();
     let porosity = built.fill.porosity;
     let world = &mut built.world;
     let n = world.len();
     let centers: Vec<DVec3> = world.particles().positions().to_vec();
     let sensor_pos = sensor_positions(f, &s.sensors, &built.terrain.ground)?;
-    let mut theta = initial_theta(&s.initial_moisture, &s.sensors, &sensor_pos, &centers);
+    let mut theta = match &hit {
+        Some(c) => c.theta0.clone(),
+        None => initial_theta(&s.initial_moisture, &s.sensors, &sensor_pos, &centers),
+    };
     let theta0 = theta.clone();
     let soil = soil_params(s)
         .build()
@@ -152,18 +203,28 @@ pub fn run(
         Ok(())
     };
     apply(world, &theta, &mut clamp)?;
-    let dt = world.recommended_time_step();
-    world
-        .set_time_step(dt)
-        .map_err(dem_err("mechanics.time_step_safety"))?;
-    let t_settle = Instant::now();
     let nu = &s.numerics;
     let mut stopped = false;
+    let t_settle = Instant::now();
     let bonded = s.mechanics.bond.is_some();
-    if let Some(b) = &s.mechanics.bond {
-        // The body forms in place: every contact made while it settles is bonded.
-        world.set_bonding(true).map_err(dem_err("mechanics.bond"))?;
-        assumptions.push(format!(
+    let settle = if let Some(c) = hit {
+        assumptions.extend(c.notes);
+        assumptions.push(
+            "the settled state was reused from an earlier run with the same terrain, particles, \
+             mechanics, soil and initial water (settling is deterministic)"
+                .into(),
+        );
+        c.settle
+    } else {
+        let notes_before = assumptions.len();
+        let dt = world.recommended_time_step();
+        world
+            .set_time_step(dt)
+            .map_err(dem_err("mechanics.time_step_safety"))?;
+        if let Some(b) = &s.mechanics.bond {
+            // The body forms in place: every contact made while it settles is bonded.
+            world.set_bonding(true).map_err(dem_err("mechanics.bond"))?;
+            assumptions.push(format!(
             "cohesion: contact bonds of tensile strength {} kPa and shear strength {} kPa on              π·min(r)² (particle to particle{}), made while the body settles and only broken              afterwards; they stand for the apparent cohesion that lets the field slope stand              steeper than its friction angle, which the paper's model does not state",
             b.tensile_strength_pa / 1e3,
             b.shear_strength_pa / 1e3,
@@ -173,45 +234,62 @@ pub fn run(
                 ""
             }
         ));
-    }
-    let unstable = |source| ScenarioError::Unstable {
-        file: f.into(),
-        phase: "settling".into(),
-        source,
+        }
+        let unstable = |source| ScenarioError::Unstable {
+            file: f.into(),
+            phase: "settling".into(),
+            source,
+        };
+        let mut settle_phase = |world: &mut World,
+                                phase: &'static str,
+                                offset: u64,
+                                budget: u64|
+         -> Result<RelaxOutcome, ScenarioError> {
+            let mut out =
+                relax_reporting(world, nu.equilibrium_ratio, budget, &mut |steps, ratio| {
+                    let flow = progress(&Progress {
+                        time_s: 0.0,
+                        duration_s: s.duration_s,
+                        rain_depth_m: 0.0,
+                        ratio,
+                        phase,
+                        steps: offset + steps,
+                        particles: n,
+                    });
+                    stopped |= flow.is_break();
+                    flow
+                })
+                .map_err(unstable)?;
+            out.steps += offset;
+            Ok(out)
+        };
+        let mut settle = settle_phase(world, "settling", 0, nu.max_settle_steps)?;
+        if bonded {
+            // Bonds made; from now on they only break. The body must stand on them
+            // alone: relax again with bonding off, on what is left of the budget.
+            world
+                .set_bonding(false)
+                .map_err(dem_err("mechanics.bond"))?;
+            let first = settle.steps;
+            let left = nu.max_settle_steps.saturating_sub(first).max(1000);
+            settle = settle_phase(world, "settling, bonds made", first, left)?;
+        }
+        *cache = Some(SettleCache {
+            key,
+            built: Built {
+                world: world.clone(),
+                bed_wall: built.bed_wall,
+                terrain: built.terrain.clone(),
+                gauge: built.gauge,
+                fill: built.fill.clone(),
+                build_s: built.build_s,
+            },
+            settle,
+            notes: assumptions[notes_before..].to_vec(),
+            theta0: theta.clone(),
+        });
+        settle
     };
-    let mut settle_phase = |world: &mut World,
-                            phase: &'static str,
-                            offset: u64,
-                            budget: u64|
-     -> Result<RelaxOutcome, ScenarioError> {
-        let mut out = relax_reporting(world, nu.equilibrium_ratio, budget, &mut |steps, ratio| {
-            let flow = progress(&Progress {
-                time_s: 0.0,
-                duration_s: s.duration_s,
-                rain_depth_m: 0.0,
-                ratio,
-                phase,
-                steps: offset + steps,
-                particles: n,
-            });
-            stopped |= flow.is_break();
-            flow
-        })
-        .map_err(unstable)?;
-        out.steps += offset;
-        Ok(out)
-    };
-    let mut settle = settle_phase(world, "settling", 0, nu.max_settle_steps)?;
-    if bonded {
-        // Bonds made; from now on they only break. The body must stand on them
-        // alone: relax again with bonding off, on what is left of the budget.
-        world
-            .set_bonding(false)
-            .map_err(dem_err("mechanics.bond"))?;
-        let first = settle.steps;
-        let left = nu.max_settle_steps.saturating_sub(first).max(1000);
-        settle = settle_phase(world, "settling, bonds made", first, left)?;
-    }
     let settle_s = t_settle.elapsed().as_secs_f64();
     world.reset_counters();
     // Sensors read the settled positions.

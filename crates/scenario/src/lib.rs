@@ -21,7 +21,7 @@ pub mod record;
 pub mod schema;
 pub mod world_build;
 
-pub use coupling::{run, Progress};
+pub use coupling::{run, run_cached, Progress, SettleCache};
 pub use error::ScenarioError;
 pub use load::{load, parse_str, LoadedScenario};
 pub use record::{Frame, FrameSink, NoFrames, RunRecord};

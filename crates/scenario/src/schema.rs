@@ -64,6 +64,21 @@ pub struct Scenario {
     pub outputs: Outputs,
 }
 
+impl Scenario {
+    /// The quick variant of a Nanping scenario, for CI: the coarse terrain, larger
+    /// particles (r = 0.40–0.55 m, so about a fifth as many), a 30 min coupling
+    /// interval and smaller step budgets (20 000 to settle, 4 000 per relaxation).
+    pub fn make_quick(&mut self) {
+        self.terrain = Terrain::Nanping { quick: true };
+        self.particles.radius_min_m = 0.40;
+        self.particles.radius_max_m = 0.55;
+        self.numerics.coupling_interval_s = 1800.0;
+        self.numerics.max_settle_steps = 20_000;
+        self.numerics.max_relax_steps = 4_000;
+        self.name.push_str(" (quick)");
+    }
+}
+
 /// The slope geometry.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -82,3 +82,37 @@ fn a_run_stopped_by_its_caller_keeps_what_it_did_and_says_so() {
     assert_eq!(rec.times_s.len(), 3, "{:?}", rec.times_s);
     assert!(rec.mass_balance.closure_relative <= 1e-9);
 }
+
+#[test]
+fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
+    // Zones, so that the initial θ depends on where each particle was before settling.
+    let text = std::fs::read_to_string(fixture("tiny/tiny.ron")).unwrap();
+    assert!(text.contains("Uniform(theta: 0.15)"));
+    let text = text.replacen("Uniform(theta: 0.15)", "Zones", 1).replacen(
+        "radius_m: 0.8, initial_theta: 0.15),\n    ]",
+        "radius_m: 0.8, initial_theta: 0.25),\n    ]",
+        1,
+    );
+    assert!(text.contains("initial_theta: 0.25"));
+    let l = scenario::parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap();
+    let go = |cache: &mut Option<scenario::SettleCache>| {
+        scenario::run_cached(&l, cache, &mut NoFrames, &mut |_| {
+            std::ops::ControlFlow::Continue(())
+        })
+        .unwrap()
+    };
+    let mut cache = None;
+    let fresh = go(&mut cache);
+    assert!(cache.is_some(), "the first run leaves its settled state");
+    let reused = go(&mut cache);
+    assert!(reused
+        .assumptions
+        .iter()
+        .any(|a| a.contains("settled state was reused")));
+    assert_eq!(fresh.settle, reused.settle);
+    assert_eq!(fresh.sensors, reused.sensors);
+    assert_eq!(fresh.wall, reused.wall);
+    assert_eq!(fresh.mean_theta, reused.mean_theta);
+    assert_eq!(fresh.relaxations, reused.relaxations);
+    assert_eq!(fresh.mass_balance, reused.mass_balance);
+}
