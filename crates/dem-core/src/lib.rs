@@ -8,6 +8,7 @@
 //! knows nothing of water: per-particle friction, mass and external force are the
 //! only hooks a coupled model needs, and [`World::contacts`] is the read-only view of
 //! the contact network.
+//! [`strength_reduction`] finds a factor of safety from a saved state.
 
 pub mod closest_point_triangle;
 mod contact_sphere_sphere;
@@ -20,6 +21,7 @@ mod neighbour_list;
 mod params;
 mod particles;
 mod pipeline;
+pub mod strength_reduction;
 mod view;
 mod wall;
 mod world;
@@ -29,6 +31,10 @@ pub use equilibrium::{RelaxOutcome, RelaxStop, UnbalancedForce};
 pub use error::{DemError, StepError};
 pub use params::{BondStrength, ContactModel, FrictionRule, IntegrationParameters, WallMaterial};
 pub use particles::{Fixity, ParticleSet, ParticleSpec};
+pub use strength_reduction::{
+    factor_of_safety, Bracket, StrengthReductionError, StrengthReductionOutcome,
+    StrengthReductionSettings, Trial, TrialVerdict,
+};
 pub use view::{ContactInfo, Energy, WallContactInfo};
 pub use wall::{TriMeshWall, WallId};
 pub use world::World;

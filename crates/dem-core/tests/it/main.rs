@@ -11,5 +11,6 @@ mod mesh_walls;
 mod properties;
 mod rolling;
 mod sliding;
+mod strength_reduction;
 mod threads;
 mod time_step;

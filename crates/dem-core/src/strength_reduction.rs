@@ -1,0 +1,534 @@
+//! The factor of safety by strength reduction (the shear strength reduction method of
+//! Dawson et al. 1999 and Griffiths & Lane 1999, as PFC users run it by hand).
+//!
+//! From a recorded equilibrium state, every trial takes a copy of the world (a
+//! [`World`] clone carries positions, velocities and every contact history, so no trial
+//! drifts from the one before), divides every contact's friction coefficient tan φ
+//! (sphere–sphere and sphere–wall) and both bond strengths by a factor F
+//! ([`World::set_strength_factor`]), and steps it. The factor of safety is the smallest
+//! F at which the body fails:
+//!
+//! ```text
+//! μ_F = μ / F,   σ_t,F = σ_t / F,   τ_b,F = τ_b / F      (k_n, k_s, μ_r unchanged)
+//! FS  = min { F : the body fails under μ_F, σ_t,F, τ_b,F }
+//! ```
+//!
+//! **When a trial fails.** A trial is stepped in windows of `check_every` steps. After
+//! each window, in this order:
+//!
+//! 1. *displacement* — the largest displacement of a watched particle (the sliding
+//!    body, or every particle with free translation) from the saved state exceeds
+//!    `displacement_threshold_fraction_of_mean_radius` × the watched particles' mean
+//!    radius: the body has moved, whatever happens after → **failed**;
+//! 2. *equilibrium* — the mean unbalanced-force ratio (`equilibrium.rs`) is at most
+//!    `ratio_target` → **holds**;
+//! 3. *kinetic energy* — the kinetic energy (translation and rotation, J) has grown
+//!    from each window to the next for `ke_growth_windows` windows in a row: the body
+//!    is accelerating, not settling → **failed**;
+//! 4. *budget* — `max_steps_per_trial` steps without equilibrium → **failed** (no
+//!    equilibrium within the budget is failure, never a quasi-static answer).
+//!
+//! **Resolution.** A body slipping under a small net force can still show a ratio below
+//! the target. For a block of weight W on a plane of angle β at the sliding limit the
+//! contact force is W and the unbalanced force W·sin β·(1 − F_c/F), so every F with
+//! F/F_c − 1 ≤ `ratio_target`/sin β is judged to hold: the search finds F within
+//! `[F_c − tol, F_c·(1 + ratio_target/sin β) + tol]`, tol the bisection tolerance.
+//!
+//! **Search.** The bracket `[f_min, f_max]` is tried at both ends first. If the body
+//! fails at `f_min`, or holds at `f_max`, the outcome says so and no FS is claimed.
+//! Otherwise bisection keeps a holding F below and a failing F above until they are at
+//! most `tolerance` apart; FS is the middle of the last bracket. Each trial starts
+//! from the same saved state, and every stage of [`World::step`] is deterministic on
+//! any thread count, so the same state gives the same FS on 1 and N threads.
+
+use crate::error::StepError;
+use crate::world::World;
+use thiserror::Error;
+
+/// Settings of a strength-reduction search. Each field has its default and unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrengthReductionSettings {
+    /// Lowest factor tried (dimensionless, > 0). Default 1.0 (a state in equilibrium
+    /// must hold at full strength).
+    pub f_min: f64,
+    /// Highest factor tried (> `f_min`). Default 4.0.
+    pub f_max: f64,
+    /// Bisection stops when the holding and failing factors are at most this far apart
+    /// (dimensionless, > 0). Default 0.02.
+    pub tolerance: f64,
+    /// Step budget of one trial (> 0). Default 20 000.
+    pub max_steps_per_trial: u64,
+    /// Steps between two checks of the criteria (> 0). Default 200.
+    pub check_every: u64,
+    /// Mean unbalanced-force ratio at which a trial holds (> 0). Default 1e-3.
+    pub ratio_target: f64,
+    /// Displacement of a watched particle that counts as failure, as a fraction of the
+    /// watched particles' mean radius (> 0). Default 0.5.
+    pub displacement_threshold_fraction_of_mean_radius: f64,
+    /// Windows of growing kinetic energy in a row that count as failure (≥ 1).
+    /// Default 10 (with `check_every` 200: 2 000 steps of acceleration).
+    pub ke_growth_windows: u32,
+}
+
+impl Default for StrengthReductionSettings {
+    fn default() -> Self {
+        Self {
+            f_min: 1.0,
+            f_max: 4.0,
+            tolerance: 0.02,
+            max_steps_per_trial: 20_000,
+            check_every: 200,
+            ratio_target: 1e-3,
+            displacement_threshold_fraction_of_mean_radius: 0.5,
+            ke_growth_windows: 10,
+        }
+    }
+}
+
+impl StrengthReductionSettings {
+    /// Checks every field; the error names the field.
+    pub fn validate(&self) -> Result<(), StrengthReductionError> {
+        let bad = |field: &'static str, value: f64, expected: &'static str| {
+            Err(StrengthReductionError::InvalidSetting {
+                field,
+                value,
+                expected,
+            })
+        };
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        if !pos(self.f_min) {
+            return bad("f_min", self.f_min, "a finite factor > 0");
+        }
+        if !(self.f_max.is_finite() && self.f_max > self.f_min) {
+            return bad("f_max", self.f_max, "a finite factor above f_min");
+        }
+        if !pos(self.tolerance) {
+            return bad("tolerance", self.tolerance, "a finite tolerance on F > 0");
+        }
+        if self.max_steps_per_trial == 0 {
+            return bad("max_steps_per_trial", 0.0, "a step budget > 0");
+        }
+        if self.check_every == 0 {
+            return bad("check_every", 0.0, "a number of steps > 0");
+        }
+        if !pos(self.ratio_target) {
+            return bad("ratio_target", self.ratio_target, "a finite ratio > 0");
+        }
+        if !pos(self.displacement_threshold_fraction_of_mean_radius) {
+            return bad(
+                "displacement_threshold_fraction_of_mean_radius",
+                self.displacement_threshold_fraction_of_mean_radius,
+                "a finite fraction of the mean radius > 0",
+            );
+        }
+        if self.ke_growth_windows == 0 {
+            return bad("ke_growth_windows", 0.0, "a number of windows >= 1");
+        }
+        Ok(())
+    }
+
+    /// Trials the search takes at most: the two ends and the bisections.
+    pub fn max_trials(&self) -> usize {
+        let halvings = ((self.f_max - self.f_min) / self.tolerance).log2().ceil();
+        2 + halvings.max(0.0) as usize
+    }
+}
+
+/// Why a strength-reduction search cannot run.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum StrengthReductionError {
+    /// A setting out of its range.
+    #[error("strength reduction setting `{field}` = {value} is invalid: {expected}")]
+    InvalidSetting {
+        /// The field's name.
+        field: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// What would be accepted.
+        expected: &'static str,
+    },
+    /// The world has not been stepped, so its equilibrium is unknown.
+    #[error(
+        "the world has not been stepped, so whether it is in equilibrium is unknown; \
+         relax it to equilibrium first (World::relax_to_equilibrium)"
+    )]
+    NotStepped,
+    /// The saved state is not in equilibrium: a factor of safety from it means nothing.
+    #[error(
+        "the saved state is not in equilibrium (mean unbalanced-force ratio {ratio:e} > \
+         target {target:e}); relax it first: a factor of safety needs an equilibrium state"
+    )]
+    NotInEquilibrium {
+        /// The state's mean ratio.
+        ratio: f64,
+        /// The target of the settings.
+        target: f64,
+    },
+    /// A watched index names no particle, or no watched particle is free.
+    #[error("watched particles: {0}")]
+    BadWatchList(String),
+    /// A trial became unstable.
+    #[error("the trial at F = {factor} became unstable: {source}")]
+    Unstable {
+        /// The trial's factor.
+        factor: f64,
+        /// dem-core's diagnosis.
+        source: StepError,
+    },
+}
+
+/// Why a trial ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrialVerdict {
+    /// The ratio target was reached with the watched body in place.
+    Holds,
+    /// A watched particle moved more than the threshold.
+    Displaced,
+    /// The kinetic energy kept growing.
+    KineticEnergyGrowing,
+    /// The step budget ran out without equilibrium.
+    NoEquilibrium,
+}
+
+impl TrialVerdict {
+    /// True for every verdict but [`TrialVerdict::Holds`].
+    pub fn failed(self) -> bool {
+        self != TrialVerdict::Holds
+    }
+
+    /// A short name (`holds`, `displaced`, `kinetic_energy_growing`, `no_equilibrium`).
+    pub fn name(self) -> &'static str {
+        match self {
+            TrialVerdict::Holds => "holds",
+            TrialVerdict::Displaced => "displaced",
+            TrialVerdict::KineticEnergyGrowing => "kinetic_energy_growing",
+            TrialVerdict::NoEquilibrium => "no_equilibrium",
+        }
+    }
+}
+
+/// One trial of the search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trial {
+    /// The strength-reduction factor F.
+    pub factor: f64,
+    /// How it ended.
+    pub verdict: TrialVerdict,
+    /// Steps taken.
+    pub steps: u64,
+    /// Largest displacement of a watched particle from the saved state, m.
+    pub max_displacement_m: f64,
+    /// Mean unbalanced-force ratio at the end.
+    pub final_ratio: f64,
+    /// Kinetic energy at the first check, J.
+    pub kinetic_first_j: f64,
+    /// Kinetic energy at the end, J.
+    pub kinetic_last_j: f64,
+    /// Windows of growing kinetic energy in a row at the end.
+    pub ke_growing_windows: u32,
+}
+
+/// Whether the bracket held the factor of safety.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bracket {
+    /// Holds at `f_min`, fails at `f_max`: FS lies between, found by bisection.
+    Held,
+    /// The body fails already at `f_min`: FS ≤ `f_min`, not found.
+    FailsAtLowest,
+    /// The body holds even at `f_max`: FS > `f_max`, not found.
+    HoldsAtHighest,
+}
+
+/// The outcome of a search: honest about the bracket.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrengthReductionOutcome {
+    /// Whether the bracket held FS.
+    pub bracket: Bracket,
+    /// The factor of safety (the middle of the last bracket) when `bracket` is
+    /// [`Bracket::Held`], else `None`.
+    pub factor_of_safety: Option<f64>,
+    /// The largest factor seen to hold (`f_min`'s trial if it held), if any.
+    pub highest_holding: Option<f64>,
+    /// The smallest factor seen to fail, if any.
+    pub lowest_failing: Option<f64>,
+    /// Every trial, in the order taken.
+    pub trials: Vec<Trial>,
+    /// The mean unbalanced-force ratio of the saved state.
+    pub start_ratio: f64,
+    /// The displacement counted as failure, m.
+    pub displacement_threshold_m: f64,
+}
+
+/// Finds the factor of safety of `world`'s current state by strength reduction.
+///
+/// `watched` are the particles of the sliding body whose displacement is judged (all
+/// particles with free translation when `None`). The world is not changed: every
+/// trial steps a clone of it.
+pub fn factor_of_safety(
+    world: &World,
+    watched: Option<&[usize]>,
+    settings: &StrengthReductionSettings,
+) -> Result<StrengthReductionOutcome, StrengthReductionError> {
+    settings.validate()?;
+    if world.step_count() == 0 {
+        return Err(StrengthReductionError::NotStepped);
+    }
+    let start_ratio = world.unbalanced_force().mean_ratio;
+    // A NaN ratio is not equilibrium either.
+    if start_ratio.is_nan() || start_ratio > settings.ratio_target {
+        return Err(StrengthReductionError::NotInEquilibrium {
+            ratio: start_ratio,
+            target: settings.ratio_target,
+        });
+    }
+    let p = world.particles();
+    let watch: Vec<usize> = match watched {
+        Some(w) => {
+            if let Some(&i) = w.iter().find(|&&i| i >= p.len()) {
+                return Err(StrengthReductionError::BadWatchList(format!(
+                    "index {i} is out of range (the world has {} particles)",
+                    p.len()
+                )));
+            }
+            w.to_vec()
+        }
+        None => (0..p.len())
+            .filter(|&i| !p.fixities()[i].translation)
+            .collect(),
+    };
+    if watch.is_empty() {
+        return Err(StrengthReductionError::BadWatchList(
+            "no particle to watch (none given, or none free to move)".into(),
+        ));
+    }
+    let mean_r = watch.iter().map(|&i| p.radii()[i]).sum::<f64>() / watch.len() as f64;
+    let threshold_m = settings.displacement_threshold_fraction_of_mean_radius * mean_r;
+    let mut trials = Vec::new();
+    let mut run = |f: f64| -> Result<bool, StrengthReductionError> {
+        let t = trial(world, &watch, f, threshold_m, settings)?;
+        trials.push(t);
+        Ok(t.verdict.failed())
+    };
+    let (mut lo, mut hi) = (settings.f_min, settings.f_max);
+    let outcome = |bracket, fs, hold, fail, trials| StrengthReductionOutcome {
+        bracket,
+        factor_of_safety: fs,
+        highest_holding: hold,
+        lowest_failing: fail,
+        trials,
+        start_ratio,
+        displacement_threshold_m: threshold_m,
+    };
+    if run(lo)? {
+        return Ok(outcome(
+            Bracket::FailsAtLowest,
+            None,
+            None,
+            Some(lo),
+            trials,
+        ));
+    }
+    if !run(hi)? {
+        return Ok(outcome(
+            Bracket::HoldsAtHighest,
+            None,
+            Some(hi),
+            None,
+            trials,
+        ));
+    }
+    while hi - lo > settings.tolerance {
+        let mid = 0.5 * (lo + hi);
+        if run(mid)? {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(outcome(
+        Bracket::Held,
+        Some(0.5 * (lo + hi)),
+        Some(lo),
+        Some(hi),
+        trials,
+    ))
+}
+
+/// Kinetic energy, J (translation and rotation, from the stored velocities).
+fn kinetic_j(w: &World) -> f64 {
+    let p = w.particles();
+    let (m, v, inertia, om) = (
+        p.masses(),
+        p.velocities(),
+        p.inertias(),
+        p.angular_velocities(),
+    );
+    (0..p.len())
+        .map(|i| 0.5 * m[i] * v[i].length_squared() + 0.5 * inertia[i] * om[i].length_squared())
+        .sum()
+}
+
+/// One trial at factor `f` from `saved`.
+fn trial(
+    saved: &World,
+    watch: &[usize],
+    f: f64,
+    threshold_m: f64,
+    s: &StrengthReductionSettings,
+) -> Result<Trial, StrengthReductionError> {
+    let mut w = saved.clone();
+    w.set_strength_factor(f)
+        .map_err(|e| StrengthReductionError::InvalidSetting {
+            field: "factor",
+            value: f,
+            expected: match e {
+                crate::DemError::InvalidContactParameter { expected, .. } => expected,
+                _ => "a finite factor > 0",
+            },
+        })?;
+    let x0: Vec<_> = watch
+        .iter()
+        .map(|&i| saved.particles().positions()[i])
+        .collect();
+    let mut steps = 0u64;
+    let mut ke_prev = f64::NAN;
+    let mut ke_first = f64::NAN;
+    let mut growing = 0u32;
+    loop {
+        let n = s.check_every.min(s.max_steps_per_trial - steps);
+        for _ in 0..n {
+            w.step()
+                .map_err(|source| StrengthReductionError::Unstable { factor: f, source })?;
+        }
+        steps += n;
+        let pos = w.particles().positions();
+        let disp = watch
+            .iter()
+            .zip(&x0)
+            .map(|(&i, x)| (pos[i] - *x).length_squared())
+            .fold(0.0, f64::max)
+            .sqrt();
+        let ratio = w.unbalanced_force().mean_ratio;
+        let ke = kinetic_j(&w);
+        if ke_first.is_nan() {
+            ke_first = ke;
+        }
+        if ke > ke_prev {
+            growing += 1;
+        } else {
+            growing = 0;
+        }
+        ke_prev = ke;
+        let verdict = if disp > threshold_m {
+            Some(TrialVerdict::Displaced)
+        } else if ratio <= s.ratio_target {
+            Some(TrialVerdict::Holds)
+        } else if growing >= s.ke_growth_windows {
+            Some(TrialVerdict::KineticEnergyGrowing)
+        } else if steps >= s.max_steps_per_trial {
+            Some(TrialVerdict::NoEquilibrium)
+        } else {
+            None
+        };
+        if let Some(verdict) = verdict {
+            return Ok(Trial {
+                factor: f,
+                verdict,
+                steps,
+                max_displacement_m: disp,
+                final_ratio: ratio,
+                kinetic_first_j: ke_first,
+                kinetic_last_j: ke,
+                ke_growing_windows: growing,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_out_of_range_are_refused_by_name() {
+        let d = StrengthReductionSettings::default();
+        assert_eq!(d.validate(), Ok(()));
+        let cases = [
+            (StrengthReductionSettings { f_max: 0.9, ..d }, "f_max"),
+            (StrengthReductionSettings { f_min: 0.0, ..d }, "f_min"),
+            (
+                StrengthReductionSettings {
+                    tolerance: -0.01,
+                    ..d
+                },
+                "tolerance",
+            ),
+            (
+                StrengthReductionSettings {
+                    tolerance: f64::NAN,
+                    ..d
+                },
+                "tolerance",
+            ),
+            (
+                StrengthReductionSettings {
+                    max_steps_per_trial: 0,
+                    ..d
+                },
+                "max_steps_per_trial",
+            ),
+            (
+                StrengthReductionSettings {
+                    ratio_target: 0.0,
+                    ..d
+                },
+                "ratio_target",
+            ),
+            (
+                StrengthReductionSettings {
+                    displacement_threshold_fraction_of_mean_radius: 0.0,
+                    ..d
+                },
+                "displacement_threshold_fraction_of_mean_radius",
+            ),
+            (
+                StrengthReductionSettings {
+                    ke_growth_windows: 0,
+                    ..d
+                },
+                "ke_growth_windows",
+            ),
+        ];
+        for (s, field) in cases {
+            let e = s.validate().unwrap_err();
+            assert!(
+                e.to_string()
+                    .starts_with(&format!("strength reduction setting `{field}` = ")),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_trial_count_is_the_two_ends_and_the_halvings() {
+        let s = StrengthReductionSettings {
+            f_min: 1.0,
+            f_max: 2.0,
+            tolerance: 0.125,
+            ..Default::default()
+        };
+        // 1.0 → 0.5 → 0.25 → 0.125: three halvings.
+        assert_eq!(s.max_trials(), 5);
+    }
+
+    #[test]
+    fn an_unstepped_world_is_refused() {
+        let w = World::new(
+            crate::ContactModel::linear(1e6, 1e6),
+            crate::IntegrationParameters::default(),
+        )
+        .unwrap();
+        let e = factor_of_safety(&w, None, &StrengthReductionSettings::default()).unwrap_err();
+        assert_eq!(e, StrengthReductionError::NotStepped);
+    }
+}
