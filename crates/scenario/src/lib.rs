@@ -7,13 +7,16 @@
 //! - [`moisture`]: initial water content (zones, interpolation, uniform) and sensors;
 //! - [`network`]: the contact network hydro sees;
 //! - [`coupling`]: [`run`], the loop, returning a [`RunRecord`];
-//! - [`record`]: the record and the [`FrameSink`] for recordings.
+//! - [`record`]: the record and the [`FrameSink`] for recordings;
+//! - [`infinite_slope`]: the infinite-slope FS per column (TRIGRS form), a map and its
+//!   minimum.
 //!
 //! Only this crate assembles a world from files: dem-core, hydro, soil-calib and
 //! terrain-import each stay ignorant of the others.
 
 pub mod coupling;
 pub mod error;
+pub mod infinite_slope;
 pub mod load;
 pub mod moisture;
 pub mod network;
