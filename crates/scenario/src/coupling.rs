@@ -16,6 +16,9 @@
 //!    during the rain ends the run with the record so far and the diagnosis in its
 //!    `failure`.
 //!
+//! 6. The factor of safety (`stability.rs`), when the scenario asks: on the settled
+//!    state and the last recorded state, or on every recorded state.
+//!
 //! The progress callback may stop the run (Ctrl-C): the record then holds what was
 //! done, with `stopped_early` set.
 
@@ -317,6 +320,7 @@ pub fn run(
             settle_s,
             ..Timings::default()
         },
+        stability: None,
     };
     let gauge = built.gauge;
     let bed_wall = built.bed_wall;
@@ -353,6 +357,20 @@ pub fn run(
         Ok(())
     };
     record_state(&mut rec, world, &theta, &seepage, 0.0)?;
+    // The factor of safety (stability.rs): on the settled state, then as asked.
+    let probe = crate::stability::Probe::new(l, &built.terrain, porosity, &radii)?;
+    let mut stability = probe.as_ref().map(|p| p.record());
+    let assess = |stability: &mut Option<StabilityRecord>,
+                  world: &World,
+                  theta: &[f64],
+                  t: f64|
+     -> Result<(), ScenarioError> {
+        if let (Some(p), Some(r)) = (&probe, stability.as_mut()) {
+            p.assess(r, world, t, theta, &volume, &soil, &law, f)?;
+        }
+        Ok(())
+    };
+    assess(&mut stability, world, &theta, 0.0)?;
 
     let mut t = 0.0;
     let mut hydro_s = 0.0;
@@ -409,6 +427,9 @@ pub fn run(
         rec.relaxations.push(relax_record(&out));
         rec.equilibrium_reached &= out.reached();
         record_state(&mut rec, world, &theta, &seepage, t)?;
+        if probe.as_ref().is_some_and(|p| p.every_interval()) {
+            assess(&mut stability, world, &theta, t)?;
+        }
         balance = (hydro.mass_balance(), hydro.storage_m3());
         if variant != ModelVariant::SaturatedWaterContent {
             let net = contact_network(world, porosity);
@@ -425,6 +446,15 @@ pub fn run(
         })
         .is_break();
     }
+    // The end of the event, when only the start and the end are asked for (not after a
+    // failure: the world is then past its last recorded state).
+    if probe.as_ref().is_some_and(|p| !p.every_interval())
+        && rec.times_s.len() > 1
+        && rec.failure.is_none()
+    {
+        assess(&mut stability, world, &theta, t)?;
+    }
+    rec.stability = stability;
     rec.stopped_early = stopped;
     rec.friction_clamped = (clamp.below_range + clamp.above_range) as usize;
     if clamp.below_range + clamp.above_range > 0 {

@@ -9,7 +9,9 @@
 //! - [`coupling`]: [`run`], the loop, returning a [`RunRecord`];
 //! - [`record`]: the record and the [`FrameSink`] for recordings;
 //! - [`infinite_slope`]: the infinite-slope FS per column (TRIGRS form), a map and its
-//!   minimum.
+//!   minimum;
+//! - [`stability`]: the factor of safety on the recorded states (strength reduction and
+//!   the infinite-slope cross-check).
 //!
 //! Only this crate assembles a world from files: dem-core, hydro, soil-calib and
 //! terrain-import each stay ignorant of the others.
@@ -22,10 +24,11 @@ pub mod moisture;
 pub mod network;
 pub mod record;
 pub mod schema;
+pub mod stability;
 pub mod world_build;
 
 pub use coupling::{run, Progress};
 pub use error::ScenarioError;
 pub use load::{load, parse_str, LoadedScenario};
-pub use record::{Frame, FrameSink, NoFrames, RunRecord};
+pub use record::{Frame, FrameSink, NoFrames, RunRecord, StabilityRecord};
 pub use schema::Scenario;

@@ -247,6 +247,7 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             ));
         }
     }
+    crate::stability::validate_spec(f, &s.stability, n.equilibrium_ratio)?;
     if let Terrain::Files {
         bed,
         ground,

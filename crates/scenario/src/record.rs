@@ -136,6 +136,85 @@ pub struct RunRecord {
     pub mass_balance: MassBalanceRecord,
     /// Wall-clock times.
     pub timings: Timings,
+    /// The factor of safety on the recorded states, when the scenario asks for it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stability: Option<StabilityRecord>,
+}
+
+/// One strength-reduction trial.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// The factor F.
+    pub factor: f64,
+    /// `holds`, `displaced`, `kinetic_energy_growing` or `no_equilibrium`.
+    pub verdict: String,
+    /// Steps taken.
+    pub steps: u64,
+    /// Largest displacement of a particle from the saved state, m.
+    pub max_displacement_m: f64,
+    /// Mean unbalanced-force ratio at the end.
+    pub final_ratio: f64,
+    /// Kinetic energy at the first and the last check, J.
+    pub kinetic_first_j: f64,
+    /// Kinetic energy at the last check, J.
+    pub kinetic_last_j: f64,
+}
+
+/// The factor of safety of one recorded state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FsPoint {
+    /// Record time, s from the start of the rain.
+    pub time_s: f64,
+    /// The strength-reduction FS, when the bracket held it.
+    pub factor_of_safety: Option<f64>,
+    /// `held`, `fails_at_lowest` (FS ≤ f_min), `holds_at_highest` (FS > f_max),
+    /// `not_in_equilibrium` (no FS from a state that is not) or `unstable`.
+    pub bracket: String,
+    /// The largest factor seen to hold.
+    pub highest_holding: Option<f64>,
+    /// The smallest factor seen to fail.
+    pub lowest_failing: Option<f64>,
+    /// Every trial, in order.
+    pub trials: Vec<TrialRecord>,
+    /// Wall-clock time of the search, s.
+    pub wall_s: f64,
+    /// Why there is no FS, in words, when there is none.
+    pub note: Option<String>,
+    /// The smallest infinite-slope FS over the columns.
+    pub infinite_slope_min: Option<f64>,
+    /// Plan centre of that column, m.
+    pub infinite_slope_min_at_m: Option<[f64; 2]>,
+}
+
+/// The infinite-slope FS map of one recorded state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FsMapRecord {
+    /// Record time, s.
+    pub time_s: f64,
+    /// Plan position of the south-west corner of cell (0, 0), m.
+    pub origin_m: [f64; 2],
+    /// Cell side, m.
+    pub cell_m: f64,
+    /// Cells along x.
+    pub nx: usize,
+    /// Cells along y.
+    pub ny: usize,
+    /// FS per cell, row-major from the south (`[j * nx + i]`); `null` where there is no
+    /// column.
+    pub fs: Vec<Option<f64>>,
+}
+
+/// The factor of safety through the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StabilityRecord {
+    /// `start_and_end` or `every_interval`.
+    pub schedule: String,
+    /// The failure criteria, in words.
+    pub criteria: String,
+    /// One point per assessed state, in time order.
+    pub points: Vec<FsPoint>,
+    /// The infinite-slope maps of the first and the last assessed state.
+    pub maps: Vec<FsMapRecord>,
 }
 
 /// One frame of particle state, borrowed from the run.

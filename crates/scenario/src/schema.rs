@@ -62,6 +62,10 @@ pub struct Scenario {
     /// What to write.
     #[serde(default)]
     pub outputs: Outputs,
+    /// Factor of safety through the storm (strength reduction and the infinite-slope
+    /// cross-check). Default: never computed.
+    #[serde(default)]
+    pub stability: Stability,
 }
 
 /// The slope geometry.
@@ -378,4 +382,97 @@ impl Default for Outputs {
             vtk: true,
         }
     }
+}
+
+/// When the factor of safety is computed on the recorded states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum FsSchedule {
+    /// Never (the default: a strength-reduction search costs many relaxations).
+    #[default]
+    Never,
+    /// On the settled state before the rain and on the last recorded state.
+    StartAndEnd,
+    /// On every recorded state (the start and after each coupling interval).
+    EveryInterval,
+}
+
+impl FsSchedule {
+    /// The name used in records (`never`, `start_and_end`, `every_interval`).
+    pub fn record_name(self) -> &'static str {
+        match self {
+            FsSchedule::Never => "never",
+            FsSchedule::StartAndEnd => "start_and_end",
+            FsSchedule::EveryInterval => "every_interval",
+        }
+    }
+}
+
+/// The strength-reduction search (dem-core `strength_reduction.rs`); its ratio target
+/// is `numerics.equilibrium_ratio`, the one the recorded states were relaxed to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StrengthReductionSpec {
+    /// Lowest factor tried. Default 1.0.
+    pub f_min: f64,
+    /// Highest factor tried. Default 4.0.
+    pub f_max: f64,
+    /// Bisection tolerance on F. Default 0.02.
+    pub tolerance: f64,
+    /// Step budget of one trial. Default 20 000.
+    pub max_steps_per_trial: u64,
+    /// Displacement counted as failure, as a fraction of the mean particle radius.
+    /// Default 0.5.
+    pub displacement_fraction_of_mean_radius: f64,
+    /// Windows of 200 steps of growing kinetic energy in a row counted as failure.
+    /// Default 10.
+    pub ke_growth_windows: u32,
+}
+
+impl Default for StrengthReductionSpec {
+    fn default() -> Self {
+        let d = dem_core::StrengthReductionSettings::default();
+        Self {
+            f_min: d.f_min,
+            f_max: d.f_max,
+            tolerance: d.tolerance,
+            max_steps_per_trial: d.max_steps_per_trial,
+            displacement_fraction_of_mean_radius: d.displacement_threshold_fraction_of_mean_radius,
+            ke_growth_windows: d.ke_growth_windows,
+        }
+    }
+}
+
+/// The infinite-slope cross-check (`infinite_slope.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InfiniteSlopeSpec {
+    /// Effective cohesion c', Pa. Default 1000 (the paper's calibration: c = 1 kPa).
+    pub cohesion_pa: f64,
+    /// Effective friction angle φ', degrees; `None` (the default) takes tan φ' = μ(θ)
+    /// of the friction law at each column's base.
+    pub phi_deg: Option<f64>,
+    /// Side of the plan cells, m. Default 2.0.
+    pub cell_m: f64,
+}
+
+impl Default for InfiniteSlopeSpec {
+    fn default() -> Self {
+        Self {
+            cohesion_pa: 1000.0,
+            phi_deg: None,
+            cell_m: 2.0,
+        }
+    }
+}
+
+/// Factor of safety through the storm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Stability {
+    /// When to compute it. Default `Never`.
+    pub factor_of_safety: FsSchedule,
+    /// The strength-reduction search.
+    pub strength_reduction: StrengthReductionSpec,
+    /// The infinite-slope cross-check.
+    pub infinite_slope: InfiniteSlopeSpec,
 }

@@ -1,7 +1,9 @@
-//! scenario's integration tests: a tiny scene end to end, and bad scenario files.
+//! scenario's integration tests: a tiny scene end to end, bad scenario files, and the
+//! factor of safety.
 
 mod bad_input;
 mod end_to_end;
+mod stability;
 
 /// A fixture file of this test binary.
 pub fn fixture(name: &str) -> std::path::PathBuf {
