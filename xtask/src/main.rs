@@ -7,10 +7,12 @@
 //!   drops the spheres into an open box and times two phases, printing one JSON line
 //!   per phase.
 //! - `tidy`: checks that the docs name only paths that exist.
-//! - `validate-nanping`, `run-scenario`, `speed-accuracy`, `calibrate`: see their files.
+//! - `validate-nanping`, `run-scenario`, `speed-accuracy`, `calibrate`, `fos`: see their
+//!   files.
 
 mod bench_settle;
 mod calibrate;
+mod fos;
 mod gen_spheres;
 mod rng;
 mod speed_accuracy;
@@ -36,6 +38,7 @@ fn main() -> anyhow::Result<()> {
         "validate-nanping" => validate::run(&args),
         "run-scenario" => validate::run_scenario(&args),
         "speed-accuracy" => speed_accuracy::run(&args),
+        "fos" => fos::run(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }
@@ -58,7 +61,9 @@ fn print_help() {
          run-scenario FILE.ron [--quick] [--out FILE.json]\n               \
          runs one scenario and writes its record\n  \
          speed-accuracy [--scenario FILE.ron] [--quick] [--out target/speed-accuracy]\n               \
-         wall time against error over particle size, interval, ratio, hydro scheme"
+         wall time against error over particle size, interval, ratio, hydro scheme\n  \
+         fos          [--quick] [--scenario FILE.ron] [--out FILE.json]\n               \
+         the factor of safety of the settled scene, its trials and wall time (JSON)"
     );
 }
 

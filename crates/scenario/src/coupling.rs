@@ -447,10 +447,12 @@ pub fn run(
         .is_break();
     }
     // The end of the event, when only the start and the end are asked for (not after a
-    // failure: the world is then past its last recorded state).
+    // failure: the world is then past its last recorded state; not when the caller
+    // stopped the run: a search takes minutes).
     if probe.as_ref().is_some_and(|p| !p.every_interval())
         && rec.times_s.len() > 1
         && rec.failure.is_none()
+        && !stopped
     {
         assess(&mut stability, world, &theta, t)?;
     }
