@@ -10,7 +10,10 @@
 //!   Table 3 as a horizontal line, the paper's peak/start per model as triangles;
 //! - [`speed_accuracy_chart`]: runs as (wall seconds, |error|) points with their labels,
 //!   the Pareto front ([`pareto_front`]: no other point is both as fast and as accurate,
-//!   and strictly better in one) drawn as a red step line through filled points.
+//!   and strictly better in one) drawn as a red step line through filled points;
+//! - [`factor_of_safety_chart`]: the rain above, the strength-reduction FS and the
+//!   smallest infinite-slope FS below, against time;
+//! - [`infinite_slope_map_chart`]: the infinite-slope FS per plan column, in classes.
 
 use std::path::Path;
 
@@ -500,4 +503,220 @@ pub fn speed_accuracy_chart(
     }
     write_svg(path, &svg)?;
     Ok(front)
+}
+
+/// Draws the factor of safety through the runs that computed it into `path` (SVG): the
+/// cumulative rain (mm) above, the strength-reduction FS and the smallest
+/// infinite-slope FS below, against time (h), with FS = 1 marked. A state without a
+/// strength-reduction FS (bracket not held, or not in equilibrium) is drawn as a hollow
+/// marker at the bound it is known to lie beyond, when there is one.
+pub fn factor_of_safety_chart(path: &Path, runs: &[&RunRecord]) -> Result<(), ReportError> {
+    let e = |x| chart_err(path, x);
+    let runs: Vec<&RunRecord> = runs
+        .iter()
+        .copied()
+        .filter(|r| r.stability.is_some())
+        .collect();
+    let mut t_end: f64 = 0.0;
+    let mut rain_max: f64 = 0.0;
+    let (mut lo, mut hi) = (1.0f64, 1.0f64);
+    for r in &runs {
+        t_end = t_end.max(hours(&r.times_s).last().copied().unwrap_or(0.0));
+        rain_max = rain_max.max(r.rain_depth_m.iter().copied().fold(0.0, f64::max) * 1e3);
+        for p in &r.stability.as_ref().unwrap().points {
+            for v in [
+                p.factor_of_safety,
+                p.infinite_slope_min,
+                p.highest_holding,
+                p.lowest_failing,
+            ]
+            .into_iter()
+            .flatten()
+            .filter(|v| v.is_finite())
+            {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+    }
+    let t_end = if t_end > 0.0 { t_end } else { 1.0 };
+    let (y0, y1) = padded(lo, hi, 0.05);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1100, 800)).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let (top, bottom) = root.split_vertically(250);
+        let mut rain = ChartBuilder::on(&top)
+            .caption(
+                "Factor of safety through the storm, beside the rain",
+                ("sans-serif", 22),
+            )
+            .margin(15)
+            .x_label_area_size(30)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..t_end * 1.04, 0.0..(rain_max * 1.1).max(1.0))
+            .map_err(e)?;
+        rain.configure_mesh()
+            .y_desc("rain (mm)")
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(e)?;
+        for (i, r) in runs.iter().enumerate() {
+            let c = PALETTE[i % PALETTE.len()];
+            let pts: Vec<(f64, f64)> = hours(&r.times_s)
+                .into_iter()
+                .zip(r.rain_depth_m.iter().map(|d| d * 1e3))
+                .collect();
+            rain.draw_series(LineSeries::new(pts, c.stroke_width(2)))
+                .map_err(e)?;
+        }
+        let mut chart = ChartBuilder::on(&bottom)
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..t_end * 1.04, y0..y1)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc("time since the start of the rain (h)")
+            .y_desc("factor of safety")
+            .label_style(("sans-serif", 16))
+            .draw()
+            .map_err(e)?;
+        chart
+            .draw_series(LineSeries::new(
+                vec![(0.0, 1.0), (t_end * 1.04, 1.0)],
+                BLACK.stroke_width(2),
+            ))
+            .map_err(e)?
+            .label("FS = 1")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+        for (i, r) in runs.iter().enumerate() {
+            let c = PALETTE[i % PALETTE.len()];
+            let st = r.stability.as_ref().unwrap();
+            let name = format!("{} / {}", r.scenario, r.model);
+            let sr: Vec<(f64, f64)> = st
+                .points
+                .iter()
+                .filter_map(|p| Some((p.time_s / 3600.0, p.factor_of_safety?)))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(sr.clone(), c.stroke_width(2)))
+                .map_err(e)?
+                .label(format!("{name}: strength reduction"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+            chart
+                .draw_series(sr.iter().map(|&p| Circle::new(p, 5, c.filled())))
+                .map_err(e)?;
+            // Bounds only: FS ≤ f_min or FS > f_max.
+            let bounds: Vec<(f64, f64)> = st
+                .points
+                .iter()
+                .filter(|p| p.factor_of_safety.is_none())
+                .filter_map(|p| Some((p.time_s / 3600.0, p.lowest_failing.or(p.highest_holding)?)))
+                .collect();
+            chart
+                .draw_series(bounds.iter().map(|&p| Circle::new(p, 6, c.stroke_width(2))))
+                .map_err(e)?;
+            let inf: Vec<(f64, f64)> = st
+                .points
+                .iter()
+                .filter_map(|p| Some((p.time_s / 3600.0, p.infinite_slope_min?)))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(inf.clone(), c.stroke_width(1)))
+                .map_err(e)?
+                .label(format!("{name}: infinite slope, smallest column"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(1))
+                });
+            chart
+                .draw_series(
+                    inf.iter()
+                        .map(|&p| TriangleMarker::new(p, 5, c.stroke_width(1))),
+                )
+                .map_err(e)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()
+            .map_err(e)?;
+        root.present().map_err(e)?;
+    }
+    write_svg(path, &svg)
+}
+
+/// The colour classes of the infinite-slope map: (upper bound of FS, colour, label).
+const FS_CLASSES: [(f64, RGBColor, &str); 5] = [
+    (1.0, RGBColor(215, 25, 28), "FS < 1"),
+    (1.3, RGBColor(253, 174, 97), "1 ≤ FS < 1.3"),
+    (1.5, RGBColor(255, 255, 191), "1.3 ≤ FS < 1.5"),
+    (2.0, RGBColor(166, 217, 106), "1.5 ≤ FS < 2"),
+    (f64::INFINITY, RGBColor(26, 150, 65), "FS ≥ 2"),
+];
+
+/// Draws an infinite-slope FS map into `path` (SVG): one square per plan column,
+/// coloured by class (`FS < 1`, `1–1.3`, `1.3–1.5`, `1.5–2`, `≥ 2`); columns without
+/// FS (no soil, a flat bed, no particle at the base) are left white.
+pub fn infinite_slope_map_chart(
+    path: &Path,
+    title: &str,
+    map: &scenario::record::FsMapRecord,
+) -> Result<(), ReportError> {
+    let e = |x| chart_err(path, x);
+    let (x0, y0) = (map.origin_m[0], map.origin_m[1]);
+    let (x1, y1) = (
+        x0 + map.nx as f64 * map.cell_m,
+        y0 + map.ny as f64 * map.cell_m,
+    );
+    let mut svg = String::new();
+    {
+        let w = 900u32;
+        let h = ((w as f64 - 100.0) * (y1 - y0) / (x1 - x0).max(1e-9) + 120.0).clamp(300.0, 1400.0);
+        let root = SVGBackend::with_string(&mut svg, (w + 220, h as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let (plot, legend) = root.split_horizontally(w);
+        let mut chart = ChartBuilder::on(&plot)
+            .caption(title, ("sans-serif", 20))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .disable_mesh()
+            .label_style(("sans-serif", 14))
+            .draw()
+            .map_err(e)?;
+        let cells = (0..map.ny).flat_map(|j| (0..map.nx).map(move |i| (i, j)));
+        chart
+            .draw_series(cells.filter_map(|(i, j)| {
+                let v = map.fs[j * map.nx + i]?;
+                let (_, colour, _) = FS_CLASSES.iter().find(|(up, _, _)| v < *up)?;
+                let a = (x0 + i as f64 * map.cell_m, y0 + j as f64 * map.cell_m);
+                let b = (a.0 + map.cell_m, a.1 + map.cell_m);
+                Some(Rectangle::new([a, b], colour.filled()))
+            }))
+            .map_err(e)?;
+        for (k, (_, colour, label)) in FS_CLASSES.iter().enumerate() {
+            let y = 60 + 30 * k as i32;
+            legend
+                .draw(&Rectangle::new([(10, y), (30, y + 20)], colour.filled()))
+                .map_err(e)?;
+            legend
+                .draw(&Text::new(*label, (40, y + 3), ("sans-serif", 16)))
+                .map_err(e)?;
+        }
+        root.present().map_err(e)?;
+    }
+    write_svg(path, &svg)
 }

@@ -73,13 +73,21 @@ pub use vtk_sink::VtkSink;
 pub const WATER_CONTENT_SVG: &str = "water_content.svg";
 /// File name of the wall-pressure chart written by [`write_validation`].
 pub const WALL_PRESSURE_SVG: &str = "wall_pressure.svg";
+/// File name of the factor-of-safety chart written by [`write_validation`] when a run
+/// computed the FS.
+pub const FACTOR_OF_SAFETY_SVG: &str = "factor_of_safety.svg";
+/// File name of the infinite-slope map written by [`write_validation`] when a run
+/// computed the FS.
+pub const INFINITE_SLOPE_SVG: &str = "infinite_slope_fs.svg";
 /// File name of the summary written by [`write_validation`].
 pub const SUMMARY_JSON: &str = "summary.json";
 /// File name of the report written by [`write_validation`].
 pub const REPORT_MD: &str = "report.md";
 
 /// Builds the summary and writes `summary.json`, `report.md`, `water_content.svg` and
-/// `wall_pressure.svg` into `out_dir` (created if missing); returns the summary.
+/// `wall_pressure.svg` into `out_dir` (created if missing); returns the summary. When a
+/// run computed the factor of safety, also `factor_of_safety.svg` and
+/// `infinite_slope_fs.svg` (the last map of the first run that has one).
 ///
 /// `april` is the 27 April run (proposed model, Table 2), `may` the 12 May runs (one
 /// per model, Table 3), `wall_seconds` the measured wall time of the whole validation,
@@ -100,17 +108,43 @@ pub fn write_validation(
         .map_err(|e| ReportError::io(&json_path, e))?;
     charts::water_content_chart(&out_dir.join(WATER_CONTENT_SVG), april, paper)?;
     charts::wall_pressure_chart(&out_dir.join(WALL_PRESSURE_SVG), may, paper)?;
+    let mut charts = vec![
+        markdown::Link {
+            label: "Water content at the sensors, 27 April 2022".into(),
+            path: WATER_CONTENT_SVG.into(),
+        },
+        markdown::Link {
+            label: "Retaining-wall pressure, 12 May 2022, normalised by its start".into(),
+            path: WALL_PRESSURE_SVG.into(),
+        },
+    ];
+    let runs: Vec<&RunRecord> = std::iter::once(april).chain(may).collect();
+    if runs.iter().any(|r| r.stability.is_some()) {
+        charts::factor_of_safety_chart(&out_dir.join(FACTOR_OF_SAFETY_SVG), &runs)?;
+        charts.push(markdown::Link {
+            label: "Factor of safety through the storm, beside the rain".into(),
+            path: FACTOR_OF_SAFETY_SVG.into(),
+        });
+    }
+    let last_map = runs.iter().find_map(|r| {
+        let m = r.stability.as_ref()?.maps.last()?;
+        Some((r, m))
+    });
+    if let Some((r, m)) = last_map {
+        let title = format!(
+            "Infinite-slope FS per column at t = {:.2} h: {} / {}",
+            m.time_s / 3600.0,
+            r.scenario,
+            r.model
+        );
+        charts::infinite_slope_map_chart(&out_dir.join(INFINITE_SLOPE_SVG), &title, m)?;
+        charts.push(markdown::Link {
+            label: title,
+            path: INFINITE_SLOPE_SVG.into(),
+        });
+    }
     let artifacts = markdown::Artifacts {
-        charts: vec![
-            markdown::Link {
-                label: "Water content at the sensors, 27 April 2022".into(),
-                path: WATER_CONTENT_SVG.into(),
-            },
-            markdown::Link {
-                label: "Retaining-wall pressure, 12 May 2022, normalised by its start".into(),
-                path: WALL_PRESSURE_SVG.into(),
-            },
-        ],
+        charts,
         recordings: find_recordings(out_dir)?,
     };
     let md_path = out_dir.join(REPORT_MD);

@@ -129,6 +129,8 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
     md.push_str("\n## Equilibrium\n\n");
     md.push_str(&tables::equilibrium(summary).to_markdown());
 
+    fs_section(&mut md, summary);
+
     md.push_str("\n## Timings per stage\n\n");
     md.push_str(
         "Wall-clock seconds. The dem stages (neighbours, contacts, forces, integration) are \
@@ -168,4 +170,46 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
         }
     }
     md
+}
+
+/// `## Factor of safety`: one row per assessed state of every run that computed it.
+fn fs_section(md: &mut String, summary: &Summary) {
+    let runs: Vec<_> = summary
+        .runs
+        .iter()
+        .filter_map(|r| Some((r, r.stability.as_ref()?)))
+        .collect();
+    if runs.is_empty() {
+        return;
+    }
+    md.push_str("\n## Factor of safety\n\n");
+    md.push_str(&format!(
+        "Strength reduction on the recorded equilibrium states: {}. Beside it the \
+         smallest infinite-slope FS over the plan columns on the same terrain and water \
+         field (FS = tan φ'/tan β + (c' − Se·ψ·γw·tan φ')/(γ·Z·sin β·cos β)).\n\n",
+        runs[0].1.criteria
+    ));
+    md.push_str(
+        "| run | t (h) | FS (strength reduction) | bracket | trials | search (s) | \
+         infinite slope, min |\n|---|---|---|---|---|---|---|\n",
+    );
+    let num = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.3}"));
+    for (r, st) in &runs {
+        for p in &st.points {
+            md.push_str(&format!(
+                "| {} / {} | {:.2} | {} | {}{} | {} | {:.1} | {} |\n",
+                r.scenario,
+                r.model,
+                p.time_s / 3600.0,
+                num(p.factor_of_safety),
+                p.bracket,
+                p.note
+                    .as_ref()
+                    .map_or(String::new(), |n| format!(": {}", n.replace('|', "/"))),
+                p.trials,
+                p.wall_s,
+                num(p.infinite_slope_min),
+            ));
+        }
+    }
 }

@@ -238,6 +238,70 @@ pub struct RunSummary {
     pub timings: Timings,
     /// What the run assumed, in words.
     pub assumptions: Vec<String>,
+    /// The factor of safety on its recorded states, when the run computed it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stability: Option<StabilitySummary>,
+}
+
+/// The factor of safety of one recorded state, in brief.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FsSummaryPoint {
+    /// Record time, s from the start of the rain.
+    pub time_s: f64,
+    /// The strength-reduction FS, `null` when the bracket did not hold it or the state
+    /// was not in equilibrium (see `bracket` and `note`).
+    pub factor_of_safety: Option<f64>,
+    /// `held`, `fails_at_lowest`, `holds_at_highest`, `not_in_equilibrium`, `unstable`.
+    pub bracket: String,
+    /// The largest factor seen to hold.
+    pub highest_holding: Option<f64>,
+    /// The smallest factor seen to fail.
+    pub lowest_failing: Option<f64>,
+    /// Trials of the search.
+    pub trials: usize,
+    /// Wall-clock time of the search, s.
+    pub wall_s: f64,
+    /// The smallest infinite-slope FS over the columns.
+    pub infinite_slope_min: Option<f64>,
+    /// Why there is no FS, when there is none.
+    pub note: Option<String>,
+}
+
+/// The factor of safety through one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StabilitySummary {
+    /// `start_and_end` or `every_interval`.
+    pub schedule: String,
+    /// The failure criteria of the strength reduction, in words.
+    pub criteria: String,
+    /// The assessed states in time order (the first is the start of the event, the last
+    /// its end unless the run stopped early).
+    pub points: Vec<FsSummaryPoint>,
+}
+
+impl StabilitySummary {
+    /// The summary of a run's stability record.
+    pub fn of(s: &scenario::record::StabilityRecord) -> Self {
+        StabilitySummary {
+            schedule: s.schedule.clone(),
+            criteria: s.criteria.clone(),
+            points: s
+                .points
+                .iter()
+                .map(|p| FsSummaryPoint {
+                    time_s: p.time_s,
+                    factor_of_safety: p.factor_of_safety,
+                    bracket: p.bracket.clone(),
+                    highest_holding: p.highest_holding,
+                    lowest_failing: p.lowest_failing,
+                    trials: p.trials.len(),
+                    wall_s: p.wall_s,
+                    infinite_slope_min: p.infinite_slope_min,
+                    note: p.note.clone(),
+                })
+                .collect(),
+        }
+    }
 }
 
 impl RunSummary {
@@ -260,6 +324,7 @@ impl RunSummary {
             mass_balance: r.mass_balance,
             timings: r.timings,
             assumptions: r.assumptions.clone(),
+            stability: r.stability.as_ref().map(StabilitySummary::of),
         }
     }
 }

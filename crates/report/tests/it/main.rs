@@ -6,6 +6,7 @@ mod fixtures;
 mod markdown;
 mod mcap;
 mod paper_data;
+mod stability;
 mod summary;
 mod tables;
 mod vtk;
