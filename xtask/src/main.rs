@@ -7,11 +7,13 @@
 //!   drops the spheres into an open box and times two phases, printing one JSON line
 //!   per phase.
 //! - `tidy`: checks that the docs name only paths that exist.
-//! - `validate-nanping`, `run-scenario`, `speed-accuracy`, `calibrate`: see their files.
+//! - `validate-nanping`, `run-scenario`, `speed-accuracy`, `calibrate`, `fos`: see their
+//!   files.
 
 mod bench_settle;
 mod calibrate;
 mod diag;
+mod fos;
 mod gen_spheres;
 mod rng;
 mod settle;
@@ -40,6 +42,7 @@ fn main() -> anyhow::Result<()> {
         "speed-accuracy" => speed_accuracy::run(&args),
         "diag-settle" => diag::run(&args),
         "settle" => settle::run(&args),
+        "fos" => fos::run(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }
@@ -66,7 +69,9 @@ fn print_help() {
          settle FILE.ron [--quick]\n               \
          packs and settles a scenario's body; one JSON line (count, porosity, steps, s)\n  \
          diag-settle FILE.ron [--quick] [--steps N] [--slice N] [--bond-steps N]\n               \
-         settles and prints where the body moves (a development aid)"
+         settles and prints where the body moves (a development aid)\n  \
+         fos          [--quick] [--scenario FILE.ron] [--out FILE.json]\n               \
+         the factor of safety of the settled scene, its trials and wall time (JSON)"
     );
 }
 

@@ -7,6 +7,7 @@ mod markdown;
 mod mcap;
 mod nanping_quick;
 mod paper_data;
+mod stability;
 mod summary;
 mod tables;
 mod vtk;
