@@ -16,13 +16,16 @@
 //! **When a trial fails.** A trial is stepped in windows of `check_every` steps. After
 //! each window, in this order:
 //!
-//! 1. *displacement* — the largest displacement of a watched particle (the sliding
-//!    body, or every particle with free translation) from the saved state exceeds
-//!    `displacement_threshold_fraction_of_mean_radius` × the watched particles' mean
-//!    radius: the body has moved, whatever happens after → **failed**;
+//! 1. *displacement* — more than `displaced_fraction` of the watched particles (the
+//!    sliding body, or every particle with free translation) have moved from the saved
+//!    state by more than `displacement_threshold_fraction_of_mean_radius` × the
+//!    watched particles' mean radius: the body has moved, whatever happens after →
+//!    **failed** (a fraction, not one particle: a loose grain rolling off the surface
+//!    is debris, not the slope failing; 0 makes a single particle count);
 //! 2. *equilibrium* — the mean unbalanced-force ratio (`equilibrium.rs`) is at most
 //!    `ratio_target` → **holds**;
-//! 3. *kinetic energy* — the kinetic energy (translation and rotation, J) has grown
+//! 3. *kinetic energy* — the watched particles' kinetic energy (translation and
+//!    rotation, J) has grown
 //!    from each window to the next for `ke_growth_windows` windows in a row: the body
 //!    is accelerating, not settling → **failed**;
 //! 4. *budget* — `max_steps_per_trial` steps without equilibrium → **failed** (no
@@ -68,6 +71,9 @@ pub struct StrengthReductionSettings {
     /// Windows of growing kinetic energy in a row that count as failure (≥ 1).
     /// Default 10 (with `check_every` 200: 2 000 steps of acceleration).
     pub ke_growth_windows: u32,
+    /// Fraction of the watched particles that must be displaced beyond the threshold
+    /// for the body to have failed (0 ≤ f < 1; 0: any one particle). Default 0.01.
+    pub displaced_fraction: f64,
 }
 
 impl Default for StrengthReductionSettings {
@@ -81,6 +87,7 @@ impl Default for StrengthReductionSettings {
             ratio_target: 1e-3,
             displacement_threshold_fraction_of_mean_radius: 0.5,
             ke_growth_windows: 10,
+            displaced_fraction: 0.01,
         }
     }
 }
@@ -119,6 +126,13 @@ impl StrengthReductionSettings {
                 "displacement_threshold_fraction_of_mean_radius",
                 self.displacement_threshold_fraction_of_mean_radius,
                 "a finite fraction of the mean radius > 0",
+            );
+        }
+        if !(self.displaced_fraction.is_finite() && (0.0..1.0).contains(&self.displaced_fraction)) {
+            return bad(
+                "displaced_fraction",
+                self.displaced_fraction,
+                "a fraction in [0, 1)",
             );
         }
         if self.ke_growth_windows == 0 {
@@ -354,8 +368,9 @@ pub fn factor_of_safety(
     ))
 }
 
-/// Kinetic energy, J (translation and rotation, from the stored velocities).
-fn kinetic_j(w: &World) -> f64 {
+/// Kinetic energy of the watched particles, J (translation and rotation, from the
+/// stored velocities).
+fn kinetic_j(w: &World, watch: &[usize]) -> f64 {
     let p = w.particles();
     let (m, v, inertia, om) = (
         p.masses(),
@@ -363,8 +378,9 @@ fn kinetic_j(w: &World) -> f64 {
         p.inertias(),
         p.angular_velocities(),
     );
-    (0..p.len())
-        .map(|i| 0.5 * m[i] * v[i].length_squared() + 0.5 * inertia[i] * om[i].length_squared())
+    watch
+        .iter()
+        .map(|&i| 0.5 * m[i] * v[i].length_squared() + 0.5 * inertia[i] * om[i].length_squared())
         .sum()
 }
 
@@ -402,14 +418,18 @@ fn trial(
         }
         steps += n;
         let pos = w.particles().positions();
-        let disp = watch
+        let d2: Vec<f64> = watch
             .iter()
             .zip(&x0)
             .map(|(&i, x)| (pos[i] - *x).length_squared())
-            .fold(0.0, f64::max)
-            .sqrt();
+            .collect();
+        let disp = d2.iter().copied().fold(0.0, f64::max).sqrt();
+        let displaced = d2
+            .iter()
+            .filter(|&&d| d > threshold_m * threshold_m)
+            .count();
         let ratio = w.unbalanced_force().mean_ratio;
-        let ke = kinetic_j(&w);
+        let ke = kinetic_j(&w, watch);
         if ke_first.is_nan() {
             ke_first = ke;
         }
@@ -419,7 +439,7 @@ fn trial(
             growing = 0;
         }
         ke_prev = ke;
-        let verdict = if disp > threshold_m {
+        let verdict = if displaced as f64 > s.displaced_fraction * watch.len() as f64 {
             Some(TrialVerdict::Displaced)
         } else if ratio <= s.ratio_target {
             Some(TrialVerdict::Holds)

@@ -460,6 +460,9 @@ pub struct StrengthReductionSpec {
     /// Windows of 200 steps of growing kinetic energy in a row counted as failure.
     /// Default 10.
     pub ke_growth_windows: u32,
+    /// Fraction of the body's particles that must move beyond the displacement for
+    /// the body to have failed. Default 0.01.
+    pub displaced_fraction: f64,
 }
 
 impl Default for StrengthReductionSpec {
@@ -472,6 +475,7 @@ impl Default for StrengthReductionSpec {
             max_steps_per_trial: d.max_steps_per_trial,
             displacement_fraction_of_mean_radius: d.displacement_threshold_fraction_of_mean_radius,
             ke_growth_windows: d.ke_growth_windows,
+            displaced_fraction: d.displaced_fraction,
         }
     }
 }

@@ -27,9 +27,10 @@ use dem_core::{
 use std::time::Instant;
 
 /// The failure criteria of the strength reduction, in words (for records and reports).
-pub const CRITERIA: &str = "a trial at F fails when a particle moves more than the \
-    displacement threshold (a fraction of the mean radius) from the recorded state, when \
-    its kinetic energy grows for ke_growth_windows windows of 200 steps in a row, or when \
+pub const CRITERIA: &str = "a trial at F fails when more than displaced_fraction of the \
+    body's particles (those bonded at the recorded state when the scenario bonds, else \
+    all) move more than the displacement threshold (a fraction of the mean radius) from \
+    the recorded state, when the body's kinetic energy grows for ke_growth_windows windows of 200 steps in a row, or when \
     it does not reach the equilibrium ratio within max_steps_per_trial steps; FS is the \
     middle of the last bisection bracket [largest F that held, smallest F that failed]";
 
@@ -46,6 +47,7 @@ pub fn settings(s: &Stability, ratio_target: f64) -> StrengthReductionSettings {
         ratio_target,
         displacement_threshold_fraction_of_mean_radius: r.displacement_fraction_of_mean_radius,
         ke_growth_windows: r.ke_growth_windows,
+        displaced_fraction: r.displaced_fraction,
     }
 }
 
@@ -106,6 +108,21 @@ pub(crate) fn validate_spec(
     Ok(())
 }
 
+/// The particles with at least one intact bond (to a particle or the bed), or `None`
+/// when the world has none.
+fn bonded_particles(world: &World) -> Option<Vec<usize>> {
+    let mut bonded = vec![false; world.len()];
+    for c in world.contacts().filter(|c| c.bonded) {
+        bonded[c.i] = true;
+        bonded[c.j] = true;
+    }
+    for c in world.wall_contacts().filter(|c| c.bonded) {
+        bonded[c.particle] = true;
+    }
+    let body: Vec<usize> = (0..world.len()).filter(|&i| bonded[i]).collect();
+    (!body.is_empty()).then_some(body)
+}
+
 /// The strength-reduction FS of a world's state, as a record point (without the
 /// infinite-slope part). Errors of the search become a point without FS and a note.
 pub fn strength_reduction_point(
@@ -114,7 +131,10 @@ pub fn strength_reduction_point(
     settings: &StrengthReductionSettings,
 ) -> FsPoint {
     let t0 = Instant::now();
-    let result = factor_of_safety(world, None, settings);
+    // The body: when the world has bonds, the particles bonded at this state (a loose
+    // grain lying on the bonded body is debris, not the slope); else every particle.
+    let body = bonded_particles(world);
+    let result = factor_of_safety(world, body.as_deref(), settings);
     let mut p = FsPoint {
         time_s,
         factor_of_safety: None,

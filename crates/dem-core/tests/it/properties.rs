@@ -16,6 +16,25 @@ fn cloud() -> impl Strategy<Value = Vec<(DVec3, f64, DVec3)>> {
             .prop_map(|((x, y, z), r, (u, v, w))| (DVec3::new(x, y, z), r, DVec3::new(u, v, w))),
         2..80,
     )
+    // Radii are capped at 0.55 × the distance to the nearest centre, so no pair
+    // overlaps by more than about a fifth of its smaller radius: deeper overlaps are no
+    // packing, and their repulsion flings the spheres apart faster than an explicit
+    // step at the recommended Δt can follow, which dem-core rightly reports as a
+    // runaway (time_step.rs tests that) instead of conserving anything.
+    .prop_map(|mut c| {
+        let caps: Vec<f64> = (0..c.len())
+            .map(|k| {
+                (0..c.len())
+                    .filter(|&m| m != k)
+                    .map(|m| 0.55 * (c[k].0 - c[m].0).length())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        for (p, cap) in c.iter_mut().zip(caps) {
+            p.1 = p.1.min(cap).max(1e-3);
+        }
+        c
+    })
 }
 
 fn world_of(c: &[(DVec3, f64, DVec3)], shift: DVec3) -> World {
