@@ -60,7 +60,7 @@ fn print_help() {
          tidy         checks that every path docs/ARCHITECTURE.md names exists\n  \
          calibrate    --lab FILE.csv [--out target/calibrate] [--particles 2000] [--grid μ,…]\n               \
          fits μ(w) on the DEM direct shear test; writes the law (RON) and a chart (SVG)\n  \
-         validate-nanping [--quick] [--out target/nanping]\n               \
+         validate-nanping [--quick] [--fos] [--out target/nanping]\n               \
          both events, three models; summary.json, report.md, charts, recordings\n  \
          run-scenario FILE.ron [--quick] [--out FILE.json]\n               \
          runs one scenario and writes its record\n  \

@@ -50,6 +50,7 @@ pub(crate) fn run_recorded(
     l: &LoadedScenario,
     cache: &mut Option<scenario::SettleCache>,
     dir: Option<(&std::path::Path, &str)>,
+    bar: Option<&indicatif::ProgressBar>,
 ) -> anyhow::Result<RunRecord> {
     let outputs = l.scenario.outputs;
     let mut rec = Recordings {
@@ -64,7 +65,7 @@ pub(crate) fn run_recorded(
             rec.vtk = Some(report::VtkSink::create(&dir.join(stem), stem)?);
         }
     }
-    let record = run_with(l, cache, &mut rec)?;
+    let record = run_shown(l, cache, &mut rec, bar)?;
     if let Some(m) = rec.mcap.take() {
         m.finish()?;
     }
@@ -83,9 +84,19 @@ fn run_with(
     cache: &mut Option<scenario::SettleCache>,
     sink: &mut dyn scenario::FrameSink,
 ) -> anyhow::Result<RunRecord> {
+    run_shown(l, cache, sink, None)
+}
+
+/// A run, shown on `bar` when given (a terminal), else as one line per report.
+fn run_shown(
+    l: &LoadedScenario,
+    cache: &mut Option<scenario::SettleCache>,
+    sink: &mut dyn scenario::FrameSink,
+    bar: Option<&indicatif::ProgressBar>,
+) -> anyhow::Result<RunRecord> {
     let rec = scenario::run_cached(l, cache, sink, &mut |p| {
-        eprintln!(
-            "  t = {:>7.0} s  rain {:>5.1} mm  ratio {:.2e}  {} steps  {} particles  ({})",
+        let line = format!(
+            "t = {:>6.0} s  rain {:>5.1} mm  ratio {:.2e}  {} steps  {} particles  ({})",
             p.time_s,
             p.rain_depth_m * 1e3,
             p.ratio,
@@ -93,6 +104,13 @@ fn run_with(
             p.particles,
             p.phase
         );
+        match bar {
+            Some(b) => {
+                b.set_position(p.time_s.round() as u64);
+                b.set_message(line);
+            }
+            None => eprintln!("  {line}"),
+        }
         std::ops::ControlFlow::Continue(())
     })
     .map_err(|e| anyhow::anyhow!("running `{}`: {e}", l.scenario.name))?;
@@ -124,7 +142,7 @@ pub(crate) fn run_scenario(args: &[String]) -> anyhow::Result<()> {
 }
 
 pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
-    let o = Opts::new_flags(args, &["quick"])?;
+    let o = Opts::new_flags(args, &["quick", "fos"])?;
     let quick = o.flag("quick");
     let out = PathBuf::from(o.get("out").unwrap_or("target/nanping"));
     std::fs::create_dir_all(&out)?;
@@ -138,17 +156,49 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         ("may12.ron", ModelVariant::SaturatedWaterContent),
         ("may12.ron", ModelVariant::SeepageForce),
     ];
+    use std::io::IsTerminal;
+    let terminal = std::io::stderr().is_terminal();
     for (k, (file, model)) in plan.iter().enumerate() {
-        let l = load(file, quick, *model)?;
-        eprintln!(
+        let mut l = load(file, quick, *model)?;
+        if o.flag("fos") {
+            l.scenario.stability.factor_of_safety = scenario::schema::FsSchedule::StartAndEnd;
+        }
+        let title = format!(
             "[{}/{}] {} — {}",
             k + 1,
             plan.len(),
             l.scenario.name,
             model.record_name()
         );
+        let bar = terminal.then(|| {
+            let b = indicatif::ProgressBar::new(l.scenario.duration_s.ceil().max(1.0) as u64);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{prefix} {spinner} [{elapsed_precise}] {bar:25} {msg}",
+                )
+                .expect("the template is valid")
+                .progress_chars("=> "),
+            );
+            b.set_prefix(title.clone());
+            b.enable_steady_tick(std::time::Duration::from_millis(250));
+            b
+        });
+        if bar.is_none() {
+            eprintln!("{title}");
+        }
         let stem = format!("{}-{}", file.trim_end_matches(".ron"), model.record_name());
-        let rec = run_recorded(&l, &mut cache, Some((&out, &stem)))?;
+        let rec = run_recorded(&l, &mut cache, Some((&out, &stem)), bar.as_ref())?;
+        if let Some(b) = bar {
+            b.finish_with_message(format!(
+                "done in {:.0} s, equilibrium {}",
+                rec.timings.total_s,
+                if rec.equilibrium_reached {
+                    "reached"
+                } else {
+                    "NOT reached"
+                }
+            ));
+        }
         std::fs::write(
             out.join(format!("{stem}.json")),
             serde_json::to_string_pretty(&rec)?,

@@ -51,7 +51,7 @@ pub struct Progress {
     pub rain_depth_m: f64,
     /// Mean unbalanced-force ratio after the last relaxation.
     pub ratio: f64,
-    /// "settling", "interval".
+    /// "settling", "settling, bonds made" (relaxing on the bonds alone), "interval".
     pub phase: &'static str,
     /// Mechanics steps taken in this phase so far.
     pub steps: u64,
@@ -100,6 +100,10 @@ pub struct SettleCache {
     notes: Vec<String>,
     /// The initial θ, set on the fill's positions (before settling moved them).
     theta0: Vec<f64>,
+    /// The stability record after the assessment of the settled state, for the
+    /// stability block it was made with (as text): the same for every run that shares
+    /// the settle, so a search of minutes is not repeated.
+    start_stability: Option<(String, StabilityRecord)>,
 }
 
 /// Everything the settled state depends on, as text.
@@ -290,6 +294,7 @@ pub fn run_cached(
             settle,
             notes: assumptions[notes_before..].to_vec(),
             theta0: theta.clone(),
+            start_stability: None,
         });
         settle
     };
@@ -482,7 +487,21 @@ pub fn run_cached(
         }
         Ok(())
     };
-    assess(&mut stability, world, &theta, 0.0)?;
+    let stability_key = serde_json::to_string(&s.stability).unwrap_or_default();
+    let cached_start = cache
+        .as_ref()
+        .and_then(|c| c.start_stability.as_ref())
+        .filter(|(k, _)| *k == stability_key)
+        .map(|(_, r)| r.clone());
+    match (cached_start, stability.is_some()) {
+        (Some(r), true) => stability = Some(r),
+        _ => {
+            assess(&mut stability, world, &theta, 0.0)?;
+            if let (Some(c), Some(r)) = (cache.as_mut(), &stability) {
+                c.start_stability = Some((stability_key, r.clone()));
+            }
+        }
+    }
 
     let mut t = 0.0;
     let mut hydro_s = 0.0;

@@ -71,8 +71,11 @@ pub struct Scenario {
 impl Scenario {
     /// The quick variant of a Nanping scenario, for CI: the coarse terrain, larger
     /// particles (r = 0.40–0.55 m, so about a fifth as many), a 30 min coupling
-    /// interval and smaller step budgets (20 000 to settle, 4 000 per relaxation).
+    /// interval and smaller step budgets (20 000 to settle, 4 000 per relaxation), and
+    /// no factor of safety (a search costs about as much as the run; ask for it
+    /// afterwards to have one).
     pub fn make_quick(&mut self) {
+        self.stability.factor_of_safety = FsSchedule::Never;
         self.terrain = Terrain::Nanping { quick: true };
         self.particles.radius_min_m = 0.40;
         self.particles.radius_max_m = 0.55;

@@ -94,7 +94,9 @@ fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
         1,
     );
     assert!(text.contains("initial_theta: 0.25"));
-    let l = scenario::parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap();
+    let mut l = scenario::parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap();
+    // And the factor of safety, whose start is kept with the settle.
+    l.scenario.stability.factor_of_safety = scenario::schema::FsSchedule::StartAndEnd;
     let go = |cache: &mut Option<scenario::SettleCache>| {
         scenario::run_cached(&l, cache, &mut NoFrames, &mut |_| {
             std::ops::ControlFlow::Continue(())
@@ -115,4 +117,7 @@ fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
     assert_eq!(fresh.mean_theta, reused.mean_theta);
     assert_eq!(fresh.relaxations, reused.relaxations);
     assert_eq!(fresh.mass_balance, reused.mass_balance);
+    let (a, b) = (fresh.stability.unwrap(), reused.stability.unwrap());
+    assert_eq!(a.points.len(), 2, "start and end");
+    assert_eq!(a.points, b.points);
 }
