@@ -117,7 +117,12 @@ fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
     assert_eq!(fresh.mean_theta, reused.mean_theta);
     assert_eq!(fresh.relaxations, reused.relaxations);
     assert_eq!(fresh.mass_balance, reused.mass_balance);
-    let (a, b) = (fresh.stability.unwrap(), reused.stability.unwrap());
+    let (mut a, mut b) = (fresh.stability.unwrap(), reused.stability.unwrap());
     assert_eq!(a.points.len(), 2, "start and end");
+    // The start point is the same record; the end search ran twice (its wall time
+    // differs, nothing else may).
+    assert_eq!(a.points[0], b.points[0]);
+    a.points[1].wall_s = 0.0;
+    b.points[1].wall_s = 0.0;
     assert_eq!(a.points, b.points);
 }
