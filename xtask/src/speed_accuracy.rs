@@ -133,11 +133,20 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         None
     };
     let mut runs = Vec::new();
+    // A variant that cannot be built (e.g. particles so large that a sensor's
+    // neighbourhood holds none) is a result of the study: it is listed, not fatal.
+    let mut refused: Vec<(String, String)> = Vec::new();
     let all = variants(&base);
     for (k, v) in all.iter().enumerate() {
         eprintln!("[{}/{}] {}", k + 1, all.len(), v.label);
-        let rec = run_one(&v.scenario)?;
-        runs.push((v.label.clone(), rec));
+        match run_one(&v.scenario) {
+            Ok(rec) => runs.push((v.label.clone(), rec)),
+            Err(e) if v.label != "finest" => {
+                eprintln!("  not run: {e}");
+                refused.push((v.label.clone(), e.to_string()));
+            }
+            Err(e) => return Err(e),
+        }
     }
     let finest = runs
         .iter()
@@ -175,6 +184,13 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             points.push((label.clone(), r.timings.total_s, e));
         }
     }
+    for (label, why) in &refused {
+        writeln!(
+            csv,
+            "{label},,,,,false,not run: {}",
+            why.replace([',', '\n'], ";")
+        )?;
+    }
     csv.flush()?;
     let chart = out.join("speed_accuracy.svg");
     let front = report::charts::speed_accuracy_chart(
@@ -190,6 +206,9 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             error_vs(r, &finest),
             r.equilibrium_reached
         );
+    }
+    for (label, why) in &refused {
+        println!("{label:>14}: not run: {why}");
     }
     println!(
         "Pareto front: {}",

@@ -232,15 +232,19 @@ pub fn run_cached(
             // The body forms in place: every contact made while it settles is bonded.
             world.set_bonding(true).map_err(dem_err("mechanics.bond"))?;
             assumptions.push(format!(
-            "cohesion: contact bonds of tensile strength {} kPa and shear strength {} kPa on              π·min(r)² (particle to particle{}), made while the body settles and only broken              afterwards; they stand for the apparent cohesion that lets the field slope stand              steeper than its friction angle, which the paper's model does not state",
-            b.tensile_strength_pa / 1e3,
-            b.shear_strength_pa / 1e3,
-            if b.to_bed {
-                ", and to the bed in shear"
-            } else {
-                ""
-            }
-        ));
+                "cohesion: contact bonds of tensile strength {} kPa and shear strength {} kPa on \
+             π·min(r)² (particle to particle{}; they resist bending up to σ_t π r³/4), made \
+             while the body settles and only broken afterwards; they stand for the apparent \
+             cohesion that lets the field slope stand steeper than its friction angle, which \
+             the paper's model does not state (data/nanping/cohesion.md for a Nanping run)",
+                b.tensile_strength_pa / 1e3,
+                b.shear_strength_pa / 1e3,
+                if b.to_bed {
+                    ", and to the bed in shear and bending"
+                } else {
+                    ""
+                }
+            ));
         }
         let unstable = |source| ScenarioError::Unstable {
             file: f.into(),
