@@ -176,10 +176,7 @@ pub(crate) fn rolling_moment(
     dt: f64,
     roll: &mut DVec3,
 ) -> DVec3 {
-    let kr = ks * rbar * rbar;
-    let dtheta = w_rel * dt;
-    let bend = dtheta - dtheta.dot(n) * n;
-    let mut m = rotate_shear(*roll, n) - kr * bend;
+    let mut m = bond_moment(ks, rbar, n, w_rel, dt, roll);
     let limit = mu_r * rbar * fn_mag.max(0.0);
     let m2 = m.length_squared();
     if m2 > limit * limit {
@@ -207,6 +204,47 @@ pub(crate) fn bond_moment(
     let m = rotate_shear(*roll, n) - kr * bend;
     *roll = m;
     m
+}
+
+/// The bending strength of a bond on a particle of radius `r` (m) with tensile
+/// strength `sigma_t_pa`: σ_t π r³/4, N·m.
+#[inline(always)]
+pub(crate) fn bond_bending_strength_nm(sigma_t_pa: f64, r: f64) -> f64 {
+    sigma_t_pa * std::f64::consts::PI / 4.0 * r * r * r
+}
+
+/// The moment on j of a touching or bonded pair (i feels the opposite): a bonded
+/// pair's bending moment, breaking the bond (`bond` set false) when it exceeds
+/// [`bond_bending_strength_nm`] of the smaller radius; otherwise the rolling
+/// resistance when μ_r > 0, else none. `roll` is the stored moment, updated (zeroed
+/// when no moment is carried).
+#[inline(always)]
+pub(crate) fn pair_moment(
+    law: &PairLaw,
+    mu_r: f64,
+    ri: f64,
+    rj: f64,
+    n: DVec3,
+    fn_mag: f64,
+    w_rel: DVec3,
+    roll: &mut DVec3,
+    bond: &mut bool,
+) -> DVec3 {
+    let rbar = ri * rj / (ri + rj);
+    if *bond {
+        let m = bond_moment(law.ks, rbar, n, w_rel, law.dt, roll);
+        if m.length() <= bond_bending_strength_nm(law.bond_tensile_pa, ri.min(rj)) {
+            return m;
+        }
+        *bond = false;
+        *roll = DVec3::ZERO;
+    }
+    if mu_r != 0.0 {
+        rolling_moment(law.ks, mu_r, rbar, n, fn_mag, w_rel, law.dt, roll)
+    } else {
+        *roll = DVec3::ZERO;
+        DVec3::ZERO
+    }
 }
 
 #[cfg(test)]

@@ -46,7 +46,9 @@
 //! displacement of the contact it replaces.
 
 use crate::closest_point_triangle::{closest_point_on_triangle, TriangleFeature};
-use crate::contact_sphere_sphere::{bond_moment, rolling_moment, rotate_shear};
+use crate::contact_sphere_sphere::{
+    bond_bending_strength_nm, bond_moment, rolling_moment, rotate_shear,
+};
 use crate::params::FrictionRule;
 use crate::wall::TriMeshWall;
 use glam::DVec3;
@@ -324,8 +326,7 @@ pub(crate) fn wall_force(
     let mut t = lever.cross(f);
     if c.bonded {
         let mb = bond_moment(m.ks_n_per_m, radius, n, w, dt, &mut c.roll);
-        let m_max = law.bond_tensile_pa * std::f64::consts::PI * radius.powi(3) / 4.0;
-        if mb.length() <= m_max {
+        if mb.length() <= bond_bending_strength_nm(law.bond_tensile_pa, radius) {
             return (f, t + mb);
         }
         c.bonded = false;

@@ -31,7 +31,7 @@
 //! order. Every sum is therefore taken in the same order whatever the number of
 //! threads: results are **bitwise identical on 1 and on N threads**.
 
-use crate::contact_sphere_sphere::{bond_moment, pair_force, rolling_moment, PairLaw};
+use crate::contact_sphere_sphere::{pair_force, pair_moment, PairLaw};
 use crate::contact_sphere_trimesh::{self, detect, Hit, WallContact, WallLaw};
 use crate::error::StepError;
 use crate::integrate::{integrate_block, BlockStats, IntegrateInput, BLOCK};
@@ -251,7 +251,6 @@ impl World {
         let torques = split_by(&mut p.torque, &bounds);
         let shears = split_by(&mut list.shear, &entry_bounds);
         let rolling = mu_r != 0.0 || bonds;
-        let bend_strength = law.bond_tensile_pa * std::f64::consts::PI / 4.0;
         let mut rolls = if rolling {
             split_by(&mut list.roll, &entry_bounds)
         } else {
@@ -347,33 +346,17 @@ impl World {
                         };
                         let (mut t_i, mut t_j) = (pf.t_i, pf.t_j);
                         if rolling {
-                            let rj = rad[j];
-                            let rbar = ri * rj / (ri + rj);
-                            let roll_e = &mut roll[e - e_base];
-                            let mut m = DVec3::ZERO;
-                            if *bonded {
-                                m = bond_moment(law.ks, rbar, pf.n, ang[j] - wi, dt, roll_e);
-                                let r = ri.min(rj);
-                                if m.length() > bend_strength * r * r * r {
-                                    *bonded = false;
-                                    *roll_e = DVec3::ZERO;
-                                    m = DVec3::ZERO;
-                                }
-                            }
-                            if !*bonded && mu_r != 0.0 {
-                                m = rolling_moment(
-                                    law.ks,
-                                    mu_r,
-                                    rbar,
-                                    pf.n,
-                                    pf.fn_mag,
-                                    ang[j] - wi,
-                                    dt,
-                                    roll_e,
-                                );
-                            } else if !*bonded {
-                                *roll_e = DVec3::ZERO;
-                            }
+                            let m = pair_moment(
+                                &law,
+                                mu_r,
+                                ri,
+                                rad[j],
+                                pf.n,
+                                pf.fn_mag,
+                                ang[j] - wi,
+                                &mut roll[e - e_base],
+                                bonded,
+                            );
                             t_i -= m;
                             t_j += m;
                         }
