@@ -10,7 +10,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     let o = Opts::new_flags(rest, &["quick"])?;
     let mut l = scenario::load(std::path::Path::new(file))?;
     if o.flag("quick") {
-        crate::validate::make_quick(&mut l);
+        l.scenario.make_quick();
     }
     let steps: u64 = o.parse("steps", 40_000)?;
     let slice: u64 = o.parse("slice", 5_000)?;

@@ -8,7 +8,6 @@
 //! in equilibrium gets no number), the bracket, the number of trials, the wall time of
 //! the search and the thread count.
 
-use crate::validate::make_quick;
 use crate::Opts;
 use scenario::schema::FsSchedule;
 use std::ops::ControlFlow;
@@ -22,7 +21,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         .unwrap_or_else(|| crate::tidy::root().join("data/nanping/april27.ron"));
     let mut l = scenario::load(&path)?;
     if o.flag("quick") {
-        make_quick(&mut l);
+        l.scenario.make_quick();
     }
     l.scenario.stability.factor_of_safety = FsSchedule::StartAndEnd;
     let t0 = std::time::Instant::now();

@@ -15,7 +15,7 @@
 //! tool itself is exercised; `--scenario data/nanping/april27.ron --quick` runs the
 //! study on the slope (minutes per run).
 
-use crate::validate::{make_quick, run_one};
+use crate::validate::run_one;
 use crate::Opts;
 use scenario::schema::HydroScheme;
 use scenario::{LoadedScenario, RunRecord};
@@ -121,7 +121,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     std::fs::create_dir_all(&out)?;
     let mut base = scenario::load(&file)?;
     if o.flag("quick") {
-        make_quick(&mut base);
+        base.scenario.make_quick();
     }
     let is_nanping = matches!(
         base.scenario.terrain,

@@ -10,17 +10,11 @@ use scenario::schema::ModelVariant;
 use scenario::{LoadedScenario, NoFrames, RunRecord};
 use std::path::PathBuf;
 
-/// Applies the quick variant: the coarse terrain, larger particles (fewer of them) and
-/// a longer coupling interval.
-pub(crate) fn make_quick(l: &mut LoadedScenario) {
-    l.scenario.make_quick();
-}
-
 pub(crate) fn load(name: &str, quick: bool, model: ModelVariant) -> anyhow::Result<LoadedScenario> {
     let path = crate::tidy::root().join("data/nanping").join(name);
     let mut l = scenario::load(&path)?;
     if quick {
-        make_quick(&mut l);
+        l.scenario.make_quick();
     }
     l.scenario.model = model;
     Ok(l)
@@ -126,7 +120,7 @@ pub(crate) fn run_scenario(args: &[String]) -> anyhow::Result<()> {
     let o = Opts::new_flags(rest, &["quick"])?;
     let mut l = scenario::load(std::path::Path::new(file))?;
     if o.flag("quick") {
-        make_quick(&mut l);
+        l.scenario.make_quick();
     }
     let rec = run_one(&l)?;
     let out = PathBuf::from(o.get("out").unwrap_or("target/run.json"));

@@ -25,6 +25,11 @@ fn bonded_world(bond: BondStrength, gravity: DVec3, local_damping: f64) -> World
     w
 }
 
+/// Mass of the test sphere (radius R, density 1000 kg/m³ as `sphere` gives), kg.
+fn sphere_mass() -> f64 {
+    1000.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3)
+}
+
 fn stress_for(force_n: f64) -> f64 {
     force_n / (std::f64::consts::PI * R * R)
 }
@@ -135,7 +140,7 @@ fn on_bonded_incline(
     let g = 9.81;
     let th = theta_deg.to_radians();
     let gravity = |s: f64| DVec3::new(s * g * th.sin(), 0.0, -g * th.cos());
-    let m = 1000.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    let m = sphere_mass();
     let load = m * g * th.sin();
     let bond = BondStrength {
         tensile_pa: 0.0,
@@ -171,7 +176,7 @@ fn on_bonded_incline(
 #[test]
 fn a_wall_bond_holds_a_sphere_on_a_slope_steeper_than_friction_up_to_its_strength() {
     let mu = 0.5; // tan 60° = 1.73 > μ: friction alone cannot hold
-    let m = 1000.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    let m = sphere_mass();
     let load = m * 9.81 * 60f64.to_radians().sin();
     // Loaded slowly to 95 % of the bond's strength: it holds, at the shear spring's
     // stretch load/k_s.
@@ -204,7 +209,7 @@ fn the_strength_factor_divides_friction_sliding_at_mu_over_tan_theta() {
         let gravity = DVec3::new(g * theta.sin(), 0.0, -g * theta.cos());
         let mut w = bonded_world(BondStrength::default(), gravity, 0.0);
         w.add_wall(floor(20.0, material(0.5, 0.0))).unwrap();
-        let m = 1000.0 * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+        let m = sphere_mass();
         let i = w
             .add_particle(sphere(
                 DVec3::new(-10.0, 5.0, R - m * g * theta.cos() / K),
@@ -218,7 +223,7 @@ fn the_strength_factor_divides_friction_sliding_at_mu_over_tan_theta() {
         w.run((t / w.time_step()) as u64).unwrap();
         w.particles().positions()[i].x + 10.0
     };
-    let transient = 2.0 * v0 * (4.19f64 / K).sqrt();
+    let transient = 2.0 * v0 * (sphere_mass() / K).sqrt();
     for f in [1.0, 0.97 * f_crit] {
         let decel = g * (0.5 / f * theta.cos() - theta.sin());
         let stop = v0 * v0 / (2.0 * decel);
