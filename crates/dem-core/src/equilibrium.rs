@@ -99,17 +99,16 @@ impl World {
         let every = check_every.max(1);
         let mut steps = 0;
         while steps < max_steps {
-            self.step()?;
-            steps += 1;
-            if steps % every == 0 || steps == max_steps {
-                let r = self.unbalanced_force();
-                if r.mean_ratio <= target_ratio {
-                    return Ok(RelaxOutcome {
-                        stop: RelaxStop::ReachedTarget,
-                        steps,
-                        ratio: r,
-                    });
-                }
+            let n = every.min(max_steps - steps);
+            self.run(n)?;
+            steps += n;
+            let r = self.unbalanced_force();
+            if r.mean_ratio <= target_ratio {
+                return Ok(RelaxOutcome {
+                    stop: RelaxStop::ReachedTarget,
+                    steps,
+                    ratio: r,
+                });
             }
         }
         Ok(RelaxOutcome {

@@ -20,11 +20,9 @@
 use crate::particles::Fixity;
 use glam::DVec3;
 
-/// Block size of the parallel integration (fixed, so sums are the same on any
-/// thread count).
-pub(crate) const BLOCK: usize = 1024;
-
-/// Sums and extremes of one block, combined in block order.
+/// Sums and extremes of one block of particles (a chunk of the force stage's cut,
+/// which depends on the data only), combined in block order, so the sums are the
+/// same on any thread count.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct BlockStats {
     pub unbalanced_sum: f64,

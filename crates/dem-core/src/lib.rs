@@ -22,6 +22,7 @@ mod params;
 mod particles;
 mod pipeline;
 pub mod strength_reduction;
+mod team;
 mod view;
 mod wall;
 mod world;

@@ -20,9 +20,9 @@
 //! parallel force loop. The cut depends only on the list, never on the number of
 //! threads, so results are bitwise identical on any thread count.
 
+use crate::team::Team;
 use crate::wall::TriMeshWall;
 use glam::DVec3;
-use rayon::prelude::*;
 
 /// Particles per block when rows are built in parallel.
 const BUILD_BLOCK: usize = 1024;
@@ -81,6 +81,7 @@ impl NeighbourList {
     /// Rebuilds the lists for the current positions, carrying shear histories over.
     pub fn rebuild(
         &mut self,
+        team: &Team<'_>,
         pos: &[DVec3],
         radius: &[f64],
         walls: &[TriMeshWall],
@@ -91,23 +92,22 @@ impl NeighbourList {
         let n = pos.len();
         let grid = CellGrid::new(pos, radius, skin);
         let old = std::mem::take(self);
-        let blocks: Vec<Block> = (0..n.div_ceil(BUILD_BLOCK))
-            .into_par_iter()
-            .map(|b| {
-                let lo = b * BUILD_BLOCK;
-                let hi = (lo + BUILD_BLOCK).min(n);
-                build_block(
-                    lo..hi,
-                    pos,
-                    radius,
-                    walls,
-                    skin,
-                    &grid,
-                    &old,
-                    Carry { rolling, bonds },
-                )
-            })
-            .collect();
+        let mut blocks: Vec<Option<Block>> = (0..n.div_ceil(BUILD_BLOCK)).map(|_| None).collect();
+        team.for_each_mut(&mut blocks, |b, slot| {
+            let lo = b * BUILD_BLOCK;
+            let hi = (lo + BUILD_BLOCK).min(n);
+            *slot = Some(build_block(
+                lo..hi,
+                pos,
+                radius,
+                walls,
+                skin,
+                &grid,
+                &old,
+                Carry { rolling, bonds },
+            ));
+        });
+        let blocks: Vec<Block> = blocks.into_iter().flatten().collect();
         let mut start = Vec::with_capacity(n + 1);
         let mut wall_start = Vec::with_capacity(n + 1);
         let total: usize = blocks.iter().map(|b| b.j.len()).sum();

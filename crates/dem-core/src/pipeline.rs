@@ -23,7 +23,10 @@
 //! strength factor F ([`World::set_strength_factor`], 1 by default); rolling
 //! resistance and stiffnesses are not reduced.
 //!
-//! **Parallelism and determinism.** Stages 1–4 run on rayon's current pool. The
+//! **Parallelism and determinism.** [`World::run`] takes its steps in one team
+//! session (`team.rs`): the current rayon pool's workers stay awake between the
+//! stages and hand out each stage's chunks, every worker first taking its own share
+//! so that a chunk's particles stay with one core from stage to stage. The
 //! force loop is cut into chunks of the particle index range
 //! (`neighbour_list.rs`, a cut that depends on the list only): a chunk adds the forces
 //! of its pairs directly to its own particles and defers the reactions on particles of
@@ -34,10 +37,10 @@
 use crate::contact_sphere_sphere::{pair_force, pair_moment, PairLaw};
 use crate::contact_sphere_trimesh::{self, detect, Hit, WallContact, WallLaw};
 use crate::error::StepError;
-use crate::integrate::{integrate_block, BlockStats, IntegrateInput, BLOCK};
+use crate::integrate::{integrate_block, BlockStats, IntegrateInput};
+use crate::team::{with_team, Team};
 use crate::world::{StepStats, World};
 use glam::DVec3;
-use rayon::prelude::*;
 use std::time::Instant;
 
 /// Reaction deferred to a particle of a later chunk: (particle, force, moment).
@@ -54,6 +57,18 @@ pub(crate) struct ChunkScratch {
     force_sum: f64,
     contacts: usize,
     bonds: usize,
+}
+
+/// One chunk's share of the force stage: its particles' force and torque, its
+/// list entries' histories, its wall contacts and its scratch.
+struct ForceChunk<'a> {
+    f: &'a mut [DVec3],
+    t: &'a mut [DVec3],
+    shear: &'a mut [DVec3],
+    wc: &'a mut [WallContact],
+    roll: &'a mut [DVec3],
+    bond_flag: &'a mut [bool],
+    sc: &'a mut ChunkScratch,
 }
 
 /// Scratch owned by the pipeline; the state is in [`World`].
@@ -79,6 +94,25 @@ impl World {
     /// with [`World::set_time_step`] has become larger than the critical estimate,
     /// e.g. after particles were added).
     pub fn step(&mut self) -> Result<(), StepError> {
+        self.run(1)
+    }
+
+    /// Takes `n` steps, stopping at the first error. The steps run in one team
+    /// session (`team.rs`): the pool's workers stay with this world until the call
+    /// returns, so prefer one call of `run(n)` to `n` calls of [`World::step`].
+    pub fn run(&mut self, n: u64) -> Result<(), StepError> {
+        if n == 0 {
+            return Ok(());
+        }
+        with_team(|team| {
+            for _ in 0..n {
+                self.step_with(team)?;
+            }
+            Ok(())
+        })
+    }
+
+    fn step_with(&mut self, team: &Team<'_>) -> Result<(), StepError> {
         if self.dt_checked && !self.list.valid {
             let limit = self.critical_time_step();
             if self.params.dt_s > limit {
@@ -89,13 +123,13 @@ impl World {
             }
         }
         let t0 = Instant::now();
-        self.stage_neighbours();
+        self.stage_neighbours(team);
         let t1 = Instant::now();
-        self.stage_contacts();
+        self.stage_contacts(team);
         let t2 = Instant::now();
-        self.stage_forces();
+        self.stage_forces(team);
         let t3 = Instant::now();
-        let result = self.stage_integration();
+        let result = self.stage_integration(team);
         let t4 = Instant::now();
         let c = &mut self.counters;
         c.neighbours += t1 - t0;
@@ -108,14 +142,6 @@ impl World {
         result
     }
 
-    /// Takes `n` steps, stopping at the first error.
-    pub fn run(&mut self, n: u64) -> Result<(), StepError> {
-        for _ in 0..n {
-            self.step()?;
-        }
-        Ok(())
-    }
-
     /// The skin, m.
     fn skin(&self) -> f64 {
         if self.r_min.is_finite() {
@@ -125,7 +151,7 @@ impl World {
         }
     }
 
-    fn stage_neighbours(&mut self) {
+    fn stage_neighbours(&mut self, team: &Team<'_>) {
         // The integration stage measured the largest displacement since the build.
         let max_disp2 = self.scratch_max_disp2();
         if self.list.needs_rebuild(max_disp2, &self.walls) {
@@ -134,8 +160,15 @@ impl World {
             let bonds = self.model.bond.any();
             // Rolling moments are stored for rolling resistance and for bond bending.
             let rolling = self.model.rolling_resistance != 0.0 || bonds;
-            self.list
-                .rebuild(&p.position, &p.radius, &self.walls, skin, rolling, bonds);
+            self.list.rebuild(
+                team,
+                &p.position,
+                &p.radius,
+                &self.walls,
+                skin,
+                rolling,
+                bonds,
+            );
             self.counters.rebuilds += 1;
             let chunks = self.list.chunk_count();
             let sc = &mut self.scratch.chunks;
@@ -153,7 +186,7 @@ impl World {
         self.last_max_disp2
     }
 
-    fn stage_contacts(&mut self) {
+    fn stage_contacts(&mut self, team: &Team<'_>) {
         let list = &self.list;
         if list.wall_cand.is_empty() {
             self.wall_contacts.clear();
@@ -163,46 +196,42 @@ impl World {
         let walls = &self.walls;
         let prev = &self.wall_contacts;
         let bounds = &list.bounds;
-        self.scratch
-            .chunks
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(c, sc)| {
-                sc.wall_contacts.clear();
-                let (a, b) = (bounds[c] as usize, bounds[c + 1] as usize);
-                if list.wall_start[a] == list.wall_start[b] {
-                    return;
+        team.for_each_mut(&mut self.scratch.chunks, |c, sc| {
+            sc.wall_contacts.clear();
+            let (a, b) = (bounds[c] as usize, bounds[c + 1] as usize);
+            if list.wall_start[a] == list.wall_start[b] {
+                return;
+            }
+            let mut pk = prev.partition_point(|w| (w.particle as usize) < a);
+            for i in a..b {
+                let (w0, w1) = (list.wall_start[i] as usize, list.wall_start[i + 1] as usize);
+                let p0 = pk;
+                while pk < prev.len() && prev[pk].particle as usize == i {
+                    pk += 1;
                 }
-                let mut pk = prev.partition_point(|w| (w.particle as usize) < a);
-                for i in a..b {
-                    let (w0, w1) = (list.wall_start[i] as usize, list.wall_start[i + 1] as usize);
-                    let p0 = pk;
-                    while pk < prev.len() && prev[pk].particle as usize == i {
-                        pk += 1;
-                    }
-                    if w0 == w1 {
-                        continue;
-                    }
-                    detect(
-                        i,
-                        p.position[i],
-                        p.radius[i],
-                        &list.wall_cand[w0..w1],
-                        walls,
-                        &prev[p0..pk],
-                        &mut sc.hits,
-                        &mut sc.keep,
-                        &mut sc.wall_contacts,
-                    );
+                if w0 == w1 {
+                    continue;
                 }
-            });
+                detect(
+                    i,
+                    p.position[i],
+                    p.radius[i],
+                    &list.wall_cand[w0..w1],
+                    walls,
+                    &prev[p0..pk],
+                    &mut sc.hits,
+                    &mut sc.keep,
+                    &mut sc.wall_contacts,
+                );
+            }
+        });
         self.wall_contacts.clear();
         for sc in &self.scratch.chunks {
             self.wall_contacts.extend_from_slice(&sc.wall_contacts);
         }
     }
 
-    fn stage_forces(&mut self) {
+    fn stage_forces(&mut self, team: &Team<'_>) {
         let scale = 1.0 / self.strength_factor;
         let bond = self.model.bond;
         let law = PairLaw {
@@ -273,129 +302,146 @@ impl World {
             &p.friction,
         );
         let (start, jj, chunk_of) = (&list.start, &list.j, &list.chunk_of);
-        forces
-            .into_par_iter()
+        let mut views: Vec<ForceChunk<'_>> = forces
+            .into_iter()
             .zip(torques)
             .zip(shears)
             .zip(wcs)
             .zip(rolls)
             .zip(bond_flags)
-            .zip(self.scratch.chunks.par_iter_mut())
-            .enumerate()
-            .for_each(|(c, ((((((f, t), shear), wc), roll), bond_flag), sc))| {
-                let (a, b) = (bounds[c], bounds[c + 1]);
-                f.fill(DVec3::ZERO);
-                t.fill(DVec3::ZERO);
-                for d in sc.deferred.iter_mut() {
-                    d.clear();
-                }
-                let mut force_sum = 0.0;
-                let mut contacts = 0usize;
-                let mut bonded_count = 0usize;
-                // Sphere–wall.
-                for contact in wc.iter_mut() {
-                    let i = contact.particle as usize;
-                    let (fw, tw) = contact_sphere_trimesh::wall_force(
-                        contact,
-                        pos[i],
-                        vel[i],
-                        ang[i],
-                        mass[i],
-                        fric[i],
-                        &walls[contact.wall as usize],
-                        &wall_law,
-                        rad[i],
-                    );
-                    f[i - a] += fw;
-                    t[i - a] += tw;
-                    force_sum += fw.length();
-                }
-                // Sphere–sphere.
-                let e_base = start[a] as usize;
-                for i in a..b {
-                    let (xi, vi, wi, ri, mui) = (pos[i], vel[i], ang[i], rad[i], fric[i]);
-                    let mut fi = DVec3::ZERO;
-                    let mut ti = DVec3::ZERO;
-                    for e in start[i] as usize..start[i + 1] as usize {
-                        let j = jj[e] as usize;
-                        let mut no_bond = false;
-                        let bonded = if bonds {
-                            &mut bond_flag[e - e_base]
-                        } else {
-                            &mut no_bond
-                        };
-                        let Some(pf) = pair_force(
+            .zip(self.scratch.chunks.iter_mut())
+            .map(
+                |((((((f, t), shear), wc), roll), bond_flag), sc)| ForceChunk {
+                    f,
+                    t,
+                    shear,
+                    wc,
+                    roll,
+                    bond_flag,
+                    sc,
+                },
+            )
+            .collect();
+        team.for_each_mut(&mut views, |c, v| {
+            let ForceChunk {
+                f,
+                t,
+                shear,
+                wc,
+                roll,
+                bond_flag,
+                sc,
+            } = v;
+            let (a, b) = (bounds[c], bounds[c + 1]);
+            f.fill(DVec3::ZERO);
+            t.fill(DVec3::ZERO);
+            for d in sc.deferred.iter_mut() {
+                d.clear();
+            }
+            let mut force_sum = 0.0;
+            let mut contacts = 0usize;
+            let mut bonded_count = 0usize;
+            // Sphere–wall.
+            for contact in wc.iter_mut() {
+                let i = contact.particle as usize;
+                let (fw, tw) = contact_sphere_trimesh::wall_force(
+                    contact,
+                    pos[i],
+                    vel[i],
+                    ang[i],
+                    mass[i],
+                    fric[i],
+                    &walls[contact.wall as usize],
+                    &wall_law,
+                    rad[i],
+                );
+                f[i - a] += fw;
+                t[i - a] += tw;
+                force_sum += fw.length();
+            }
+            // Sphere–sphere.
+            let e_base = start[a] as usize;
+            for i in a..b {
+                let (xi, vi, wi, ri, mui) = (pos[i], vel[i], ang[i], rad[i], fric[i]);
+                let mut fi = DVec3::ZERO;
+                let mut ti = DVec3::ZERO;
+                for e in start[i] as usize..start[i + 1] as usize {
+                    let j = jj[e] as usize;
+                    let mut no_bond = false;
+                    let bonded = if bonds {
+                        &mut bond_flag[e - e_base]
+                    } else {
+                        &mut no_bond
+                    };
+                    let Some(pf) = pair_force(
+                        &law,
+                        xi,
+                        pos[j],
+                        ri,
+                        rad[j],
+                        vi,
+                        vel[j],
+                        wi,
+                        ang[j],
+                        rule.combine(mui, fric[j]) * scale,
+                        || mass[i] * mass[j] / (mass[i] + mass[j]),
+                        &mut shear[e - e_base],
+                        bonded,
+                    ) else {
+                        if rolling {
+                            roll[e - e_base] = DVec3::ZERO;
+                        }
+                        continue;
+                    };
+                    let (mut t_i, mut t_j) = (pf.t_i, pf.t_j);
+                    if rolling {
+                        let m = pair_moment(
                             &law,
-                            xi,
-                            pos[j],
+                            mu_r,
                             ri,
                             rad[j],
-                            vi,
-                            vel[j],
-                            wi,
-                            ang[j],
-                            rule.combine(mui, fric[j]) * scale,
-                            || mass[i] * mass[j] / (mass[i] + mass[j]),
-                            &mut shear[e - e_base],
+                            pf.n,
+                            pf.fn_mag,
+                            ang[j] - wi,
+                            &mut roll[e - e_base],
                             bonded,
-                        ) else {
-                            if rolling {
-                                roll[e - e_base] = DVec3::ZERO;
-                            }
-                            continue;
-                        };
-                        let (mut t_i, mut t_j) = (pf.t_i, pf.t_j);
-                        if rolling {
-                            let m = pair_moment(
-                                &law,
-                                mu_r,
-                                ri,
-                                rad[j],
-                                pf.n,
-                                pf.fn_mag,
-                                ang[j] - wi,
-                                &mut roll[e - e_base],
-                                bonded,
-                            );
-                            t_i -= m;
-                            t_j += m;
-                        }
-                        fi += pf.f_i;
-                        ti += t_i;
-                        force_sum += pf.f_i.length();
-                        contacts += 1;
-                        bonded_count += *bonded as usize;
-                        if j < b {
-                            f[j - a] -= pf.f_i;
-                            t[j - a] += t_j;
-                        } else {
-                            sc.deferred[chunk_of[j] as usize].push((j as u32, -pf.f_i, t_j));
-                        }
+                        );
+                        t_i -= m;
+                        t_j += m;
                     }
-                    f[i - a] += fi;
-                    t[i - a] += ti;
+                    fi += pf.f_i;
+                    ti += t_i;
+                    force_sum += pf.f_i.length();
+                    contacts += 1;
+                    bonded_count += *bonded as usize;
+                    if j < b {
+                        f[j - a] -= pf.f_i;
+                        t[j - a] += t_j;
+                    } else {
+                        sc.deferred[chunk_of[j] as usize].push((j as u32, -pf.f_i, t_j));
+                    }
                 }
-                sc.force_sum = force_sum;
-                sc.contacts = contacts;
-                sc.bonds = bonded_count;
-            });
+                f[i - a] += fi;
+                t[i - a] += ti;
+            }
+            sc.force_sum = force_sum;
+            sc.contacts = contacts;
+            sc.bonds = bonded_count;
+        });
         // Deferred reactions, by target chunk, taken in source-chunk order.
         let forces = split_by(&mut p.force, &bounds);
         let torques = split_by(&mut p.torque, &bounds);
         let scratch = &self.scratch.chunks;
-        forces
-            .into_par_iter()
-            .zip(torques)
-            .enumerate()
-            .for_each(|(k, (f, t))| {
-                let a = bounds[k];
-                for sc in scratch.iter().take(k) {
-                    for &(j, fj, tj) in &sc.deferred[k] {
-                        f[j as usize - a] += fj;
-                        t[j as usize - a] += tj;
-                    }
+        let mut targets: Vec<_> = forces.into_iter().zip(torques).collect();
+        team.for_each_mut(&mut targets, |k, (f, t)| {
+            let a = bounds[k];
+            for sc in scratch.iter().take(k) {
+                for &(j, fj, tj) in &sc.deferred[k] {
+                    f[j as usize - a] += fj;
+                    t[j as usize - a] += tj;
                 }
-            });
+            }
+        });
         // Wall resultants, in contact order.
         for w in self.walls.iter_mut() {
             w.force = DVec3::ZERO;
@@ -420,7 +466,7 @@ impl World {
         self.stats = stats;
     }
 
-    fn stage_integration(&mut self) -> Result<(), StepError> {
+    fn stage_integration(&mut self, team: &Team<'_>) -> Result<(), StepError> {
         let dt = self.params.dt_s;
         let p = &mut self.particles;
         let input = IntegrateInput {
@@ -435,16 +481,21 @@ impl World {
             alpha: self.params.local_damping,
             dt,
         };
-        let blocks: Vec<BlockStats> = p
-            .position
-            .par_chunks_mut(BLOCK)
-            .zip(p.velocity.par_chunks_mut(BLOCK))
-            .zip(p.angular_velocity.par_chunks_mut(BLOCK))
-            .enumerate()
-            .map(|(b, ((x, v), w))| integrate_block(b * BLOCK, &input, x, v, w))
+        // The force stage's chunks, so each core integrates the particles whose
+        // forces it has just summed.
+        let bounds: Vec<usize> = self.list.bounds.iter().map(|&b| b as usize).collect();
+        let mut blocks: Vec<_> = split_by(&mut p.position, &bounds)
+            .into_iter()
+            .zip(split_by(&mut p.velocity, &bounds))
+            .zip(split_by(&mut p.angular_velocity, &bounds))
+            .map(|((x, v), w)| (x, v, w, BlockStats::default()))
             .collect();
+        team.for_each_mut(&mut blocks, |b, (x, v, w, stats)| {
+            *stats = integrate_block(bounds[b], &input, x, v, w);
+        });
         let s = blocks
             .into_iter()
+            .map(|b| b.3)
             .fold(BlockStats::default(), BlockStats::combine);
         for w in self.walls.iter_mut() {
             w.offset += w.velocity * dt;

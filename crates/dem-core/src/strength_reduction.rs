@@ -412,10 +412,8 @@ fn trial(
     let mut growing = 0u32;
     loop {
         let n = s.check_every.min(s.max_steps_per_trial - steps);
-        for _ in 0..n {
-            w.step()
-                .map_err(|source| StrengthReductionError::Unstable { factor: f, source })?;
-        }
+        w.run(n)
+            .map_err(|source| StrengthReductionError::Unstable { factor: f, source })?;
         steps += n;
         let pos = w.particles().positions();
         let d2: Vec<f64> = watch

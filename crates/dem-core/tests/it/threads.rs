@@ -1,4 +1,4 @@
-//! Results are bitwise identical on 1 and 2 threads (the force loop's chunking and
+//! Results are bitwise identical on 1, 2 and 3 threads (the force loop's chunking and
 //! every reduction's order depend on the data only; see `pipeline.rs`).
 
 use crate::common::*;
@@ -42,6 +42,9 @@ fn same_numbers_on_one_and_two_threads() {
     };
     let a = run(1);
     let b = run(2);
+    // More members than cores: helpers join late, steal, or not at all.
+    let c = run(3);
+    assert_eq!(a.particles().positions(), c.particles().positions());
     assert!(a.len() > 3000);
     assert!(
         a.contact_count() > 100,
