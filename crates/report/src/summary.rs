@@ -225,6 +225,10 @@ pub struct RunSummary {
     pub relaxations: usize,
     /// Of those, how many did not reach the ratio target.
     pub relaxations_not_reached: usize,
+    /// The most particles still moving faster than 1 cm/s at the end of any
+    /// relaxation (scenario's `MOVING_SPEED_M_PER_S`).
+    #[serde(default)]
+    pub most_moving_particles: usize,
     /// Particles whose friction law was clamped at the last update.
     pub friction_clamped: usize,
     /// The caller stopped the run before the end of its event (the series stop there).
@@ -318,6 +322,12 @@ impl RunSummary {
             settle_reached: r.settle.reached,
             relaxations: r.relaxations.len(),
             relaxations_not_reached: r.relaxations.iter().filter(|x| !x.reached).count(),
+            most_moving_particles: r
+                .relaxations
+                .iter()
+                .map(|x| x.moving_particles)
+                .max()
+                .unwrap_or(0),
             friction_clamped: r.friction_clamped,
             stopped_early: r.stopped_early,
             failure: r.failure.clone(),

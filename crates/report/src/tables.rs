@@ -237,6 +237,7 @@ pub fn equilibrium(summary: &Summary) -> Table {
         "settle reached",
         "relaxations",
         "not reached",
+        "most still moving (> 1 cm/s)",
         "friction clamped",
         "equilibrium",
     ];
@@ -250,6 +251,7 @@ pub fn equilibrium(summary: &Summary) -> Table {
                 if r.settle_reached { "yes" } else { "no" }.to_string(),
                 r.relaxations.to_string(),
                 r.relaxations_not_reached.to_string(),
+                r.most_moving_particles.to_string(),
                 r.friction_clamped.to_string(),
                 format!(
                     "{}{}{}",

@@ -29,7 +29,7 @@ use crate::network::contact_network;
 use crate::record::*;
 use crate::schema::*;
 use crate::world_build::{build, Built};
-use dem_core::{DVec3, RelaxOutcome, World};
+use dem_core::{DVec3, RelaxOutcome, RelaxStop, World};
 use hydro::{FluxLaw, HydroConfig, HydroModel, Scheme, SeepageDirection};
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -59,33 +59,64 @@ pub struct Progress {
     pub particles: usize,
 }
 
-/// Relaxes in slices of 2 000 steps, reporting (steps so far, ratio) after each; the
-/// report may stop it (the outcome then says the target was not reached).
+/// Relaxes until the mean unbalanced-force ratio has stayed at or below `target` at
+/// every check (one per 100 steps) over `hold_steps`, or `max_steps` are spent;
+/// reports (steps so far, ratio) every 2 000 steps and at the end. The report may
+/// stop it (the outcome then says the target was not reached).
 pub fn relax_reporting(
     world: &mut World,
     target: f64,
+    hold_steps: u64,
     max_steps: u64,
     report: &mut dyn FnMut(u64, f64) -> ControlFlow<()>,
 ) -> Result<RelaxOutcome, dem_core::StepError> {
-    let mut done = 0;
+    const CHECK: u64 = 100;
+    let need = hold_steps.div_ceil(CHECK).max(1);
+    let (mut done, mut held) = (0u64, 0u64);
     loop {
-        let slice = (max_steps - done).min(2000);
-        let mut out = world.relax_to_equilibrium(target, slice, 100)?;
-        done += out.steps;
-        out.steps = done;
-        let flow = report(done, out.ratio.mean_ratio);
-        if out.reached() || done >= max_steps || flow.is_break() {
-            return Ok(out);
+        let n = CHECK.min(max_steps - done);
+        world.run(n)?;
+        done += n;
+        let ratio = world.unbalanced_force();
+        held = if ratio.mean_ratio <= target {
+            held + 1
+        } else {
+            0
+        };
+        let reached = held >= need;
+        let end = reached || done >= max_steps;
+        let flow = if end || done.is_multiple_of(2000) {
+            report(done, ratio.mean_ratio)
+        } else {
+            ControlFlow::Continue(())
+        };
+        if end || flow.is_break() {
+            return Ok(RelaxOutcome {
+                stop: if reached {
+                    RelaxStop::ReachedTarget
+                } else {
+                    RelaxStop::StepBudget
+                },
+                steps: done,
+                ratio,
+            });
         }
     }
 }
 
-fn relax_record(o: &RelaxOutcome) -> RelaxRecord {
+fn relax_record(o: &RelaxOutcome, world: &World) -> RelaxRecord {
+    let v2 = MOVING_SPEED_M_PER_S * MOVING_SPEED_M_PER_S;
     RelaxRecord {
         reached: o.reached(),
         steps: o.steps,
         mean_ratio: o.ratio.mean_ratio,
         max_ratio: o.ratio.max_ratio,
+        moving_particles: world
+            .particles()
+            .velocities()
+            .iter()
+            .filter(|v| v.length_squared() > v2)
+            .count(),
     }
 }
 
@@ -121,6 +152,7 @@ fn settle_key(l: &LoadedScenario) -> String {
         "weight_with_water": s.physics.weight_with_water,
         "equilibrium_ratio": s.numerics.equilibrium_ratio,
         "max_settle_steps": s.numerics.max_settle_steps,
+        "equilibrium_hold_steps": s.numerics.equilibrium_hold_steps,
     })
     .to_string()
 }
@@ -256,8 +288,12 @@ pub fn run_cached(
                                 offset: u64,
                                 budget: u64|
          -> Result<RelaxOutcome, ScenarioError> {
-            let mut out =
-                relax_reporting(world, nu.equilibrium_ratio, budget, &mut |steps, ratio| {
+            let mut out = relax_reporting(
+                world,
+                nu.equilibrium_ratio,
+                nu.equilibrium_hold_steps,
+                budget,
+                &mut |steps, ratio| {
                     let flow = progress(&Progress {
                         time_s: 0.0,
                         duration_s: s.duration_s,
@@ -269,8 +305,9 @@ pub fn run_cached(
                     });
                     stopped |= flow.is_break();
                     flow
-                })
-                .map_err(unstable)?;
+                },
+            )
+            .map_err(unstable)?;
             out.steps += offset;
             Ok(out)
         };
@@ -401,7 +438,7 @@ pub fn run_cached(
         particles: n,
         porosity,
         bed_facets: built.terrain.bed.triangles_in_group(0).len(),
-        settle: relax_record(&settle),
+        settle: relax_record(&settle, world),
         times_s: Vec::new(),
         rain_depth_m: Vec::new(),
         sensors: sensors
@@ -544,7 +581,13 @@ pub fn run_cached(
             apply(world, &theta, &mut clamp)?;
         }
         world.external_forces_mut().copy_from_slice(&seepage);
-        let out = match world.relax_to_equilibrium(nu.equilibrium_ratio, nu.max_relax_steps, 100) {
+        let out = match relax_reporting(
+            world,
+            nu.equilibrium_ratio,
+            nu.equilibrium_hold_steps,
+            nu.max_relax_steps,
+            &mut |_, _| ControlFlow::Continue(()),
+        ) {
             Ok(out) => out,
             Err(source) => {
                 // The slope blew up: keep the record so far, and say why it stops.
@@ -559,7 +602,7 @@ pub fn run_cached(
             }
         };
         mech_s += tm.elapsed().as_secs_f64();
-        rec.relaxations.push(relax_record(&out));
+        rec.relaxations.push(relax_record(&out, world));
         rec.equilibrium_reached &= out.reached();
         record_state(&mut rec, world, &theta, &seepage, t)?;
         if probe.as_ref().is_some_and(|p| p.every_interval()) {

@@ -30,5 +30,5 @@ pub mod world_build;
 pub use coupling::{run, run_cached, Progress, SettleCache};
 pub use error::ScenarioError;
 pub use load::{load, parse_str, LoadedScenario};
-pub use record::{Frame, FrameSink, NoFrames, RunRecord, StabilityRecord};
+pub use record::{Frame, FrameSink, NoFrames, RunRecord, StabilityRecord, MOVING_SPEED_M_PER_S};
 pub use schema::Scenario;

@@ -168,6 +168,16 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
                 ));
             }
         }
+        if let Some(q) = b.quick_strength_pa {
+            if !(q.is_finite() && q > 0.0) {
+                return Err(ScenarioError::invalid(
+                    f,
+                    "mechanics.bond.quick_strength_pa",
+                    q,
+                    "must be a finite stress > 0 (Pa), or left out to use the full scene's",
+                ));
+            }
+        }
         if b.tensile_strength_pa == 0.0 && b.shear_strength_pa == 0.0 {
             return Err(ScenarioError::invalid(
                 f,
@@ -247,6 +257,14 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
     let n = &s.numerics;
     positive(f, "numerics.coupling_interval_s", n.coupling_interval_s)?;
     positive(f, "numerics.equilibrium_ratio", n.equilibrium_ratio)?;
+    if n.equilibrium_hold_steps == 0 {
+        return Err(ScenarioError::invalid(
+            f,
+            "numerics.equilibrium_hold_steps",
+            0,
+            "must be > 0 (steps over which the ratio must stay at or below the target)",
+        ));
+    }
     if n.max_relax_steps == 0 || n.max_settle_steps == 0 {
         return Err(ScenarioError::invalid(
             f,

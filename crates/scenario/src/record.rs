@@ -20,7 +20,16 @@ pub struct RelaxRecord {
     pub mean_ratio: f64,
     /// Largest unbalanced-force ratio at the end.
     pub max_ratio: f64,
+    /// Particles still moving faster than [`MOVING_SPEED_M_PER_S`] at the end: a few
+    /// loose particles ravelling down the face hold the mean ratio above its target
+    /// as surely as a creeping body does, and this count tells the two apart.
+    #[serde(default)]
+    pub moving_particles: usize,
 }
+
+/// The speed above which a particle counts as still moving at the end of a
+/// relaxation, m/s.
+pub const MOVING_SPEED_M_PER_S: f64 = 0.01;
 
 /// One sensor's water content through the run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -82,6 +82,12 @@ impl Scenario {
         self.numerics.coupling_interval_s = 1800.0;
         self.numerics.max_settle_steps = 20_000;
         self.numerics.max_relax_steps = 4_000;
+        if let Some(b) = &mut self.mechanics.bond {
+            if let Some(q) = b.quick_strength_pa {
+                b.tensile_strength_pa = q;
+                b.shear_strength_pa = q;
+            }
+        }
         self.name.push_str(" (quick)");
     }
 }
@@ -195,6 +201,12 @@ pub struct Bond {
     pub shear_strength_pa: f64,
     /// Whether the particles also bond to the bed (in shear only).
     pub to_bed: bool,
+    /// Tensile and shear strength, Pa, used instead of the two above when the scene
+    /// is made quick ([`Scenario::make_quick`]): its coarser particles are calibrated
+    /// on their own by the same rule (data/nanping/cohesion.md). Default: the same
+    /// strengths as the full scene.
+    #[serde(default)]
+    pub quick_strength_pa: Option<f64>,
 }
 
 /// Which consistent reading of the paper's Table 1 triple "α, m, n = 1.76, 4.53, 0.22".
@@ -382,6 +394,10 @@ pub struct Numerics {
     pub coupling_interval_s: f64,
     /// Target mean unbalanced-force ratio. Default 1e-3.
     pub equilibrium_ratio: f64,
+    /// Equilibrium is reached when the ratio stays at or below the target at every
+    /// check (one per 100 steps) over this many steps, so a creeping body cannot pass
+    /// on a transient dip. Default 1 000.
+    pub equilibrium_hold_steps: u64,
     /// Step budget of each relaxation after an interval. Default 20 000.
     pub max_relax_steps: u64,
     /// Step budget of the first settling. Default 200 000.
@@ -395,6 +411,7 @@ impl Default for Numerics {
         Self {
             coupling_interval_s: 600.0,
             equilibrium_ratio: 1e-3,
+            equilibrium_hold_steps: 1_000,
             max_relax_steps: 20_000,
             max_settle_steps: 200_000,
             hydro_scheme: HydroScheme::Implicit,

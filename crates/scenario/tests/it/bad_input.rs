@@ -73,6 +73,16 @@ fn invalid_values_name_their_field() {
             "mechanics: (rolling_resistance: 0.05, bond: Some((tensile_strength_pa: 0.0, shear_strength_pa: 0.0, to_bed: false)))",
             "`mechanics.bond` = 0: has both strengths 0",
         ),
+        (
+            "mechanics: (rolling_resistance: 0.05)",
+            "mechanics: (rolling_resistance: 0.05, bond: Some((tensile_strength_pa: 1e5, shear_strength_pa: 1e5, to_bed: true, quick_strength_pa: Some(0.0))))",
+            "`mechanics.bond.quick_strength_pa` = 0: must be a finite stress > 0 (Pa)",
+        ),
+        (
+            "coupling_interval_s: 600.0",
+            "coupling_interval_s: 600.0, equilibrium_hold_steps: 0",
+            "`numerics.equilibrium_hold_steps` = 0: must be > 0",
+        ),
     ];
     for (from, to, expect) in cases {
         let e = parse_str(&tiny_with(from, to), "tiny.ron", &dir).unwrap_err();
@@ -92,4 +102,24 @@ fn the_printed_table1_triple_is_refused_with_both_readings_suggested() {
     let msg = e.to_string();
     assert!(msg.starts_with("tiny.ron: soil: "), "{msg}");
     assert!(msg.contains("reading"), "{msg}");
+}
+
+#[test]
+fn the_quick_scene_takes_its_own_bond_strength_and_keeps_the_full_one_otherwise() {
+    let dir = fixture("tiny");
+    let with = |quick: &str| {
+        let text = tiny_with(
+            "mechanics: (rolling_resistance: 0.05)",
+            &format!(
+                "mechanics: (rolling_resistance: 0.05, bond: Some((tensile_strength_pa: 4e5, shear_strength_pa: 2e5, to_bed: true{quick})))"
+            ),
+        );
+        let mut s = parse_str(&text, "tiny.ron", &dir).unwrap().scenario;
+        s.make_quick();
+        s.mechanics.bond.unwrap()
+    };
+    let b = with(", quick_strength_pa: Some(3e5)");
+    assert_eq!((b.tensile_strength_pa, b.shear_strength_pa), (3e5, 3e5));
+    let b = with("");
+    assert_eq!((b.tensile_strength_pa, b.shear_strength_pa), (4e5, 2e5));
 }
