@@ -87,6 +87,43 @@ impl World {
         }
     }
 
+    /// The unbalanced-force ratios of the last step over some particles only (e.g.
+    /// a slope's body without the loose grains that have left it): the mean and the
+    /// largest |Fᵢ| over those of `particles` with free translation, over the mean
+    /// force of all contacts. Indices out of range are ignored.
+    pub fn unbalanced_force_over(&self, particles: &[usize]) -> UnbalancedForce {
+        let p = &self.particles;
+        let g = self.params.gravity_m_per_s2;
+        let (mut sum, mut max, mut free) = (0.0f64, 0.0f64, 0usize);
+        for &i in particles {
+            if i >= p.len() || p.fixity[i].translation {
+                continue;
+            }
+            let f = (p.force[i] + p.external_force[i] + p.mass[i] * g).length();
+            sum += f;
+            max = max.max(f);
+            free += 1;
+        }
+        let all = self.unbalanced_force();
+        let mean_c = all.mean_contact_force_n;
+        let mean_u = if free > 0 { sum / free as f64 } else { 0.0 };
+        let ratio = |x: f64| {
+            if mean_c > 0.0 {
+                x / mean_c
+            } else if x == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        };
+        UnbalancedForce {
+            mean_ratio: ratio(mean_u),
+            max_ratio: ratio(max),
+            mean_unbalanced_n: mean_u,
+            mean_contact_force_n: mean_c,
+        }
+    }
+
     /// Steps until the mean unbalanced-force ratio is at most `target_ratio`
     /// (checked every `check_every` steps, at least 1), or `max_steps` have been
     /// taken. The outcome says which stopped it; an instability is an error.

@@ -127,6 +127,14 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
     md.push_str(&tables::mass_balance(summary).to_markdown());
 
     md.push_str("\n## Equilibrium\n\n");
+    md.push_str(
+        "The settle is judged on every particle; each relaxation during the rain on the \
+         body: its mean unbalanced-force ratio must stay at or below the target over the \
+         hold, and at most 1 % of all particles may be loose grains (particles of a bonded \
+         scenario not joined to the bed by a chain of intact bonds) still moving faster than \
+         1 cm/s. The counts below \
+         are the most at the end of any relaxation.\n\n",
+    );
     md.push_str(&tables::equilibrium(summary).to_markdown());
 
     fs_section(&mut md, summary);

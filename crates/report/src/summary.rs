@@ -229,6 +229,14 @@ pub struct RunSummary {
     /// relaxation (scenario's `MOVING_SPEED_M_PER_S`).
     #[serde(default)]
     pub most_moving_particles: usize,
+    /// The most loose grains (not joined to the bed by intact bonds) at the end of any
+    /// relaxation.
+    #[serde(default)]
+    pub most_loose_particles: usize,
+    /// The most loose grains still moving faster than 1 cm/s at the end of any
+    /// relaxation.
+    #[serde(default)]
+    pub most_loose_moving: usize,
     /// Particles whose friction law was clamped at the last update.
     pub friction_clamped: usize,
     /// The caller stopped the run before the end of its event (the series stop there).
@@ -326,6 +334,18 @@ impl RunSummary {
                 .relaxations
                 .iter()
                 .map(|x| x.moving_particles)
+                .max()
+                .unwrap_or(0),
+            most_loose_particles: r
+                .relaxations
+                .iter()
+                .map(|x| x.loose_particles)
+                .max()
+                .unwrap_or(0),
+            most_loose_moving: r
+                .relaxations
+                .iter()
+                .map(|x| x.loose_moving)
                 .max()
                 .unwrap_or(0),
             friction_clamped: r.friction_clamped,

@@ -238,6 +238,8 @@ pub fn equilibrium(summary: &Summary) -> Table {
         "relaxations",
         "not reached",
         "most still moving (> 1 cm/s)",
+        "most loose",
+        "most loose and moving",
         "friction clamped",
         "equilibrium",
     ];
@@ -252,6 +254,8 @@ pub fn equilibrium(summary: &Summary) -> Table {
                 r.relaxations.to_string(),
                 r.relaxations_not_reached.to_string(),
                 r.most_moving_particles.to_string(),
+                r.most_loose_particles.to_string(),
+                r.most_loose_moving.to_string(),
                 r.friction_clamped.to_string(),
                 format!(
                     "{}{}{}",

@@ -22,6 +22,7 @@
 //! The progress callback may stop the run (Ctrl-C): the record then holds what was
 //! done, with `stopped_early` set.
 
+use crate::body::{body_state, BodyState};
 use crate::error::ScenarioError;
 use crate::load::{hyetograph, soil_params, LoadedScenario};
 use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_positions};
@@ -59,30 +60,54 @@ pub struct Progress {
     pub particles: usize,
 }
 
-/// Relaxes until the mean unbalanced-force ratio has stayed at or below `target` at
-/// every check (one per 100 steps) over `hold_steps`, or `max_steps` are spent;
-/// reports (steps so far, ratio) every 2 000 steps and at the end. The report may
-/// stop it (the outcome then says the target was not reached).
+/// What a relaxation ended with: dem-core's outcome (its ratio the one judged) and
+/// the body and loose grains at the end (`body.rs`).
+#[derive(Debug, Clone)]
+pub struct Relaxed {
+    /// Whether the target was reached, the steps, and the judged ratios.
+    pub outcome: RelaxOutcome,
+    /// The body and the loose grains at the end.
+    pub state: BodyState,
+}
+
+/// What a relaxation judges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Judge {
+    /// Every particle's ratio: the settle, where nothing may still be falling.
+    Everything,
+    /// The body's ratio and the loose grains still moving (`body.rs`): the
+    /// relaxations during the rain.
+    Body,
+}
+
+/// Relaxes until the judged state (see [`Judge`]) has stayed in equilibrium, mean
+/// unbalanced-force ratio at or below `target`, at every check (one per 100 steps)
+/// over `hold_steps`, or `max_steps` are spent; reports (steps so far, ratio) every
+/// 2 000 steps and at the end. The report may stop it (the outcome then says the
+/// target was not reached).
 pub fn relax_reporting(
     world: &mut World,
+    judge: Judge,
     target: f64,
     hold_steps: u64,
     max_steps: u64,
     report: &mut dyn FnMut(u64, f64) -> ControlFlow<()>,
-) -> Result<RelaxOutcome, dem_core::StepError> {
+) -> Result<Relaxed, dem_core::StepError> {
     const CHECK: u64 = 100;
     let need = hold_steps.div_ceil(CHECK).max(1);
+    let bonds = world.contact_model().bond.any();
+    let n_all = world.len();
     let (mut done, mut held) = (0u64, 0u64);
     loop {
         let n = CHECK.min(max_steps - done);
         world.run(n)?;
         done += n;
-        let ratio = world.unbalanced_force();
-        held = if ratio.mean_ratio <= target {
-            held + 1
-        } else {
-            0
+        let state = body_state(world, bonds);
+        let (ratio, ok) = match judge {
+            Judge::Everything => (state.ratio_all, state.ratio_all.mean_ratio <= target),
+            Judge::Body => (state.ratio, state.in_equilibrium(target, n_all)),
         };
+        held = if ok { held + 1 } else { 0 };
         let reached = held >= need;
         let end = reached || done >= max_steps;
         let flow = if end || done.is_multiple_of(2000) {
@@ -91,32 +116,33 @@ pub fn relax_reporting(
             ControlFlow::Continue(())
         };
         if end || flow.is_break() {
-            return Ok(RelaxOutcome {
-                stop: if reached {
-                    RelaxStop::ReachedTarget
-                } else {
-                    RelaxStop::StepBudget
+            return Ok(Relaxed {
+                outcome: RelaxOutcome {
+                    stop: if reached {
+                        RelaxStop::ReachedTarget
+                    } else {
+                        RelaxStop::StepBudget
+                    },
+                    steps: done,
+                    ratio,
                 },
-                steps: done,
-                ratio,
+                state,
             });
         }
     }
 }
 
-fn relax_record(o: &RelaxOutcome, world: &World) -> RelaxRecord {
-    let v2 = MOVING_SPEED_M_PER_S * MOVING_SPEED_M_PER_S;
+fn relax_record(r: &Relaxed) -> RelaxRecord {
+    let o = &r.outcome;
     RelaxRecord {
         reached: o.reached(),
         steps: o.steps,
         mean_ratio: o.ratio.mean_ratio,
         max_ratio: o.ratio.max_ratio,
-        moving_particles: world
-            .particles()
-            .velocities()
-            .iter()
-            .filter(|v| v.length_squared() > v2)
-            .count(),
+        mean_ratio_all: r.state.ratio_all.mean_ratio,
+        moving_particles: r.state.moving,
+        loose_particles: r.state.loose,
+        loose_moving: r.state.loose_moving,
     }
 }
 
@@ -127,7 +153,7 @@ fn relax_record(o: &RelaxOutcome, world: &World) -> RelaxRecord {
 pub struct SettleCache {
     key: String,
     built: Built,
-    settle: RelaxOutcome,
+    settle: Relaxed,
     notes: Vec<String>,
     /// The initial θ, set on the fill's positions (before settling moved them).
     theta0: Vec<f64>,
@@ -287,9 +313,10 @@ pub fn run_cached(
                                 phase: &'static str,
                                 offset: u64,
                                 budget: u64|
-         -> Result<RelaxOutcome, ScenarioError> {
+         -> Result<Relaxed, ScenarioError> {
             let mut out = relax_reporting(
                 world,
+                Judge::Everything,
                 nu.equilibrium_ratio,
                 nu.equilibrium_hold_steps,
                 budget,
@@ -308,7 +335,7 @@ pub fn run_cached(
                 },
             )
             .map_err(unstable)?;
-            out.steps += offset;
+            out.outcome.steps += offset;
             Ok(out)
         };
         let mut settle = settle_phase(world, "settling", 0, nu.max_settle_steps)?;
@@ -318,7 +345,7 @@ pub fn run_cached(
             world
                 .set_bonding(false)
                 .map_err(dem_err("mechanics.bond"))?;
-            let first = settle.steps;
+            let first = settle.outcome.steps;
             let left = nu.max_settle_steps.saturating_sub(first).max(1000);
             settle = settle_phase(world, "settling, bonds made", first, left)?;
         }
@@ -332,7 +359,7 @@ pub fn run_cached(
                 fill: built.fill.clone(),
                 build_s: built.build_s,
             },
-            settle,
+            settle: settle.clone(),
             notes: assumptions[notes_before..].to_vec(),
             theta0: theta.clone(),
             start_stability: None,
@@ -438,7 +465,7 @@ pub fn run_cached(
         particles: n,
         porosity,
         bed_facets: built.terrain.bed.triangles_in_group(0).len(),
-        settle: relax_record(&settle, world),
+        settle: relax_record(&settle),
         times_s: Vec::new(),
         rain_depth_m: Vec::new(),
         sensors: sensors
@@ -463,7 +490,7 @@ pub fn run_cached(
             pressure_pa: Vec::new(),
         }),
         relaxations: Vec::new(),
-        equilibrium_reached: settle.reached(),
+        equilibrium_reached: settle.outcome.reached(),
         mean_theta: Vec::new(),
         bonds: Vec::new(),
         friction_clamped: 0,
@@ -583,6 +610,7 @@ pub fn run_cached(
         world.external_forces_mut().copy_from_slice(&seepage);
         let out = match relax_reporting(
             world,
+            Judge::Body,
             nu.equilibrium_ratio,
             nu.equilibrium_hold_steps,
             nu.max_relax_steps,
@@ -602,8 +630,8 @@ pub fn run_cached(
             }
         };
         mech_s += tm.elapsed().as_secs_f64();
-        rec.relaxations.push(relax_record(&out, world));
-        rec.equilibrium_reached &= out.reached();
+        rec.relaxations.push(relax_record(&out));
+        rec.equilibrium_reached &= out.outcome.reached();
         record_state(&mut rec, world, &theta, &seepage, t)?;
         if probe.as_ref().is_some_and(|p| p.every_interval()) {
             assess(&mut stability, world, &theta, t)?;
@@ -617,9 +645,9 @@ pub fn run_cached(
             time_s: t,
             duration_s: s.duration_s,
             rain_depth_m: rain.depth_between_m(0.0, t),
-            ratio: out.ratio.mean_ratio,
+            ratio: out.outcome.ratio.mean_ratio,
             phase: "interval",
-            steps: out.steps,
+            steps: out.outcome.steps,
             particles: n,
         })
         .is_break();

@@ -16,6 +16,7 @@
 //! Only this crate assembles a world from files: dem-core, hydro, soil-calib and
 //! terrain-import each stay ignorant of the others.
 
+pub mod body;
 pub mod coupling;
 pub mod error;
 pub mod infinite_slope;

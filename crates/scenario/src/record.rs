@@ -16,15 +16,26 @@ pub struct RelaxRecord {
     pub reached: bool,
     /// Steps taken.
     pub steps: u64,
-    /// Mean unbalanced-force ratio at the end.
+    /// Mean unbalanced-force ratio at the end, of what was judged: every particle for
+    /// the settle, the body (`body.rs`) for the relaxations during the rain.
     pub mean_ratio: f64,
-    /// Largest unbalanced-force ratio at the end.
+    /// Largest unbalanced-force ratio at the end, of what was judged.
     pub max_ratio: f64,
-    /// Particles still moving faster than [`MOVING_SPEED_M_PER_S`] at the end: a few
-    /// loose particles ravelling down the face hold the mean ratio above its target
-    /// as surely as a creeping body does, and this count tells the two apart.
+    /// Mean unbalanced-force ratio of every particle at the end.
+    #[serde(default)]
+    pub mean_ratio_all: f64,
+    /// Particles still moving faster than [`MOVING_SPEED_M_PER_S`] at the end.
     #[serde(default)]
     pub moving_particles: usize,
+    /// Loose grains at the end: particles of a bonded scenario not joined to the bed
+    /// by a chain of intact bonds (`body.rs`).
+    #[serde(default)]
+    pub loose_particles: usize,
+    /// Of those, how many were still moving faster than [`MOVING_SPEED_M_PER_S`]: a
+    /// few grains ravelling down the face hold the whole set's ratio above its target
+    /// as surely as a creeping body does, and these counts tell the two apart.
+    #[serde(default)]
+    pub loose_moving: usize,
 }
 
 /// The speed above which a particle counts as still moving at the end of a

@@ -108,21 +108,6 @@ pub(crate) fn validate_spec(
     Ok(())
 }
 
-/// The particles with at least one intact bond (to a particle or the bed), or `None`
-/// when the world has none.
-fn bonded_particles(world: &World) -> Option<Vec<usize>> {
-    let mut bonded = vec![false; world.len()];
-    for c in world.contacts().filter(|c| c.bonded) {
-        bonded[c.i] = true;
-        bonded[c.j] = true;
-    }
-    for c in world.wall_contacts().filter(|c| c.bonded) {
-        bonded[c.particle] = true;
-    }
-    let body: Vec<usize> = (0..world.len()).filter(|&i| bonded[i]).collect();
-    (!body.is_empty()).then_some(body)
-}
-
 /// The strength-reduction FS of a world's state, as a record point (without the
 /// infinite-slope part). Errors of the search become a point without FS and a note.
 pub fn strength_reduction_point(
@@ -133,7 +118,7 @@ pub fn strength_reduction_point(
     let t0 = Instant::now();
     // The body: when the world has bonds, the particles bonded at this state (a loose
     // grain lying on the bonded body is debris, not the slope); else every particle.
-    let body = bonded_particles(world);
+    let body = crate::body::bonded_particles(world);
     let result = factor_of_safety(world, body.as_deref(), settings);
     let mut p = FsPoint {
         time_s,

@@ -80,3 +80,40 @@ fn relaxation_that_runs_out_of_steps_says_so() {
     assert_eq!(out.steps, 50);
     assert!(out.ratio.mean_ratio > 1e-6);
 }
+
+/// The ratio over a subset is the same sum over fewer particles: over all of them it
+/// is the world's ratio; a particle pushed off balance by an external force shows in
+/// a subset that holds it and not in one that leaves it out.
+#[test]
+fn the_ratio_over_some_particles_counts_only_those() {
+    let mut w = heap();
+    w.relax_to_equilibrium(1e-4, 200_000, 100).unwrap();
+    let n = w.len();
+    let all: Vec<usize> = (0..n).collect();
+    let a = w.unbalanced_force();
+    let b = w.unbalanced_force_over(&all);
+    assert!((a.mean_ratio - b.mean_ratio).abs() <= 1e-12 * a.mean_ratio.max(1e-300));
+    assert_eq!(a.max_ratio, b.max_ratio);
+    // Push the top particle sideways with ten times its weight, one step.
+    let top = n - 1;
+    let weight = w.particles().masses()[top] * 9.81;
+    w.external_forces_mut()[top] = DVec3::X * 10.0 * weight;
+    w.step().unwrap();
+    let mean_c = w.unbalanced_force().mean_contact_force_n;
+    let with = w.unbalanced_force_over(&all);
+    let without = w.unbalanced_force_over(&all[..top]);
+    let alone = w.unbalanced_force_over(&[top]);
+    // The pushed particle's unbalanced force is about its push (it barely moved).
+    assert!(alone.mean_unbalanced_n > 5.0 * weight, "{alone:?}");
+    assert!((alone.mean_ratio - alone.mean_unbalanced_n / mean_c).abs() < 1e-12 * alone.mean_ratio);
+    assert!(
+        without.mean_ratio < with.mean_ratio / 5.0,
+        "{without:?} vs {with:?}"
+    );
+    // The sums add up: N·mean(all) = (N−1)·mean(without) + 1·mean(alone).
+    let lhs = n as f64 * with.mean_unbalanced_n;
+    let rhs = (n - 1) as f64 * without.mean_unbalanced_n + alone.mean_unbalanced_n;
+    assert!((lhs - rhs).abs() <= 1e-9 * lhs, "{lhs} vs {rhs}");
+    // Out-of-range indices are ignored.
+    assert_eq!(w.unbalanced_force_over(&[n + 5]).mean_unbalanced_n, 0.0);
+}

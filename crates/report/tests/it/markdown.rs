@@ -63,11 +63,15 @@ fn a_failed_equilibrium_is_said_at_the_top() {
     let dir = out_dir("not_converged");
     let mut a = april();
     a.equilibrium_reached = false;
-    // One relaxation short of its target with 17 particles still moving, another
-    // reached with 5: the table gives the most, 17.
+    // One relaxation short of its target with 17 particles still moving (9 of its 40
+    // loose grains), another reached with 5 moving and 41 loose: the table gives the
+    // most of each.
     a.relaxations[1].reached = false;
     a.relaxations[1].moving_particles = 17;
+    a.relaxations[1].loose_particles = 40;
+    a.relaxations[1].loose_moving = 9;
     a.relaxations[2].moving_particles = 5;
+    a.relaxations[2].loose_particles = 41;
     let mut may = may_runs();
     may[0].wall = None;
     may[2].failure = Some("kinetic energy grew for 100 steps".into());
@@ -79,9 +83,10 @@ fn a_failed_equilibrium_is_said_at_the_top() {
         first_para.contains("**The run nanping 2022-05-12 / seepage_force failed** at t = 10800 s: kinetic energy grew for 100 steps."),
         "{first_para}"
     );
-    assert!(md.contains("| nanping 2022-05-12 / seepage_force | 1234 | yes | 3 | 0 | 0 | 0 | reached (FAILED: see the notes) |"));
+    assert!(md.contains("| nanping 2022-05-12 / seepage_force | 1234 | yes | 3 | 0 | 0 | 0 | 0 | 0 | reached (FAILED: see the notes) |"));
     assert!(md.contains("## Undefined values"));
     assert!(md.contains("no wall gauge"));
-    assert!(md
-        .contains("| nanping 2022-04-27 / proposed | 1234 | yes | 3 | 1 | 17 | 0 | NOT reached |"));
+    assert!(md.contains(
+        "| nanping 2022-04-27 / proposed | 1234 | yes | 3 | 1 | 17 | 41 | 9 | 0 | NOT reached |"
+    ));
 }
