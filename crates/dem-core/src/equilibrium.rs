@@ -28,6 +28,28 @@ pub struct UnbalancedForce {
     pub mean_contact_force_n: f64,
 }
 
+impl UnbalancedForce {
+    /// The ratios of a mean and a largest unbalanced force (N) to a mean contact force
+    /// (N); infinite when something is unbalanced and nothing touches.
+    fn of(mean_u: f64, max_u: f64, mean_c: f64) -> Self {
+        let ratio = |x: f64| {
+            if mean_c > 0.0 {
+                x / mean_c
+            } else if x == 0.0 {
+                0.0
+            } else {
+                f64::INFINITY
+            }
+        };
+        UnbalancedForce {
+            mean_ratio: ratio(mean_u),
+            max_ratio: ratio(max_u),
+            mean_unbalanced_n: mean_u,
+            mean_contact_force_n: mean_c,
+        }
+    }
+}
+
 /// What stopped a relaxation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RelaxStop {
@@ -70,21 +92,7 @@ impl World {
         } else {
             0.0
         };
-        let ratio = |x: f64| {
-            if mean_c > 0.0 {
-                x / mean_c
-            } else if x == 0.0 {
-                0.0
-            } else {
-                f64::INFINITY
-            }
-        };
-        UnbalancedForce {
-            mean_ratio: ratio(mean_u),
-            max_ratio: ratio(s.unbalanced_max),
-            mean_unbalanced_n: mean_u,
-            mean_contact_force_n: mean_c,
-        }
+        UnbalancedForce::of(mean_u, s.unbalanced_max, mean_c)
     }
 
     /// The unbalanced-force ratios of the last step over some particles only (e.g.
@@ -107,21 +115,7 @@ impl World {
         let all = self.unbalanced_force();
         let mean_c = all.mean_contact_force_n;
         let mean_u = if free > 0 { sum / free as f64 } else { 0.0 };
-        let ratio = |x: f64| {
-            if mean_c > 0.0 {
-                x / mean_c
-            } else if x == 0.0 {
-                0.0
-            } else {
-                f64::INFINITY
-            }
-        };
-        UnbalancedForce {
-            mean_ratio: ratio(mean_u),
-            max_ratio: ratio(max),
-            mean_unbalanced_n: mean_u,
-            mean_contact_force_n: mean_c,
-        }
+        UnbalancedForce::of(mean_u, max, mean_c)
     }
 
     /// Steps until the mean unbalanced-force ratio is at most `target_ratio`
