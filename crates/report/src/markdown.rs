@@ -118,6 +118,22 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
         summary.earth_pressure.comparison
     ));
     md.push_str(&tables::table3(summary).to_markdown());
+    let absolute: Vec<String> = summary
+        .earth_pressure
+        .models
+        .iter()
+        .filter_map(|m| Some(format!("{} {:.0} → {:.0} Pa", m.name, m.start?, m.peak?)))
+        .collect();
+    if !absolute.is_empty() {
+        md.push_str(&format!(
+            "\nIn the run's own unit: {}. A bonded body carries itself and leans little on \
+             the wall (`data/nanping/cohesion.md`), so its start value is small and a rise of \
+             a few hundred pascals is a large fraction of it; the fraction is compared as the \
+             issue asks, but it measures how little the wall is loaded at the start as much \
+             as how the rain loads it.\n",
+            absolute.join("; ")
+        ));
+    }
 
     md.push_str("\n## Water balance\n\n");
     md.push_str(

@@ -46,6 +46,13 @@ fn write_validation_writes_every_file_and_links_recordings() {
     assert!(pos("## Table 2") < pos("## Table 3"));
     assert!(md.contains("| No. 1 | 24.04 | 24.00 | 25.00 | +4.17 | 25.00 | +4.17 | 4.17 |"));
     assert!(md.contains("fraction of the start value"));
+    // The wall's absolute values beside the fraction, each run by name.
+    let abs = md
+        .split("In the run's own unit: ")
+        .nth(1)
+        .expect("the absolute wall values are given");
+    assert!(abs.starts_with("proposed "), "{abs}");
+    assert!(abs.contains("; seepage_force "), "{abs}");
     assert!(md.contains("## Water balance"));
     assert!(md.contains("## Timings per stage"));
     assert!(md.contains("](water_content.svg)"));
