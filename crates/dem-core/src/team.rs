@@ -13,13 +13,21 @@
 //!
 //! **How.** [`with_team`] spawns `T − 1` helpers into the current rayon pool (T its
 //! thread count) and runs the caller's closure as the *leader*. For each stage the
-//! leader posts a job (a closure over chunk indices) and an epoch; every member
-//! claims indices with a compare-and-swap on one word holding (epoch, next index),
-//! runs the job on the index it won and counts it done. The leader returns from
+//! leader posts a job (a closure over chunk indices) and opens a new epoch; every
+//! member claims indices by a compare-and-swap on each index's tag (the epoch in which
+//! it was last claimed), its own contiguous share first and then from the ends of the
+//! others' shares, checks that the epoch is still open, runs the job on the index it
+//! won and counts it done. The leader returns from
 //! [`Team::for_each_mut`] when all indices are done. Helpers spin between stages and
 //! leave when the leader's closure returns. The leader never waits for a helper that
 //! has not joined, so two teams sharing one pool (tests run in parallel, or a pool
 //! busy elsewhere) cannot deadlock: a leader alone does all the work.
+//!
+//! **Rule: a job must not block in rayon** (`join`, a parallel iterator, a nested
+//! team): while it waits, its worker may pick up this team's not-yet-started helper,
+//! which then spins inside that worker's stack on top of the unfinished job, and the
+//! leader waits for that job forever. The pipeline's jobs are plain loops. A [`Team`]
+//! cannot be shared between threads (it is `!Sync`), so only the leader posts jobs.
 //!
 //! **Determinism.** Which member computes a chunk varies from run to run; what a chunk
 //! computes and the order in which chunk results are combined do not, so results stay
@@ -38,8 +46,10 @@
 #![allow(unsafe_code)]
 
 use std::any::Any;
+use std::cell::Cell;
+use std::marker::PhantomData;
 use std::panic::{self, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicPtr, AtomicU64, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// The state word after the leader has finished: helpers leave.
@@ -56,8 +66,8 @@ struct Shared {
     /// is over.
     state: AtomicU64,
     /// The current job's closure, trampoline and number of indices.
-    job_data: AtomicUsize,
-    job_call: AtomicUsize,
+    job_data: AtomicPtr<()>,
+    job_call: AtomicPtr<()>,
     job_len: AtomicUsize,
     /// The epoch in which each index was last claimed.
     tags: Box<[AtomicU64]>,
@@ -74,8 +84,8 @@ impl Shared {
     fn new(members: usize) -> Self {
         Self {
             state: AtomicU64::new(0),
-            job_data: AtomicUsize::new(0),
-            job_call: AtomicUsize::new(0),
+            job_data: AtomicPtr::new(std::ptr::null_mut()),
+            job_call: AtomicPtr::new(std::ptr::null_mut()),
             job_len: AtomicUsize::new(0),
             tags: (0..MAX_LEN).map(|_| AtomicU64::new(0)).collect(),
             done: AtomicUsize::new(0),
@@ -132,16 +142,23 @@ impl Shared {
         }
     }
 
-    fn run(&self, call: usize, data: *const (), idx: usize) {
+    fn run(&self, call: *mut (), data: *const (), idx: usize) {
         if !self.panicked.load(Ordering::Acquire) {
-            // SAFETY: `call` and `data` were stored together by `for_each_index`
-            // for this epoch; the closure lives until `done` reaches the job's length.
-            let call: Call = unsafe { std::mem::transmute::<usize, Call>(call) };
+            // SAFETY: `call` is the `Call` and `data` the closure stored together by
+            // `epoch` for this epoch; the closure lives until `done` reaches the
+            // job's length.
+            let call: Call = unsafe { std::mem::transmute::<*mut (), Call>(call) };
             let r = panic::catch_unwind(AssertUnwindSafe(|| unsafe { call(data, idx) }));
             if let Err(p) = r {
                 self.panicked.store(true, Ordering::Release);
                 let mut slot = self.payload.lock().unwrap_or_else(|e| e.into_inner());
-                slot.get_or_insert(p);
+                if slot.is_none() {
+                    *slot = Some(p);
+                } else {
+                    drop(slot);
+                    // A second payload is dropped here; its drop may panic too.
+                    let _ = panic::catch_unwind(AssertUnwindSafe(move || drop(p)));
+                }
             }
         }
         self.done.fetch_add(1, Ordering::AcqRel);
@@ -151,13 +168,18 @@ impl Shared {
 /// A handle to the running team, given to the leader's closure.
 pub(crate) struct Team<'a> {
     shared: Option<&'a Shared>,
+    /// `!Sync`: only the leader posts jobs (two posting at once would race).
+    _not_sync: PhantomData<Cell<()>>,
 }
 
 /// Runs `f` as the leader of a team of the current rayon pool's threads.
 pub(crate) fn with_team<R: Send>(f: impl FnOnce(&Team<'_>) -> R + Send) -> R {
     let threads = rayon::current_num_threads();
     if threads <= 1 {
-        return f(&Team { shared: None });
+        return f(&Team {
+            shared: None,
+            _not_sync: PhantomData,
+        });
     }
     let shared = Shared::new(threads);
     rayon::scope(|s| {
@@ -174,6 +196,7 @@ pub(crate) fn with_team<R: Send>(f: impl FnOnce(&Team<'_>) -> R + Send) -> R {
         let _finish = Finish(&shared);
         f(&Team {
             shared: Some(&shared),
+            _not_sync: PhantomData,
         })
     })
 }
@@ -248,10 +271,13 @@ fn epoch<F: Fn(usize) + Sync>(shared: &Shared, len: usize, f: F) {
     shared.state.store(epoch << 1, Ordering::Release);
     shared
         .job_data
-        .store(&f as *const F as *const () as usize, Ordering::Release);
-    shared.job_call.store(call as usize, Ordering::Release);
+        .store(&f as *const F as *const () as *mut (), Ordering::Release);
+    shared.job_call.store(call as *mut (), Ordering::Release);
     shared.job_len.store(len, Ordering::Release);
     shared.done.store(0, Ordering::Release);
+    // A panic of an earlier epoch was raised on the leader; if the leader caught it
+    // and carries on, this epoch starts clean (no member is in a job now).
+    shared.panicked.store(false, Ordering::Release);
     let open = (epoch << 1) | OPEN;
     shared.state.store(open, Ordering::Release);
     shared.work_epoch(0, open);
@@ -314,6 +340,22 @@ mod tests {
             .or_else(|| msg.downcast_ref::<&str>().copied())
             .unwrap_or("");
         assert!(text.contains("job 40 fails"), "{text}");
+    }
+
+    #[test]
+    fn a_caught_panic_does_not_poison_the_next_stages() {
+        let visited = pool(2).install(|| {
+            with_team(|team| {
+                let mut items = vec![0u8; 16];
+                let r = std::panic::catch_unwind(AssertUnwindSafe(|| {
+                    team.for_each_mut(&mut items, |c, _| assert!(c != 3, "job 3 fails"));
+                }));
+                assert!(r.is_err());
+                team.for_each_mut(&mut items, |_, x| *x += 1);
+                items
+            })
+        });
+        assert!(visited.iter().all(|&x| x == 1), "{visited:?}");
     }
 
     #[test]
