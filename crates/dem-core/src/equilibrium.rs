@@ -81,18 +81,24 @@ impl World {
     /// The unbalanced-force ratios after the last step.
     pub fn unbalanced_force(&self) -> UnbalancedForce {
         let s = &self.stats;
-        let nc = s.contact_count + s.wall_contact_count;
-        let mean_c = if nc > 0 {
-            s.contact_force_sum / nc as f64
-        } else {
-            0.0
-        };
         let mean_u = if s.free_count > 0 {
             s.unbalanced_sum / s.free_count as f64
         } else {
             0.0
         };
-        UnbalancedForce::of(mean_u, s.unbalanced_max, mean_c)
+        UnbalancedForce::of(mean_u, s.unbalanced_max, self.mean_contact_force_n())
+    }
+
+    /// The mean force of the last step's sphere–sphere and sphere–wall contacts, N
+    /// (0 with none): the scale of every unbalanced-force ratio.
+    fn mean_contact_force_n(&self) -> f64 {
+        let s = &self.stats;
+        let nc = s.contact_count + s.wall_contact_count;
+        if nc > 0 {
+            s.contact_force_sum / nc as f64
+        } else {
+            0.0
+        }
     }
 
     /// The unbalanced-force ratios of the last step over some particles only (e.g.
@@ -112,10 +118,8 @@ impl World {
             max = max.max(f);
             free += 1;
         }
-        let all = self.unbalanced_force();
-        let mean_c = all.mean_contact_force_n;
         let mean_u = if free > 0 { sum / free as f64 } else { 0.0 };
-        UnbalancedForce::of(mean_u, max, mean_c)
+        UnbalancedForce::of(mean_u, max, self.mean_contact_force_n())
     }
 
     /// Steps until the mean unbalanced-force ratio is at most `target_ratio`

@@ -7,6 +7,8 @@
 
 use crate::summary::Summary;
 use crate::tables;
+use scenario::body::MOVING_LOOSE_FRACTION;
+use scenario::MOVING_SPEED_M_PER_S;
 
 /// A file the report links to, by a path relative to `report.md`.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -143,14 +145,15 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
     md.push_str(&tables::mass_balance(summary).to_markdown());
 
     md.push_str("\n## Equilibrium\n\n");
-    md.push_str(
+    md.push_str(&format!(
         "The settle is judged on every particle; each relaxation during the rain on the \
          body: its mean unbalanced-force ratio must stay at or below the target over the \
-         hold, and at most 1 % of all particles may be loose grains (particles of a bonded \
+         hold, and at most {} % of all particles may be loose grains (particles of a bonded \
          scenario not joined to the bed by a chain of intact bonds) still moving faster than \
-         1 cm/s. The counts below \
-         are the most at the end of any relaxation.\n\n",
-    );
+         {} cm/s. The counts below are the most at the end of any relaxation.\n\n",
+        MOVING_LOOSE_FRACTION * 100.0,
+        MOVING_SPEED_M_PER_S * 100.0,
+    ));
     md.push_str(&tables::equilibrium(summary).to_markdown());
 
     fs_section(&mut md, summary);

@@ -25,7 +25,7 @@
 //! series, a record with no wall, or a missing sensor gives `null` in the JSON and a line
 //! in `notes` saying why; never NaN.
 
-use scenario::record::{MassBalanceRecord, RunRecord, Timings};
+use scenario::record::{MassBalanceRecord, RelaxRecord, RunRecord, Timings};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ReportError;
@@ -319,6 +319,8 @@ impl StabilitySummary {
 impl RunSummary {
     /// The summary of one record.
     pub fn of(r: &RunRecord) -> Self {
+        let most =
+            |count: fn(&RelaxRecord) -> usize| r.relaxations.iter().map(count).max().unwrap_or(0);
         RunSummary {
             scenario: r.scenario.clone(),
             model: r.model.clone(),
@@ -330,24 +332,9 @@ impl RunSummary {
             settle_reached: r.settle.reached,
             relaxations: r.relaxations.len(),
             relaxations_not_reached: r.relaxations.iter().filter(|x| !x.reached).count(),
-            most_moving_particles: r
-                .relaxations
-                .iter()
-                .map(|x| x.moving_particles)
-                .max()
-                .unwrap_or(0),
-            most_loose_particles: r
-                .relaxations
-                .iter()
-                .map(|x| x.loose_particles)
-                .max()
-                .unwrap_or(0),
-            most_loose_moving: r
-                .relaxations
-                .iter()
-                .map(|x| x.loose_moving)
-                .max()
-                .unwrap_or(0),
+            most_moving_particles: most(|x| x.moving_particles),
+            most_loose_particles: most(|x| x.loose_particles),
+            most_loose_moving: most(|x| x.loose_moving),
             friction_clamped: r.friction_clamped,
             stopped_early: r.stopped_early,
             failure: r.failure.clone(),

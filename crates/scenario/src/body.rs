@@ -50,10 +50,11 @@ impl BodyState {
 
 /// The body of a bonded world: the particles joined to the bed through a chain of
 /// intact bonds (sphere–sphere bonds to a particle that holds a bed bond, and so on),
-/// or `None` when the world has no bonds at all (or none joined to the bed). A fragment whose bonds to the rest
-/// have broken, rolling down the face as a bonded pair or clump, is not the slope,
-/// however many bonds it keeps inside it; nor is a single grain with none.
-pub fn bonded_particles(world: &World) -> Option<Vec<usize>> {
+/// or every particle holding a bond when nothing bonds to the bed; `None` when that is
+/// no particle. A fragment whose bonds to the rest have broken, rolling down the face
+/// as a bonded pair or clump, is not the slope, however many bonds it keeps inside it;
+/// nor is a single grain with none.
+pub fn body_particles(world: &World) -> Option<Vec<usize>> {
     let n = world.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn root(parent: &mut [usize], mut i: usize) -> usize {
@@ -63,9 +64,10 @@ pub fn bonded_particles(world: &World) -> Option<Vec<usize>> {
         }
         i
     }
-    let mut any = false;
+    let mut bonded = vec![false; n];
     for c in world.contacts().filter(|c| c.bonded) {
-        any = true;
+        bonded[c.i] = true;
+        bonded[c.j] = true;
         let (a, b) = (root(&mut parent, c.i), root(&mut parent, c.j));
         if a != b {
             parent[a.max(b)] = a.min(b);
@@ -75,21 +77,13 @@ pub fn bonded_particles(world: &World) -> Option<Vec<usize>> {
     let mut bed_bonds = false;
     for c in world.wall_contacts().filter(|c| c.bonded) {
         bed_bonds = true;
+        bonded[c.particle] = true;
         let r = root(&mut parent, c.particle);
         anchored[r] = true;
     }
-    if !any && !bed_bonds {
-        return None;
-    }
-    // Without bonds to the bed, the body is every particle holding a bond.
     let body: Vec<usize> = if bed_bonds {
         (0..n).filter(|&i| anchored[root(&mut parent, i)]).collect()
     } else {
-        let mut bonded = vec![false; n];
-        for c in world.contacts().filter(|c| c.bonded) {
-            bonded[c.i] = true;
-            bonded[c.j] = true;
-        }
         (0..n).filter(|&i| bonded[i]).collect()
     };
     (!body.is_empty()).then_some(body)
@@ -103,7 +97,7 @@ pub fn body_state(world: &World, bonds: bool) -> BodyState {
     let vel = world.particles().velocities();
     let moving = |i: usize| vel[i].length_squared() > v2;
     let body = if bonds {
-        bonded_particles(world).unwrap_or_default()
+        body_particles(world).unwrap_or_default()
     } else {
         (0..n).collect()
     };

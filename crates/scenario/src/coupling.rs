@@ -102,10 +102,15 @@ pub fn relax_reporting(
         let n = CHECK.min(max_steps - done);
         world.run(n)?;
         done += n;
-        let state = body_state(world, bonds);
-        let (ratio, ok) = match judge {
-            Judge::Everything => (state.ratio_all, state.ratio_all.mean_ratio <= target),
-            Judge::Body => (state.ratio, state.in_equilibrium(target, n_all)),
+        // The body (bonds walked, a union–find) is needed at every check only when it
+        // is what is judged; the settle needs it once, for its record.
+        let state = (judge == Judge::Body).then(|| body_state(world, bonds));
+        let (ratio, ok) = match &state {
+            None => {
+                let r = world.unbalanced_force();
+                (r, r.mean_ratio <= target)
+            }
+            Some(b) => (b.ratio, b.in_equilibrium(target, n_all)),
         };
         held = if ok { held + 1 } else { 0 };
         let reached = held >= need;
@@ -116,6 +121,7 @@ pub fn relax_reporting(
             ControlFlow::Continue(())
         };
         if end || flow.is_break() {
+            let state = state.unwrap_or_else(|| body_state(world, bonds));
             return Ok(Relaxed {
                 outcome: RelaxOutcome {
                     stop: if reached {

@@ -29,8 +29,9 @@ use std::time::Instant;
 /// The failure criteria of the strength reduction, in words (for records and reports).
 pub const CRITERIA: &str = "a trial at F fails when more than displaced_fraction of the \
     body's particles (when the scenario bonds, those joined to the bed by a chain of \
-    intact bonds at the recorded state, else all) move more than the displacement threshold (a fraction of the mean radius) from \
-    the recorded state, when the body's kinetic energy grows for ke_growth_windows windows of 200 steps in a row, or when \
+    intact bonds at the recorded state, else all) move more than the displacement \
+    threshold (a fraction of the mean radius) from the recorded state, when the body's \
+    kinetic energy grows for ke_growth_windows windows of 200 steps in a row, or when \
     it does not reach the equilibrium ratio within max_steps_per_trial steps; FS is the \
     middle of the last bisection bracket [largest F that held, smallest F that failed]";
 
@@ -119,7 +120,7 @@ pub fn strength_reduction_point(
     // The body: when the world has bonds, the particles joined to the bed by intact
     // bonds at this state (a loose grain or fragment is debris, not the slope); else
     // every particle (`body.rs`).
-    let body = crate::body::bonded_particles(world);
+    let body = crate::body::body_particles(world);
     let result = factor_of_safety(world, body.as_deref(), settings);
     let mut p = FsPoint {
         time_s,
