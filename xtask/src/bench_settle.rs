@@ -5,6 +5,11 @@
 //! k_n = k_s = 5e7 N/m for sphere–sphere and sphere–wall, μ = 0.5, gravity −9.81 m/s²
 //! in z, Δt = 2e-4 s, no output during the run. Phase `fall` is the first N steps
 //! from the lattice, phase `dense` the next N while the heap packs.
+//!
+//! `--law hertz-mindlin` runs dem-core's Hertz–Mindlin law instead (walls rigid,
+//! `--youngs-pa` E, default 1e8 Pa, `--poisson` ν, default 0.3, `--restitution` e,
+//! default 0.5; `--damping` then selects only local damping or none of it), so
+//! the two laws' costs can be compared on one scene.
 
 use crate::Opts;
 use anyhow::Context;
@@ -49,6 +54,12 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     let damping = o.get("damping").unwrap_or("local");
     let alpha: f64 = o.parse("alpha", 0.7)?;
     let zeta: f64 = o.parse("zeta", 0.3)?;
+    let law = o.get("law").unwrap_or("linear");
+    let hertz = dem_core::HertzMindlin {
+        youngs_modulus_pa: o.parse("youngs-pa", 1e8)?,
+        poisson_ratio: o.parse("poisson", 0.3)?,
+        restitution: o.parse("restitution", 0.5)?,
+    };
     let spheres = read_spheres(path)?;
     anyhow::ensure!(!spheres.is_empty(), "{path}: no spheres");
     let (xmin, xmax) = spheres.iter().fold((f64::MAX, f64::MIN), |(a, b), (p, _)| {
@@ -70,11 +81,18 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         }
         "viscous" => {
             params.local_damping = 0.0;
-            model.normal_damping_ratio = zeta;
+            model = ContactModel::linear_damped(5e7, 5e7, zeta);
             zeta
         }
         other => anyhow::bail!("--damping `{other}`: use `local` or `viscous`"),
     };
+    match law {
+        "linear" => {}
+        "hertz-mindlin" => {
+            model = ContactModel::hertz_mindlin(hertz);
+        }
+        other => anyhow::bail!("--law `{other}`: use `linear` or `hertz-mindlin`"),
+    }
     let mut world = World::new(model, params)?;
     for &(p, r) in &spheres {
         world.add_particle(ParticleSpec {
@@ -97,7 +115,9 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     world.add_wall(TriMeshWall::quad("y0", DVec3::ZERO, z, x, mat)?)?;
     world.add_wall(TriMeshWall::quad("x1", x, z, y, mat)?)?;
     world.add_wall(TriMeshWall::quad("y1", y, x, z, mat)?)?;
-    world.set_time_step(2e-4)?;
+    world
+        .set_time_step(2e-4)
+        .context("Δt = 2e-4 s is above this law's critical step: choose a softer law")?;
 
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -129,6 +149,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             "wall_contacts": world.wall_contact_count(),
             "kinetic_energy": world.energy().kinetic_j,
             "damping": damping,
+            "law": law,
             "dt": world.time_step(),
             "box": l,
             "rebuilds": c.rebuilds,

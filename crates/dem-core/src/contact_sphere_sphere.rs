@@ -1,5 +1,7 @@
-//! Sphere–sphere contact force: the linear model with incremental shear
-//! displacement and a Coulomb limit.
+//! Sphere–sphere contact force: the contact frame, the incremental shear
+//! displacement and the Coulomb limit, around a [`crate::ContactLaw`] that gives
+//! the normal force and the tangential stiffness and damping (`contact_law.rs`:
+//! the linear law written below, and Hertz–Mindlin in `contact_hertz_mindlin.rs`).
 //!
 //! For spheres i and j with centres xᵢ, xⱼ and radii rᵢ, rⱼ, n = (xⱼ − xᵢ)/|xⱼ − xᵢ|
 //! points from i to j and the overlap is δ = rᵢ + rⱼ − |xⱼ − xᵢ|. The contact point is
@@ -10,14 +12,15 @@
 //! ```text
 //! v_rel = (vⱼ + ωⱼ × (−L_jc n)) − (vᵢ + ωᵢ × (L_ic n))      velocity of j's surface past i's
 //! v_n   = v_rel · n,   v_t = v_rel − v_n n
-//! F_n   = k_n δ − c_n v_n                                 (c_n = 2ζ√(m_eff k_n))
+//! F_n   = k_n δ − c_n v_n                                 (linear: c_n = 2ζ√(m_eff k_n))
 //! u_s   ← |u_s| · P(u_s)/|P(u_s)| + v_t Δt                P: projection on the new tangent plane
-//! if k_s|u_s| > μ max(F_n, 0):  u_s ← u_s · μ max(F_n,0)/(k_s|u_s|)   (sliding)
-//! Fᵢ    = −F_n n + k_s u_s,          Fⱼ = −Fᵢ
+//! F_t   = k_t u_s + c_t v_t                               (linear: k_t = k_s, c_t = 0)
+//! if |F_t| > μ max(F_n, 0):  F_t ← F_t · μ max(F_n,0)/|F_t|,  u_s ← (F_t − c_t v_t)/k_t   (sliding)
+//! Fᵢ    = −F_n n + F_t,          Fⱼ = −Fᵢ
 //! Tᵢ    = L_ic n × Fᵢ,               Tⱼ = L_jc n × Fᵢ
 //! ```
 //!
-//! **Bonds** (`params.rs`, [`crate::ContactModel::bond`]): a bonded pair acts while
+//! **Bonds** (`params.rs`, [`crate::ContactModel::bond`], linear law only): a bonded pair acts while
 //! apart too (δ < 0 gives tension k_n δ) and is not capped by Coulomb; the bond breaks
 //! when −F_n > σ_t π r̄² or k_s|u_s| > τ_b π r̄², r̄ = min(rᵢ, rⱼ), and from then on the
 //! contact is frictional as above. A bonded pair also resists bending, as a parallel
@@ -30,15 +33,12 @@
 //! contact frame" step of LAMMPS' `hooke/history` and PFC's linear model, to first
 //! order in the rotation of n over one step.
 
+use crate::contact_law::ContactLaw;
 use glam::DVec3;
 
-/// Constants of the pair law for one step.
+/// The law-independent constants of the pair loop for one step.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct PairLaw {
-    pub kn: f64,
-    pub ks: f64,
-    /// 2ζ√k_n, or 0 without viscous damping; c_n = this · √m_eff.
-    pub damping: f64,
+pub(crate) struct PairStep {
     pub dt: f64,
     /// Bond tensile strength σ_t, Pa (0: none).
     pub bond_tensile_pa: f64,
@@ -58,6 +58,8 @@ pub(crate) struct PairForce {
     pub n: DVec3,
     /// Normal force magnitude F_n (N, may be negative with damping).
     pub fn_mag: f64,
+    /// Tangential stiffness k_t of the contact at this step, N/m.
+    pub kt: f64,
 }
 
 /// Rotates a stored shear displacement onto the tangent plane of `n`, keeping its
@@ -82,8 +84,10 @@ pub(crate) fn rotate_shear(u: DVec3, n: DVec3) -> DVec3 {
 /// contact's bond flag (a bonded pair also acts while apart, in tension, until the
 /// bond breaks); pass a scratch `false` when the model has no bonds.
 #[inline(always)]
-pub(crate) fn pair_force(
-    law: &PairLaw,
+#[allow(clippy::too_many_arguments)] // the hot loop passes each particle array's value as it reads it
+pub(crate) fn pair_force<L: ContactLaw>(
+    law: &L,
+    step: &PairStep,
     xi: DVec3,
     xj: DVec3,
     ri: f64,
@@ -120,35 +124,39 @@ pub(crate) fn pair_force(
     let v_rel = vj - vi - (wj * ljc + wi * lic).cross(n);
     let vn = v_rel.dot(n);
     let vt = v_rel - vn * n;
-    let mut fn_mag = law.kn * delta;
-    if law.damping != 0.0 {
-        fn_mag -= law.damping * m_eff().sqrt() * vn;
-    }
-    let mut u = rotate_shear(*shear, n) + vt * law.dt;
-    let fs2 = law.ks * law.ks * u.length_squared();
-    if law.auto_bond && touching {
+    let resp = law.respond(delta, vn, || ri * rj / rsum, m_eff);
+    let fn_mag = resp.normal_n;
+    let kt = resp.tangential_stiffness_n_per_m;
+    let mut u = rotate_shear(*shear, n) + vt * step.dt;
+    let fs2 = kt * kt * u.length_squared();
+    if step.auto_bond && touching {
         *bond = true;
     }
     if *bond {
         let r = ri.min(rj);
         let area = std::f64::consts::PI * r * r;
-        let (t_max, s_max) = (law.bond_tensile_pa * area, law.bond_shear_pa * area);
+        let (t_max, s_max) = (step.bond_tensile_pa * area, step.bond_shear_pa * area);
         if -fn_mag > t_max || fs2 > s_max * s_max {
             *bond = false;
         }
     }
-    if !*bond {
-        if !touching {
-            *shear = DVec3::ZERO;
-            return None;
-        }
-        let limit = mu * fn_mag.max(0.0);
-        if fs2 > limit * limit {
-            u *= limit / fs2.sqrt();
-        }
+    if !*bond && !touching {
+        *shear = DVec3::ZERO;
+        return None;
     }
+    let fs = tangential_force(
+        &mut u,
+        kt,
+        resp.tangential_damping_n_s_per_m,
+        vt,
+        fs2,
+        if *bond {
+            f64::INFINITY
+        } else {
+            mu * fn_mag.max(0.0)
+        },
+    );
     *shear = u;
-    let fs = law.ks * u;
     let f_i = fs - fn_mag * n;
     let nxf = n.cross(fs);
     Some(PairForce {
@@ -157,7 +165,38 @@ pub(crate) fn pair_force(
         t_j: ljc * nxf,
         n,
         fn_mag,
+        kt,
     })
+}
+
+/// The tangential force k_t u + c_t v_t capped at `limit` (N; infinite for a bonded
+/// contact), with the spring's displacement `u` (m) cut back to what the capped
+/// force leaves it, as LIGGGHTS does; `fs2` is (k_t |u|)², N². Without tangential
+/// damping (c_t = 0, a constant for the linear law) this is the plain Coulomb cap
+/// of the spring.
+#[inline(always)]
+pub(crate) fn tangential_force(
+    u: &mut DVec3,
+    kt: f64,
+    ct: f64,
+    vt: DVec3,
+    fs2: f64,
+    limit: f64,
+) -> DVec3 {
+    if ct == 0.0 {
+        if fs2 > limit * limit {
+            *u *= limit / fs2.sqrt();
+        }
+        return kt * *u;
+    }
+    let damp = ct * vt;
+    let mut f = kt * *u + damp;
+    let f2 = f.length_squared();
+    if f2 > limit * limit {
+        f *= limit / f2.sqrt();
+        *u = (f - damp) / kt;
+    }
+    f
 }
 
 /// The rolling-resistance moment on the body that rotates at `w_rel` relative to the
@@ -166,6 +205,7 @@ pub(crate) fn pair_force(
 /// stiffness `ks` (N/m) and coefficient `mu_r`; `roll` is the stored moment (N·m),
 /// updated. The other body feels the opposite moment.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // one contact's geometry and its stored moment
 pub(crate) fn rolling_moment(
     ks: f64,
     mu_r: f64,
@@ -219,8 +259,10 @@ pub(crate) fn bond_bending_strength_nm(sigma_t_pa: f64, r: f64) -> f64 {
 /// resistance when μ_r > 0, else none. `roll` is the stored moment, updated (zeroed
 /// when no moment is carried).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)] // one pair's geometry, as the force loop holds it
 pub(crate) fn pair_moment(
-    law: &PairLaw,
+    step: &PairStep,
+    kt: f64,
     mu_r: f64,
     ri: f64,
     rj: f64,
@@ -232,15 +274,15 @@ pub(crate) fn pair_moment(
 ) -> DVec3 {
     let rbar = ri * rj / (ri + rj);
     if *bond {
-        let m = bond_moment(law.ks, rbar, n, w_rel, law.dt, roll);
-        if m.length() <= bond_bending_strength_nm(law.bond_tensile_pa, ri.min(rj)) {
+        let m = bond_moment(kt, rbar, n, w_rel, step.dt, roll);
+        if m.length() <= bond_bending_strength_nm(step.bond_tensile_pa, ri.min(rj)) {
             return m;
         }
         *bond = false;
         *roll = DVec3::ZERO;
     }
     if mu_r != 0.0 {
-        rolling_moment(law.ks, mu_r, rbar, n, fn_mag, w_rel, law.dt, roll)
+        rolling_moment(kt, mu_r, rbar, n, fn_mag, w_rel, step.dt, roll)
     } else {
         *roll = DVec3::ZERO;
         DVec3::ZERO
@@ -251,10 +293,18 @@ pub(crate) fn pair_moment(
 mod tests {
     use super::*;
 
-    const LAW: PairLaw = PairLaw {
-        kn: 1e6,
-        ks: 5e5,
-        damping: 0.0,
+    use crate::contact_law::LinearLaw;
+    use crate::params::LinearSprings;
+
+    fn law() -> LinearLaw {
+        LinearLaw::new(&LinearSprings {
+            kn_n_per_m: 1e6,
+            ks_n_per_m: 5e5,
+            normal_damping_ratio: 0.0,
+        })
+    }
+
+    const STEP: PairStep = PairStep {
         dt: 1e-4,
         bond_tensile_pa: 0.0,
         bond_shear_pa: 0.0,
@@ -265,7 +315,8 @@ mod tests {
     fn normal_force_is_kn_times_overlap_and_repulsive() {
         let mut u = DVec3::ZERO;
         let f = pair_force(
-            &LAW,
+            &law(),
+            &STEP,
             DVec3::ZERO,
             DVec3::new(0.99, 0.0, 0.0),
             0.5,
@@ -290,7 +341,8 @@ mod tests {
         let mut last = None;
         for _ in 0..1000 {
             last = pair_force(
-                &LAW,
+                &law(),
+                &STEP,
                 DVec3::ZERO,
                 DVec3::new(0.0, 0.0, 0.99),
                 0.5,

@@ -46,8 +46,9 @@
 //! displacement of the contact it replaces.
 
 use crate::closest_point_triangle::{closest_point_on_triangle, TriangleFeature};
+use crate::contact_law::ContactLaw;
 use crate::contact_sphere_sphere::{
-    bond_bending_strength_nm, bond_moment, rolling_moment, rotate_shear,
+    bond_bending_strength_nm, bond_moment, rolling_moment, rotate_shear, tangential_force,
 };
 use crate::params::FrictionRule;
 use crate::wall::TriMeshWall;
@@ -280,7 +281,8 @@ pub(crate) fn detect(
 /// Force and moment on the sphere from one wall contact; updates the contact's shear
 /// displacement and bond, and stores the force in it.
 #[inline]
-pub(crate) fn wall_force(
+#[allow(clippy::too_many_arguments)] // the particle's state, as the force loop holds it
+pub(crate) fn wall_force<L: ContactLaw>(
     c: &mut WallContact,
     x: DVec3,
     v: DVec3,
@@ -288,6 +290,7 @@ pub(crate) fn wall_force(
     mass: f64,
     mu_particle: f64,
     wall: &TriMeshWall,
+    contact_law: &L,
     law: &WallLaw,
     radius: f64,
 ) -> (DVec3, DVec3) {
@@ -297,14 +300,12 @@ pub(crate) fn wall_force(
     let v_c = v + w.cross(lever) - wall.velocity;
     let vn = v_c.dot(n);
     let vt = v_c - vn * n;
-    let m = &wall.material;
-    let mut fn_mag = m.kn_n_per_m * c.overlap;
-    if m.normal_damping_ratio != 0.0 {
-        fn_mag -= 2.0 * m.normal_damping_ratio * (mass * m.kn_n_per_m).sqrt() * vn;
-    }
-    let mu = law.rule.combine(mu_particle, m.friction) * law.strength_scale;
+    let resp = contact_law.respond(c.overlap, vn, || radius, || mass);
+    let fn_mag = resp.normal_n;
+    let kt = resp.tangential_stiffness_n_per_m;
+    let mu = law.rule.combine(mu_particle, wall.material.friction) * law.strength_scale;
     let mut u = rotate_shear(c.shear, n) + vt * dt;
-    let fs2 = m.ks_n_per_m * m.ks_n_per_m * u.length_squared();
+    let fs2 = kt * kt * u.length_squared();
     if law.auto_bond {
         c.bonded = true;
     }
@@ -314,18 +315,26 @@ pub(crate) fn wall_force(
             c.bonded = false;
         }
     }
-    if !c.bonded {
-        let limit = mu * fn_mag.max(0.0);
-        if fs2 > limit * limit {
-            u *= limit / fs2.sqrt();
-        }
-    }
+    // The wall's tangential force opposes the particle's slip: −(k_t u + c_t v_t).
+    let limit = if c.bonded {
+        f64::INFINITY
+    } else {
+        mu * fn_mag.max(0.0)
+    };
+    let fs = tangential_force(
+        &mut u,
+        kt,
+        resp.tangential_damping_n_s_per_m,
+        vt,
+        fs2,
+        limit,
+    );
     c.shear = u;
-    let f = fn_mag * n - m.ks_n_per_m * u;
+    let f = fn_mag * n - fs;
     c.force = f;
     let mut t = lever.cross(f);
     if c.bonded {
-        let mb = bond_moment(m.ks_n_per_m, radius, n, w, dt, &mut c.roll);
+        let mb = bond_moment(kt, radius, n, w, dt, &mut c.roll);
         if mb.length() <= bond_bending_strength_nm(law.bond_tensile_pa, radius) {
             return (f, t + mb);
         }
@@ -333,16 +342,7 @@ pub(crate) fn wall_force(
         c.roll = DVec3::ZERO;
     }
     if law.mu_r != 0.0 {
-        t += rolling_moment(
-            m.ks_n_per_m,
-            law.mu_r,
-            radius,
-            n,
-            fn_mag,
-            w,
-            dt,
-            &mut c.roll,
-        );
+        t += rolling_moment(kt, law.mu_r, radius, n, fn_mag, w, dt, &mut c.roll);
     }
     (f, t)
 }

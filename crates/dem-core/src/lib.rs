@@ -2,7 +2,9 @@
 //!
 //! See `docs/ARCHITECTURE.md` for the place of this crate in raindem. In short: a
 //! [`World`] holds a struct-of-arrays [`ParticleSet`], triangle-mesh walls
-//! ([`TriMeshWall`]), the linear [`ContactModel`] and the [`IntegrationParameters`];
+//! ([`TriMeshWall`]), the [`ContactModel`] (its [`ElasticLaw`] linear or
+//! Hertz–Mindlin, evaluated through the [`ContactLaw`] seam) and the
+//! [`IntegrationParameters`];
 //! [`World::step`] runs the ordered pipeline of `pipeline.rs` (neighbours → contacts →
 //! forces → integration), each stage timed in [`Counters`]. dem-core does no I/O and
 //! knows nothing of water: per-particle friction, mass and external force are the
@@ -11,6 +13,8 @@
 //! [`strength_reduction`] finds a factor of safety from a saved state.
 
 pub mod closest_point_triangle;
+pub mod contact_hertz_mindlin;
+pub mod contact_law;
 mod contact_sphere_sphere;
 mod contact_sphere_trimesh;
 mod counters;
@@ -30,7 +34,12 @@ mod world;
 pub use counters::Counters;
 pub use equilibrium::{RelaxOutcome, RelaxStop, UnbalancedForce};
 pub use error::{DemError, StepError};
-pub use params::{BondStrength, ContactModel, FrictionRule, IntegrationParameters, WallMaterial};
+pub use contact_hertz_mindlin::HertzMindlinLaw;
+pub use contact_law::{ContactLaw, ContactResponse, LinearLaw, LinearWallLaw, PairLaw};
+pub use params::{
+    BondStrength, ContactModel, ElasticLaw, FrictionRule, HertzMindlin, IntegrationParameters,
+    LinearSprings, WallMaterial,
+};
 pub use particles::{Fixity, ParticleSet, ParticleSpec};
 pub use strength_reduction::{
     factor_of_safety, Bracket, StrengthReductionError, StrengthReductionOutcome,

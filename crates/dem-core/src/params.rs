@@ -37,8 +37,41 @@ impl FrictionRule {
     }
 }
 
-/// The linear contact law between two spheres (eq. numbers: the paper's section 2.2
-/// names kn, ks and μ as the micro-parameters).
+/// The contact model of a world: its elastic law (linear or Hertz–Mindlin, see
+/// [`ElasticLaw`]), how the friction of a contact is formed, rolling resistance and
+/// contact bonds. The force loop evaluates the law through the
+/// [`crate::ContactLaw`] trait (`contact_law.rs`), monomorphised per law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactModel {
+    /// The elastic and damping law of every sphere–sphere and sphere–wall contact.
+    pub law: ElasticLaw,
+    /// How μ of a contact is formed. Default [`FrictionRule::Minimum`].
+    pub friction_rule: FrictionRule,
+    /// Rolling resistance coefficient μ_r (dimensionless, ≥ 0). Default 0: none.
+    /// As PFC's `rrlinear`: a moment M_r ← R(M_r) − k_r Δθ_b with k_r = k_t R̄²,
+    /// k_t the contact's tangential stiffness (k_s for the linear law),
+    /// R̄ = rᵢrⱼ/(rᵢ + rⱼ) (r for a wall contact), Δθ_b the relative bend rotation of
+    /// the step, and |M_r| ≤ μ_r R̄ max(F_n, 0). Spheres without it roll down any
+    /// slope; geomechanical slopes of spheres need it.
+    pub rolling_resistance: f64,
+    /// Contact bonds (cohesion), part of the linear law only. Default: none (both
+    /// strengths 0).
+    pub bond: BondStrength,
+}
+
+/// Which elastic law a contact follows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ElasticLaw {
+    /// The linear spring–dashpot of PFC's linear model and LAMMPS' `hooke/history`
+    /// (`contact_sphere_sphere.rs`); walls use their own [`WallMaterial`] springs.
+    Linear(LinearSprings),
+    /// Hertz–Mindlin with no slip (LIGGGHTS' `hertz` with tangential damping, EDEM's
+    /// default; `contact_hertz_mindlin.rs`); walls are rigid.
+    HertzMindlin(HertzMindlin),
+}
+
+/// The linear law's springs (the paper's section 2.2 names kn, ks and μ as the
+/// micro-parameters).
 ///
 /// ```text
 /// F_n = k_n δ − c_n v_n,      c_n = 2 ζ sqrt(m_eff k_n),  m_eff = mᵢmⱼ/(mᵢ+mⱼ)
@@ -49,7 +82,7 @@ impl FrictionRule {
 /// contact point, u_s the incremental shear displacement carried across steps and
 /// rotated (R) onto the current tangent plane with its length kept.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactModel {
+pub struct LinearSprings {
     /// Normal stiffness k_n, N/m. No default: the paper uses 5e7.
     pub kn_n_per_m: f64,
     /// Shear stiffness k_s, N/m. No default: the paper uses 5e7.
@@ -59,16 +92,31 @@ pub struct ContactModel {
     /// `e = exp(−ζπ/√(1−ζ²))`. The damped normal force is not clipped at zero
     /// (as LAMMPS' hooke), so that relation holds exactly.
     pub normal_damping_ratio: f64,
-    /// How μ of a contact is formed. Default [`FrictionRule::Minimum`].
-    pub friction_rule: FrictionRule,
-    /// Rolling resistance coefficient μ_r (dimensionless, ≥ 0). Default 0: none.
-    /// As PFC's `rrlinear`: a moment M_r ← R(M_r) − k_r Δθ_b with k_r = k_s R̄²,
-    /// R̄ = rᵢrⱼ/(rᵢ + rⱼ) (r for a wall contact), Δθ_b the relative bend rotation of
-    /// the step, and |M_r| ≤ μ_r R̄ max(F_n, 0). Spheres without it roll down any
-    /// slope; geomechanical slopes of spheres need it.
-    pub rolling_resistance: f64,
-    /// Contact bonds (cohesion). Default: none (both strengths 0).
-    pub bond: BondStrength,
+}
+
+/// Hertz–Mindlin (no-slip) constants, as LIGGGHTS' `hertz` model takes them.
+///
+/// ```text
+/// 1/E* = (1 − νᵢ²)/Eᵢ + (1 − νⱼ²)/Eⱼ,   1/G* = 2(2 − νᵢ)(1 + νᵢ)/Eᵢ + 2(2 − νⱼ)(1 + νⱼ)/Eⱼ
+/// S_n = 2 E* √(R* δ),   S_t = 8 G* √(R* δ),   R* = rᵢrⱼ/(rᵢ + rⱼ)
+/// F_n = (4/3) E* √R* δ^{3/2} − 2 √(5/6) β √(S_n m*) v_n
+/// F_t = S_t u_s − 2 √(5/6) β √(S_t m*) v_t,   |F_t| ≤ μ max(F_n, 0)
+/// β = ln e / √(ln² e + π²)
+/// ```
+///
+/// Every particle has the same E and ν. A wall is rigid (E_wall → ∞: R* = r,
+/// m* = m, 1/E* = (1 − ν²)/E, 1/G* = 2(2 − ν)(1 + ν)/E); of its [`WallMaterial`]
+/// only the friction is used. The damping makes the restitution independent of
+/// the impact speed (the δ^{1/4} growth of √S_n matches Hertz's stiffening); it
+/// equals e only approximately (`contact_hertz_mindlin.rs` states by how much).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzMindlin {
+    /// Young's modulus E of the particles, Pa (> 0).
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio ν of the particles (0 ≤ ν < 0.5).
+    pub poisson_ratio: f64,
+    /// Coefficient of restitution e of the damping model (0 < e ≤ 1; 1: no damping).
+    pub restitution: f64,
 }
 
 /// Contact bonds: PFC's linear contact bond, with its strengths given as stresses on
@@ -111,27 +159,57 @@ impl ContactModel {
     /// A linear model with the given stiffnesses (N/m), no viscous damping and PFC's
     /// minimum friction rule.
     pub fn linear(kn_n_per_m: f64, ks_n_per_m: f64) -> Self {
-        Self {
+        Self::linear_damped(kn_n_per_m, ks_n_per_m, 0.0)
+    }
+
+    /// A linear model with the given stiffnesses (N/m) and viscous normal damping
+    /// ratio ζ, PFC's minimum friction rule.
+    pub fn linear_damped(kn_n_per_m: f64, ks_n_per_m: f64, normal_damping_ratio: f64) -> Self {
+        Self::with_law(ElasticLaw::Linear(LinearSprings {
             kn_n_per_m,
             ks_n_per_m,
-            normal_damping_ratio: 0.0,
+            normal_damping_ratio,
+        }))
+    }
+
+    /// A Hertz–Mindlin model, PFC's minimum friction rule, no rolling resistance.
+    pub fn hertz_mindlin(law: HertzMindlin) -> Self {
+        Self::with_law(ElasticLaw::HertzMindlin(law))
+    }
+
+    fn with_law(law: ElasticLaw) -> Self {
+        Self {
+            law,
             friction_rule: FrictionRule::Minimum,
             rolling_resistance: 0.0,
             bond: BondStrength::default(),
         }
     }
 
+    /// The linear springs, when the law is linear.
+    pub fn linear_springs(&self) -> Option<&LinearSprings> {
+        match &self.law {
+            ElasticLaw::Linear(s) => Some(s),
+            ElasticLaw::HertzMindlin(_) => None,
+        }
+    }
+
     /// Checks every field; the error names the field and what would be accepted.
     pub fn validate(&self) -> Result<(), DemError> {
-        check_positive("kn_n_per_m", self.kn_n_per_m, ContactParam)?;
-        check_positive("ks_n_per_m", self.ks_n_per_m, ContactParam)?;
-        let z = self.normal_damping_ratio;
-        if !(z.is_finite() && (0.0..1.0).contains(&z)) {
-            return Err(DemError::InvalidContactParameter {
-                field: "normal_damping_ratio",
-                value: z,
-                expected: "a damping ratio in [0, 1)",
-            });
+        match &self.law {
+            ElasticLaw::Linear(s) => s.validate()?,
+            ElasticLaw::HertzMindlin(h) => {
+                h.validate()?;
+                if self.bond.any() {
+                    return Err(DemError::InvalidContactParameter {
+                        field: "bond",
+                        value: self.bond.tensile_pa.max(self.bond.shear_pa),
+                        expected:
+                            "no bond strengths with the Hertz–Mindlin law (contact bonds \
+                                   are part of the linear law): set both to 0 or use the linear law",
+                    });
+                }
+            }
         }
         let r = self.rolling_resistance;
         if !(r.is_finite() && r >= 0.0) {
@@ -157,17 +235,60 @@ impl ContactModel {
     }
 }
 
+impl LinearSprings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), DemError> {
+        check_positive("kn_n_per_m", self.kn_n_per_m, ContactParam)?;
+        check_positive("ks_n_per_m", self.ks_n_per_m, ContactParam)?;
+        let z = self.normal_damping_ratio;
+        if !(z.is_finite() && (0.0..1.0).contains(&z)) {
+            return Err(DemError::InvalidContactParameter {
+                field: "normal_damping_ratio",
+                value: z,
+                expected: "a damping ratio in [0, 1)",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl HertzMindlin {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), DemError> {
+        check_positive("youngs_modulus_pa", self.youngs_modulus_pa, ContactParam)?;
+        let nu = self.poisson_ratio;
+        if !(nu.is_finite() && (0.0..0.5).contains(&nu)) {
+            return Err(DemError::InvalidContactParameter {
+                field: "poisson_ratio",
+                value: nu,
+                expected: "a Poisson's ratio in [0, 0.5)",
+            });
+        }
+        let e = self.restitution;
+        if !(e.is_finite() && e > 0.0 && e <= 1.0) {
+            return Err(DemError::InvalidContactParameter {
+                field: "restitution",
+                value: e,
+                expected: "a coefficient of restitution in (0, 1]",
+            });
+        }
+        Ok(())
+    }
+}
+
 /// Material of a triangle-mesh wall.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WallMaterial {
-    /// Normal stiffness of sphere–wall contacts, N/m.
+    /// Normal stiffness of sphere–wall contacts under the linear law, N/m (a
+    /// Hertz–Mindlin wall is rigid and does not use it).
     pub kn_n_per_m: f64,
-    /// Shear stiffness of sphere–wall contacts, N/m.
+    /// Shear stiffness of sphere–wall contacts under the linear law, N/m.
     pub ks_n_per_m: f64,
     /// Wall friction coefficient; the contact uses the world's [`FrictionRule`] on it
     /// and the particle's coefficient.
     pub friction: f64,
-    /// Viscous normal damping ratio of sphere–wall contacts (m_eff = particle mass).
+    /// Viscous normal damping ratio of sphere–wall contacts under the linear law
+    /// (m_eff = particle mass); Hertz–Mindlin uses its restitution for walls too.
     pub normal_damping_ratio: f64,
 }
 

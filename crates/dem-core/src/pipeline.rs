@@ -10,7 +10,10 @@
 //!    (`contact_sphere_trimesh.rs`);
 //! 3. **forces** — sphere–sphere forces over the half list
 //!    (`contact_sphere_sphere.rs`; overlap detection is fused into this loop) and
-//!    sphere–wall forces; wall resultants per wall and per facet group;
+//!    sphere–wall forces, with the world's contact law: one match on
+//!    [`crate::ElasticLaw`] per step picks a loop monomorphised for the
+//!    [`crate::PairLaw`] (`contact_law.rs`); wall resultants per wall and per facet
+//!    group;
 //! 4. **integration** — gravity, external forces, local damping, leapfrog update of
 //!    velocities and positions (`integrate.rs`), wall translation, and the checks:
 //!    a non-finite state or a particle that moved more than half the smallest radius
@@ -34,10 +37,13 @@
 //! order. Every sum is therefore taken in the same order whatever the number of
 //! threads: results are **bitwise identical on 1 and on N threads**.
 
-use crate::contact_sphere_sphere::{pair_force, pair_moment, PairLaw};
+use crate::contact_hertz_mindlin::HertzMindlinLaw;
+use crate::contact_law::{LinearLaw, PairLaw};
+use crate::contact_sphere_sphere::{pair_force, pair_moment, PairStep};
 use crate::contact_sphere_trimesh::{self, detect, Hit, WallContact, WallLaw};
 use crate::error::StepError;
 use crate::integrate::{integrate_block, BlockStats, IntegrateInput};
+use crate::params::ElasticLaw;
 use crate::team::{with_team, Team};
 use crate::world::{StepStats, World};
 use glam::DVec3;
@@ -231,13 +237,19 @@ impl World {
         }
     }
 
+    /// The forces stage with the world's contact law: one match per step, then a
+    /// loop monomorphised for the law.
     fn stage_forces(&mut self, team: &Team<'_>) {
+        match self.model.law {
+            ElasticLaw::Linear(s) => self.stage_forces_with(team, LinearLaw::new(&s)),
+            ElasticLaw::HertzMindlin(h) => self.stage_forces_with(team, HertzMindlinLaw::new(&h)),
+        }
+    }
+
+    fn stage_forces_with<L: PairLaw>(&mut self, team: &Team<'_>, contact_law: L) {
         let scale = 1.0 / self.strength_factor;
         let bond = self.model.bond;
-        let law = PairLaw {
-            kn: self.model.kn_n_per_m,
-            ks: self.model.ks_n_per_m,
-            damping: 2.0 * self.model.normal_damping_ratio * self.model.kn_n_per_m.sqrt(),
+        let law = PairStep {
             dt: self.params.dt_s,
             bond_tensile_pa: bond.tensile_pa * scale,
             bond_shear_pa: bond.shear_pa * scale,
@@ -267,6 +279,10 @@ impl World {
         let list = &mut self.list;
         let p = &mut self.particles;
         let walls = &self.walls;
+        let wall_laws: Vec<L::Wall> = walls
+            .iter()
+            .map(|w| contact_law.for_wall(&w.material))
+            .collect();
         let bounds: Vec<usize> = list.bounds.iter().map(|&b| b as usize).collect();
         let entry_bounds: Vec<usize> = bounds.iter().map(|&b| list.start[b] as usize).collect();
         let wall_bounds: Vec<usize> = bounds
@@ -352,6 +368,7 @@ impl World {
                     mass[i],
                     fric[i],
                     &walls[contact.wall as usize],
+                    &wall_laws[contact.wall as usize],
                     &wall_law,
                     rad[i],
                 );
@@ -374,6 +391,7 @@ impl World {
                         &mut no_bond
                     };
                     let Some(pf) = pair_force(
+                        &contact_law,
                         &law,
                         xi,
                         pos[j],
@@ -397,6 +415,7 @@ impl World {
                     if rolling {
                         let m = pair_moment(
                             &law,
+                            pf.kt,
                             mu_r,
                             ri,
                             rad[j],

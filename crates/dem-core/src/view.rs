@@ -25,8 +25,11 @@ pub struct ContactInfo {
     pub l_ic_m: f64,
     /// Distance from j's centre to the contact point, L_jc = rⱼ − δ/2, m.
     pub l_jc_m: f64,
-    /// Force on i from j in the last step, N.
+    /// Force on i from j in the last step, N (the elastic part: the springs at the
+    /// current overlap and stored shear displacement, without the dashpots).
     pub force_on_i_n: DVec3,
+    /// The stored shear displacement u_s, m.
+    pub shear_m: DVec3,
     /// Whether the pair is bonded.
     pub bonded: bool,
 }

@@ -1,11 +1,13 @@
 //! The world: particles, walls, parameters and the state the pipeline carries from
 //! step to step (neighbour lists with shear histories, wall contacts).
 
+use crate::contact_hertz_mindlin::HertzMindlinLaw;
+use crate::contact_law::{ContactLaw, LinearLaw, PairLaw};
 use crate::contact_sphere_trimesh::WallContact;
 use crate::counters::Counters;
 use crate::error::DemError;
 use crate::neighbour_list::NeighbourList;
-use crate::params::{ContactModel, IntegrationParameters};
+use crate::params::{ContactModel, ElasticLaw, IntegrationParameters};
 use crate::particles::{check_friction, check_vector, Fixity, ParticleSet, ParticleSpec};
 use crate::pipeline::Scratch;
 use crate::view::{ContactInfo, Energy, WallContactInfo};
@@ -179,12 +181,19 @@ impl World {
         self.counters.reset();
     }
 
-    /// The critical time step estimate, s: min over particles of √(m/k_max) and
-    /// √(I/(k_s r²)), over the sphere–sphere and every wall's stiffness.
-    /// Infinite for an empty world.
+    /// The critical time step estimate, s. Linear law: min over particles of
+    /// √(m/k_max) and √(I/(k_s r²)), over the sphere–sphere and every wall's
+    /// stiffness. Hertz–Mindlin: the smallest Rayleigh time
+    /// (`contact_hertz_mindlin.rs`). Infinite for an empty world.
     pub fn critical_time_step(&self) -> f64 {
-        let mut kn = self.model.kn_n_per_m;
-        let mut ks = self.model.ks_n_per_m;
+        let s = match &self.model.law {
+            ElasticLaw::Linear(s) => s,
+            ElasticLaw::HertzMindlin(h) => {
+                return HertzMindlinLaw::new(h).critical_time_step_s(&self.particles)
+            }
+        };
+        let mut kn = s.kn_n_per_m;
+        let mut ks = s.ks_n_per_m;
         for w in &self.walls {
             kn = kn.max(w.material.kn_n_per_m);
             ks = ks.max(w.material.ks_n_per_m);
@@ -388,11 +397,16 @@ impl World {
 
     /// Every touching or bonded sphere pair, by i then j, from the current positions
     /// and the stored shear displacements (a bonded pair apart has δ < 0).
-    pub fn contacts(&self) -> impl Iterator<Item = ContactInfo> + '_ {
+    pub fn contacts(&self) -> Box<dyn Iterator<Item = ContactInfo> + '_> {
+        match self.model.law {
+            ElasticLaw::Linear(s) => Box::new(self.contacts_with(LinearLaw::new(&s))),
+            ElasticLaw::HertzMindlin(h) => Box::new(self.contacts_with(HertzMindlinLaw::new(&h))),
+        }
+    }
+
+    fn contacts_with<L: ContactLaw>(&self, law: L) -> impl Iterator<Item = ContactInfo> + '_ {
         let p = &self.particles;
         let l = &self.list;
-        let kn = self.model.kn_n_per_m;
-        let ks = self.model.ks_n_per_m;
         let n = if l.valid && l.start.len() == p.len() + 1 {
             p.len()
         } else {
@@ -403,13 +417,15 @@ impl World {
                 let j = l.j[e] as usize;
                 let d = p.position[j] - p.position[i];
                 let dist = d.length();
-                let delta = p.radius[i] + p.radius[j] - dist;
+                let (ri, rj) = (p.radius[i], p.radius[j]);
+                let delta = ri + rj - dist;
                 let bonded = l.bond.get(e).copied().unwrap_or(false);
                 if (delta <= 0.0 && !bonded) || dist == 0.0 {
                     return None;
                 }
                 let normal = d / dist;
-                let l_ic = p.radius[i] - 0.5 * delta;
+                let l_ic = ri - 0.5 * delta;
+                let (fn_el, kt) = law.elastic(delta, ri * rj / (ri + rj));
                 Some(ContactInfo {
                     i,
                     j,
@@ -417,8 +433,9 @@ impl World {
                     normal,
                     overlap_m: delta,
                     l_ic_m: l_ic,
-                    l_jc_m: p.radius[j] - 0.5 * delta,
-                    force_on_i_n: ks * l.shear[e] - kn * delta * normal,
+                    l_jc_m: rj - 0.5 * delta,
+                    force_on_i_n: kt * l.shear[e] - fn_el * normal,
+                    shear_m: l.shear[e],
                     bonded,
                 })
             })
@@ -441,6 +458,13 @@ impl World {
 
     /// Kinetic, gravitational and elastic energy, J.
     pub fn energy(&self) -> Energy {
+        match self.model.law {
+            ElasticLaw::Linear(s) => self.energy_with(LinearLaw::new(&s)),
+            ElasticLaw::HertzMindlin(h) => self.energy_with(HertzMindlinLaw::new(&h)),
+        }
+    }
+
+    fn energy_with<L: PairLaw>(&self, law: L) -> Energy {
         let p = &self.particles;
         let g = self.params.gravity_m_per_s2;
         let mut e = Energy::default();
@@ -449,29 +473,28 @@ impl World {
                 + 0.5 * p.inertia[i] * p.angular_velocity[i].length_squared();
             e.gravitational_j -= p.mass[i] * g.dot(p.position[i]);
         }
-        let ks = self.model.ks_n_per_m;
-        for c in self.contacts() {
-            e.elastic_j += 0.5 * self.model.kn_n_per_m * c.overlap_m * c.overlap_m;
-        }
-        if self.list.valid {
-            e.elastic_j += self
-                .list
-                .shear
-                .iter()
-                .map(|u| 0.5 * ks * u.length_squared())
-                .sum::<f64>();
+        // A listed pair that neither touches nor is bonded carries no shear
+        // displacement (the force loop resets it), so the contacts hold all of the
+        // springs' energy.
+        for c in self.contacts_with(law) {
+            let (ri, rj) = (p.radius[c.i], p.radius[c.j]);
+            let r_eff = ri * rj / (ri + rj);
+            let (_, kt) = law.elastic(c.overlap_m, r_eff);
+            let u2 = c.shear_m.length_squared();
+            e.elastic_j += law.normal_energy_j(c.overlap_m, r_eff) + 0.5 * kt * u2;
         }
         for c in &self.wall_contacts {
             // The overlap from the current positions, not the one stored at detection.
             let wall = &self.walls[c.wall as usize];
-            let m = wall.material;
+            let wl = law.for_wall(&wall.material);
             let i = c.particle as usize;
             let [a, b, t] = wall.corners(c.tri);
             let (q, _) =
                 crate::closest_point_triangle::closest_point_on_triangle(p.position[i], a, b, t);
             let overlap = (p.radius[i] - (p.position[i] - q).length()).max(0.0);
-            e.elastic_j += 0.5 * m.kn_n_per_m * overlap * overlap
-                + 0.5 * m.ks_n_per_m * c.shear.length_squared();
+            let (_, kt) = wl.elastic(overlap, p.radius[i]);
+            e.elastic_j +=
+                wl.normal_energy_j(overlap, p.radius[i]) + 0.5 * kt * c.shear.length_squared();
         }
         e
     }

@@ -154,6 +154,38 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             "must be a finite number >= 0 (0 switches it off)",
         ));
     }
+    if let ContactLawSpec::HertzMindlin {
+        youngs_modulus_pa,
+        poisson_ratio,
+        restitution,
+    } = m.contact_law
+    {
+        positive(f, "mechanics.contact_law.youngs_modulus_pa", youngs_modulus_pa)?;
+        if !(poisson_ratio.is_finite() && (0.0..0.5).contains(&poisson_ratio)) {
+            return Err(ScenarioError::invalid(
+                f,
+                "mechanics.contact_law.poisson_ratio",
+                poisson_ratio,
+                "must lie in [0, 0.5) (soils and rocks: 0.2-0.4)",
+            ));
+        }
+        if !(restitution.is_finite() && restitution > 0.0 && restitution <= 1.0) {
+            return Err(ScenarioError::invalid(
+                f,
+                "mechanics.contact_law.restitution",
+                restitution,
+                "must lie in (0, 1] (1: elastic collisions)",
+            ));
+        }
+        if m.bond.is_some() {
+            return Err(ScenarioError::invalid(
+                f,
+                "mechanics.bond",
+                "Some(..)",
+                "contact bonds belong to the linear law: write `contact_law: Linear` or `bond: None`",
+            ));
+        }
+    }
     if let Some(b) = &m.bond {
         for (field, v) in [
             ("mechanics.bond.tensile_strength_pa", b.tensile_strength_pa),

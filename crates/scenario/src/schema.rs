@@ -155,9 +155,14 @@ impl Default for Particles {
 pub struct Mechanics {
     /// Dry density of the particles, kg/m³. Default 1600.
     pub density_kg_per_m3: f64,
-    /// Normal contact stiffness, N/m. Default 5e7.
+    /// The contact law. Default `Linear`: springs `kn_n_per_m` and `ks_n_per_m`
+    /// (PFC's linear model, the paper's). `HertzMindlin(...)`: LIGGGHTS' and EDEM's
+    /// default, with the bed rigid; `kn_n_per_m` and `ks_n_per_m` are then not used
+    /// and contact bonds are refused (they belong to the linear law).
+    pub contact_law: ContactLawSpec,
+    /// Normal contact stiffness of the linear law, N/m. Default 5e7.
     pub kn_n_per_m: f64,
-    /// Shear contact stiffness, N/m. Default 5e7.
+    /// Shear contact stiffness of the linear law, N/m. Default 5e7.
     pub ks_n_per_m: f64,
     /// Friction of the bed and walls. Default 0.5.
     pub wall_friction: f64,
@@ -176,6 +181,7 @@ impl Default for Mechanics {
     fn default() -> Self {
         Self {
             density_kg_per_m3: 1600.0,
+            contact_law: ContactLawSpec::Linear,
             kn_n_per_m: 5e7,
             ks_n_per_m: 5e7,
             wall_friction: 0.5,
@@ -185,6 +191,23 @@ impl Default for Mechanics {
             time_step_safety: 0.2,
         }
     }
+}
+
+/// The contact law of a scenario (dem-core's `ElasticLaw`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub enum ContactLawSpec {
+    /// Linear springs `mechanics.kn_n_per_m`, `mechanics.ks_n_per_m`.
+    #[default]
+    Linear,
+    /// Hertz–Mindlin (no slip) with a rigid bed.
+    HertzMindlin {
+        /// Young's modulus of the particles, Pa.
+        youngs_modulus_pa: f64,
+        /// Poisson's ratio of the particles, in [0, 0.5).
+        poisson_ratio: f64,
+        /// Coefficient of restitution of a collision, in (0, 1].
+        restitution: f64,
+    },
 }
 
 /// Contact bonds: PFC's linear contact bond (dem-core `params.rs`), with strengths as

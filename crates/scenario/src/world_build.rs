@@ -6,7 +6,7 @@
 
 use crate::error::ScenarioError;
 use crate::load::LoadedScenario;
-use crate::schema::Terrain;
+use crate::schema::{ContactLawSpec, Terrain};
 use dem_core::{
     ContactModel, DVec3, IntegrationParameters, ParticleSpec, TriMeshWall, WallId, WallMaterial,
     World,
@@ -150,8 +150,18 @@ pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
             source,
         }
     };
-    let mut model = ContactModel::linear(m.kn_n_per_m, m.ks_n_per_m);
-    model.normal_damping_ratio = 0.0;
+    let mut model = match m.contact_law {
+        ContactLawSpec::Linear => ContactModel::linear(m.kn_n_per_m, m.ks_n_per_m),
+        ContactLawSpec::HertzMindlin {
+            youngs_modulus_pa,
+            poisson_ratio,
+            restitution,
+        } => ContactModel::hertz_mindlin(dem_core::HertzMindlin {
+            youngs_modulus_pa,
+            poisson_ratio,
+            restitution,
+        }),
+    };
     model.rolling_resistance = m.rolling_resistance;
     if let Some(b) = &m.bond {
         model.bond = dem_core::BondStrength {

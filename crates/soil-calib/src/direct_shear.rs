@@ -127,7 +127,7 @@
 //! strength.) The "residual" is the post-peak value at the end of the shear, ≈ 0.8 d̄
 //! of displacement: softened, not the large-displacement residual of a ring shear.
 //!
-//! ## Measured (2 000 particles, the defaults; `cargo xtask calibrate`, 2026-12-14)
+//! ## Measured (2 000 particles, the defaults; `cargo xtask calibrate`)
 //!
 //! Mohr–Coulomb through the peaks at 50/100/200 kPa, by particle friction:
 //!
@@ -646,10 +646,7 @@ impl DirectShearSettings {
     }
 
     fn model(&self) -> ContactModel {
-        ContactModel {
-            normal_damping_ratio: self.contact_damping_ratio,
-            ..ContactModel::linear(self.kn_n_per_m, self.ks_n_per_m)
-        }
+        ContactModel::linear_damped(self.kn_n_per_m, self.ks_n_per_m, self.contact_damping_ratio)
     }
 
     fn params(&self) -> IntegrationParameters {

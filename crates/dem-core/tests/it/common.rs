@@ -1,10 +1,64 @@
 //! Small builders shared by the tests.
 
 use dem_core::{
-    ContactModel, DVec3, IntegrationParameters, ParticleSpec, TriMeshWall, WallMaterial, World,
+    ContactModel, DVec3, HertzMindlin, IntegrationParameters, ParticleSpec, TriMeshWall,
+    WallMaterial, World,
 };
 
 pub const K: f64 = 1e6;
+
+/// The Hertz–Mindlin constants of the tests: E = 10⁸ Pa, ν = 0.25, no damping.
+pub const HERTZ: HertzMindlin = HertzMindlin {
+    youngs_modulus_pa: 1e8,
+    poisson_ratio: 0.25,
+    restitution: 1.0,
+};
+
+/// The two contact laws, for tests whose analytic result does not depend on the law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Law {
+    /// Linear springs of stiffness K.
+    Linear,
+    /// Hertz–Mindlin with [`HERTZ`].
+    HertzMindlin,
+}
+
+/// Both laws.
+pub const LAWS: [Law; 2] = [Law::Linear, Law::HertzMindlin];
+
+impl Law {
+    /// The contact model (no damping, no rolling resistance).
+    pub fn model(self) -> ContactModel {
+        match self {
+            Law::Linear => ContactModel::linear(K, K),
+            Law::HertzMindlin => ContactModel::hertz_mindlin(HERTZ),
+        }
+    }
+
+    /// The overlap, m, at which a sphere of radius `r` (m) pressed on a wall by
+    /// `load_n` (N) is in equilibrium: load/K, or Hertz's (3F/(4E*√r))^{2/3} with a
+    /// rigid wall's E* = E/(1 − ν²).
+    pub fn wall_overlap_m(self, load_n: f64, r: f64) -> f64 {
+        match self {
+            Law::Linear => load_n / K,
+            Law::HertzMindlin => {
+                let nu = HERTZ.poisson_ratio;
+                let e_star = HERTZ.youngs_modulus_pa / (1.0 - nu * nu);
+                (3.0 * load_n / (4.0 * e_star * r.sqrt())).powf(2.0 / 3.0)
+            }
+        }
+    }
+}
+
+/// A world of this law without local damping, with gravity `g` (m/s²).
+pub fn world_of_law(law: Law, g: DVec3) -> World {
+    let p = IntegrationParameters {
+        gravity_m_per_s2: g,
+        local_damping: 0.0,
+        ..IntegrationParameters::default()
+    };
+    World::new(law.model(), p).unwrap()
+}
 
 pub fn material(mu: f64, zeta: f64) -> WallMaterial {
     WallMaterial {
@@ -17,8 +71,7 @@ pub fn material(mu: f64, zeta: f64) -> WallMaterial {
 
 /// A world without gravity or local damping (dynamics), stiffness K.
 pub fn dynamic_world(zeta: f64) -> World {
-    let mut m = ContactModel::linear(K, K);
-    m.normal_damping_ratio = zeta;
+    let m = ContactModel::linear_damped(K, K, zeta);
     let p = IntegrationParameters {
         gravity_m_per_s2: DVec3::ZERO,
         local_damping: 0.0,

@@ -7,18 +7,27 @@ use crate::common::*;
 use dem_core::{DVec3, Fixity, World};
 
 fn on_incline(theta_deg: f64, mu: f64, lock_rotation: bool, v0: f64) -> (World, usize) {
+    on_incline_with(Law::Linear, theta_deg, mu, lock_rotation, v0)
+}
+
+fn on_incline_with(
+    law: Law,
+    theta_deg: f64,
+    mu: f64,
+    lock_rotation: bool,
+    v0: f64,
+) -> (World, usize) {
     let g = 9.81;
     let th = theta_deg.to_radians();
-    let mut w = dynamic_world(0.0);
-    w.set_gravity(DVec3::new(g * th.sin(), 0.0, -g * th.cos()))
-        .unwrap();
+    let mut w = world_of_law(law, DVec3::new(g * th.sin(), 0.0, -g * th.cos()));
     w.add_wall(floor(20.0, material(mu, 0.0))).unwrap();
     let r = 0.1;
     let i = w
         .add_particle(sphere(DVec3::new(-15.0, 0.0, r), r, mu))
         .unwrap();
     let m = w.particles().masses()[i];
-    w.set_position(i, DVec3::new(-15.0, 0.0, r - m * g * th.cos() / K))
+    let overlap = law.wall_overlap_m(m * g * th.cos(), r);
+    w.set_position(i, DVec3::new(-15.0, 0.0, r - overlap))
         .unwrap();
     if lock_rotation {
         w.set_fixity(i, Fixity::NO_ROTATION).unwrap();
@@ -83,14 +92,30 @@ fn locked_sphere_slides_when_tan_theta_exceeds_mu_and_stays_otherwise() {
 
 #[test]
 fn free_sphere_rolls_down_at_five_sevenths_g_sin_theta() {
-    for theta in [10.0f64, 20.0] {
-        let (mut w, i) = on_incline(theta, 0.8, false, 0.0);
-        let a = 5.0 / 7.0 * 9.81 * theta.to_radians().sin();
+    for law in LAWS {
+        for theta in [10.0f64, 20.0] {
+            let (mut w, i) = on_incline_with(law, theta, 0.8, false, 0.0);
+            let a = 5.0 / 7.0 * 9.81 * theta.to_radians().sin();
+            let d = travel(&mut w, i);
+            assert!(
+                (d - 0.5 * a).abs() < 2e-3 * 0.5 * a,
+                "{law:?} θ={theta}: {d} vs {}",
+                0.5 * a
+            );
+        }
+    }
+}
+
+#[test]
+fn a_locked_hertz_sphere_slides_at_g_sin_minus_mu_cos() {
+    // Coulomb sliding does not depend on the law either (started at v₀ so the
+    // tangential spring is at its limit within a few steps).
+    let (mu, v0, g) = (0.5, 0.5, 9.81);
+    for theta in [30.0f64, 40.0] {
+        let (mut w, i) = on_incline_with(Law::HertzMindlin, theta, mu, true, v0);
+        let th = theta.to_radians();
+        let s = v0 + 0.5 * g * (th.sin() - mu * th.cos());
         let d = travel(&mut w, i);
-        assert!(
-            (d - 0.5 * a).abs() < 2e-3 * 0.5 * a,
-            "θ={theta}: {d} vs {}",
-            0.5 * a
-        );
+        assert!((d - s).abs() < 5e-4, "θ={theta}: {d} vs {s}");
     }
 }

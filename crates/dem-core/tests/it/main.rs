@@ -6,6 +6,7 @@ mod bonds;
 mod common;
 mod energy;
 mod equilibrium;
+mod hertz_mindlin;
 mod impact;
 mod incline;
 mod mesh_walls;

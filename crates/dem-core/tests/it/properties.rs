@@ -39,8 +39,7 @@ fn cloud() -> impl Strategy<Value = Vec<(DVec3, f64, DVec3)>> {
 
 fn world_of(c: &[(DVec3, f64, DVec3)], shift: DVec3) -> World {
     // Viscous damping and rolling resistance on, so that every moment term is exercised.
-    let mut m = dem_core::ContactModel::linear(K, K);
-    m.normal_damping_ratio = 0.1;
+    let mut m = dem_core::ContactModel::linear_damped(K, K, 0.1);
     m.rolling_resistance = 0.1;
     let p = dem_core::IntegrationParameters {
         gravity_m_per_s2: DVec3::ZERO,

@@ -7,9 +7,13 @@ use crate::common::*;
 use dem_core::{ContactModel, DVec3, IntegrationParameters, World};
 
 fn world(mu_r: f64, theta_deg: f64) -> (World, usize) {
+    world_with(Law::Linear, mu_r, theta_deg)
+}
+
+fn world_with(law: Law, mu_r: f64, theta_deg: f64) -> (World, usize) {
     let g = 9.81;
     let th = theta_deg.to_radians();
-    let mut m = ContactModel::linear(K, K);
+    let mut m = law.model();
     m.rolling_resistance = mu_r;
     let p = IntegrationParameters {
         gravity_m_per_s2: DVec3::new(g * th.sin(), 0.0, -g * th.cos()),
@@ -23,7 +27,8 @@ fn world(mu_r: f64, theta_deg: f64) -> (World, usize) {
         .add_particle(sphere(DVec3::new(-15.0, 0.0, r), r, 0.9))
         .unwrap();
     let mass = w.particles().masses()[i];
-    w.set_position(i, DVec3::new(-15.0, 0.0, r - mass * g * th.cos() / K))
+    let overlap = law.wall_overlap_m(mass * g * th.cos(), r);
+    w.set_position(i, DVec3::new(-15.0, 0.0, r - overlap))
         .unwrap();
     w.set_time_step(2e-5).unwrap();
     (w, i)
@@ -38,16 +43,19 @@ fn roll_at(w: &mut World, i: usize, v0: f64) {
 #[test]
 fn rolling_on_a_floor_decelerates_at_five_sevenths_mu_r_g() {
     let mu_r = 0.05;
-    let (mut w, i) = world(mu_r, 0.0);
-    roll_at(&mut w, i, 1.0);
-    w.run(50_000).unwrap(); // 1 s
-    let v = w.particles().velocities()[i].x;
-    let expect = 1.0 - 5.0 / 7.0 * mu_r * 9.81;
-    // The rolling spring reaches its limit within ~1e-6 s; what is left is O(Δt).
-    assert!((v - expect).abs() < 1e-3, "{v} vs {expect}");
-    // Still rolling without slip.
-    let slip = v - w.particles().angular_velocities()[i].y * 0.1;
-    assert!(slip.abs() < 1e-3, "slip {slip}");
+    // The rolling stiffness is k_t R̄² under either law; the limit does not depend on it.
+    for law in LAWS {
+        let (mut w, i) = world_with(law, mu_r, 0.0);
+        roll_at(&mut w, i, 1.0);
+        w.run(50_000).unwrap(); // 1 s
+        let v = w.particles().velocities()[i].x;
+        let expect = 1.0 - 5.0 / 7.0 * mu_r * 9.81;
+        // The rolling spring reaches its limit within ~1e-6 s; what is left is O(Δt).
+        assert!((v - expect).abs() < 1e-3, "{law:?}: {v} vs {expect}");
+        // Still rolling without slip.
+        let slip = v - w.particles().angular_velocities()[i].y * 0.1;
+        assert!(slip.abs() < 1e-3, "{law:?}: slip {slip}");
+    }
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! factor of safety.
 
 mod bad_input;
+mod contact_law;
 mod end_to_end;
 mod stability;
 
