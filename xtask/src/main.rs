@@ -6,7 +6,9 @@
 //! - `bench-settle --spheres FILE --steps N --threads T [--damping local|viscous]`:
 //!   drops the spheres into an open box and times two phases, printing one JSON line
 //!   per phase.
-//! - `tidy`: checks that the docs name only paths that exist.
+//! - `tidy`: checks that docs/ARCHITECTURE.md names only paths that exist, that the
+//!   dependencies between workspace packages point the way it draws them, and that
+//!   comments describe the code as it is (`tidy.rs`).
 //! - `validate-nanping`, `run-scenario`, `speed-accuracy`, `calibrate`, `fos`: see their
 //!   files.
 
@@ -57,7 +59,9 @@ fn print_help() {
          bench-settle --spheres FILE --steps N [--threads T] [--damping local|viscous]\n               \
          [--alpha 0.7] [--zeta 0.3] [--box L]\n               \
          drops the spheres into an open box; prints one JSON line per phase\n  \
-         tidy         checks that every path docs/ARCHITECTURE.md names exists\n  \
+         tidy         checks that every path docs/ARCHITECTURE.md names exists, that the\n               \
+         dependencies between workspace packages point the way it draws, and that\n               \
+         no comment names an issue, a session, a recent date or a promise\n  \
          calibrate    --lab FILE.csv [--out target/calibrate] [--particles 2000] [--grid μ,…]\n               \
          fits μ(w) on the DEM direct shear test; writes the law (RON) and a chart (SVG)\n  \
          validate-nanping [--quick] [--fos] [--out target/nanping]\n               \

@@ -1,7 +1,8 @@
 //! `settle FILE [--quick]`: builds a scenario's body, settles it (bonding first when
 //! the scenario bonds, then on the bonds alone) and prints one JSON line with the
 //! particle count, the fill's porosity, whether the ratio target was reached, the
-//! steps and the wall-clock times. Issue 2's "packs and settles in minutes" is this.
+//! steps and the wall-clock times: the measure of how long a body takes to pack and
+//! settle.
 
 use crate::Opts;
 

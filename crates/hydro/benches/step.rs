@@ -6,7 +6,7 @@
 //!
 //! `cargo bench -p hydro`
 //!
-//! Measured 2026-12-14 on the shared 2-core machine with other engineers compiling (load
+//! Measured on the shared 2-core machine with other engineers compiling (load
 //! average ~4), 113 185 edges, median of 3 runs of 400 samples (min–max of the 3 medians):
 //!
 //! | bench                  | threads | median step | edge-updates/s        |

@@ -1,4 +1,4 @@
-//! The factor of safety on the recorded states of a run (issue 6).
+//! The factor of safety on the recorded states of a run.
 //!
 //! At the times the scenario's `stability.factor_of_safety` asks for (the settled state
 //! before the rain and the last recorded state, or every recorded state), two numbers:

@@ -8,8 +8,8 @@
 //! peak and residual shear stress, and the servo's normal stress error over the
 //! shearing phase. `--curve` adds the τ–u records.
 //!
-//! Measured (2 cores shared with other engineers' builds, load average 4.6–5.6;
-//! 2026-12-14): 2 000 particles, μ = 0.5, σₙ = 100 kPa, 34 400 consolidation +
+//! Measured (2 cores shared with other engineers' builds, load average 4.6–5.6):
+//! 2 000 particles, μ = 0.5, σₙ = 100 kPa, 34 400 consolidation +
 //! 27 384 shearing steps of 4.58·10⁻⁴ s; 22.0, 16.9 and 19.7 s (median 19.7 s), about
 //! half of it the consolidation. Every run gave the same numbers (τ_peak = 88.94 kPa
 //! at u = 0.279 m, τ_peak/σₙ = 0.889, post-peak 70.9 kPa, servo within 0.46 % in every

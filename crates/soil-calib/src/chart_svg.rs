@@ -2,9 +2,9 @@
 //! and per-group points, the fitted curve, labels and R².
 //!
 //! Gu et al. (2022), sect. 2.2 step (4): "draw curves, water content as the abscissa and
-//! the friction coefficient as the ordinate". The `report` crate, which will own plots,
-//! does not exist yet; rather than pull in a plotting dependency (plotters) this writes
-//! the few SVG elements by hand. Data coordinates map linearly to the plot box:
+//! the friction coefficient as the ordinate". soil-calib sits below `report` (which draws
+//! its charts with plotters) and does not depend on a plotting library: this writes the
+//! few SVG elements by hand. Data coordinates map linearly to the plot box:
 //!
 //! ```text
 //! X(w) = x₀ + (w − w_lo)/(w_hi − w_lo)·width,   Y(μ) = y₀ + height − (μ − μ_lo)/(μ_hi − μ_lo)·height

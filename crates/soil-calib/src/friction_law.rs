@@ -336,8 +336,8 @@ pub struct TablePoint {
     pub mu: f64,
 }
 
-/// A friction law as data, as read from and written to RON. Not yet validated: call
-/// [`FrictionLawSpec::validate`].
+/// A friction law as data, as read from and written to RON, unchecked:
+/// [`FrictionLawSpec::validate`] checks it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum FrictionLawSpec {

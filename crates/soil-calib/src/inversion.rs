@@ -14,8 +14,10 @@
 //!
 //! ## The seam for the DEM
 //!
-//! τ_f comes from a [`ShearStrengthOracle`]. The DEM direct shear box (built on dem-core,
-//! later, elsewhere) implements it; tests here use analytic oracles. Each oracle call may
+//! τ_f comes from a [`ShearStrengthOracle`]. The DEM direct shear box on dem-core
+//! ([`DirectShearOracle`](crate::DirectShearOracle)) and the grid sampled from it
+//! ([`TabulatedOracle`](crate::TabulatedOracle)) implement it; tests here use analytic
+//! oracles. Each oracle call may
 //! be a full DEM run, so the root finder is economical.
 //!
 //! ## Root finder

@@ -2,8 +2,8 @@
 //!
 //! Gu et al. (2022, *Water* 14, 3663), sect. 2.2 and 3.3, model the loss of soil strength
 //! on wetting as a loss of the inter-particle friction coefficient μ, calibrated by
-//! direct shear tests and fitted as μ(w) (their eq. 10). This crate holds everything of
-//! that which does not need the DEM:
+//! direct shear tests and fitted as μ(w) (their eq. 10). This crate holds all of it, the
+//! laws and fits and the virtual direct shear test on dem-core they are calibrated on:
 //!
 //! 1. [`friction_law`] — the [`FrictionLaw`] trait a scenario calls per particle, the laws
 //!    (eq. 10, polynomial, table, constant) as RON data ([`FrictionLawSpec`]), clamping
@@ -12,8 +12,8 @@
 //! 2. [`mod@polyfit`] — least-squares polynomial fit by Householder QR, with R² and residuals.
 //! 3. [`mohr_coulomb`] — τ = c + σ·tan φ fitted over normal stresses.
 //! 4. [`lab_table`] — the lab CSV `water_content_pct,normal_stress_kpa,shear_strength_kpa`.
-//! 5. [`inversion`] — the [`ShearStrengthOracle`] seam that the DEM direct shear test will
-//!    implement, the bracketed root finder for μ, and [`calibrate`]: lab table → μ per
+//! 5. [`inversion`] — the [`ShearStrengthOracle`] seam that the DEM direct shear test
+//!    implements, the bracketed root finder for μ, and [`calibrate`]: lab table → μ per
 //!    water content → fitted law + chart data ([`fit_chart`]).
 //! 6. [`tabulated_oracle`] — τ_f(μ, σₙ) sampled once on a μ grid and interpolated, so the
 //!    DEM runs a fixed, small number of tests for all water contents.

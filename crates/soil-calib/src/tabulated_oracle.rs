@@ -13,8 +13,8 @@
 //! runs; a 10-point grid costs 30 and makes the inversion deterministic. The price is the
 //! interpolation error, |Δτ| ≤ h²/8 · max|∂²τ_f/∂μ²| for grid spacing h, i.e. an error in
 //! μ of about that over ∂τ_f/∂μ. [`TabulatedOracle::decreasing_segments`] lists where the
-//! sampled τ_f falls as μ rises, which the physics check (macroscopic φ rises with
-//! particle μ) says should not happen beyond noise.
+//! sampled τ_f falls as μ rises, which physics (macroscopic φ rises with particle μ) says
+//! should not happen beyond noise.
 
 use crate::inversion::ShearStrengthOracle;
 use serde::{Deserialize, Serialize};

@@ -1,8 +1,8 @@
 //! Property tests on random networks with random rain: water volume conserved to
 //! round-off, θ within [θr, θs], and flow from high to low total head.
 //!
-//! Tolerances: the mass balance residual is pure round-off of O(steps·ε) relative; 1e-12
-//! is the requirement. Bounds: θ is clamped exactly at θs by the overflow and held
+//! Tolerances: the mass balance residual is pure round-off of O(steps·ε) relative, held
+//! to 1e-12. Bounds: θ is clamped exactly at θs by the overflow and held
 //! ≥ θr by the outflow limiter up to one rounding of θ + Δt·net/V, so 1e-14 absolute.
 
 use glam::DVec3;

@@ -8,7 +8,7 @@
 //! reason:
 //!
 //! - φ rises with particle friction: μ = 0.2 against μ = 0.6 at 50/100/200 kPa;
-//! - the servo holds σₙ within 2 % (the figure) in every averaging window of
+//! - the servo holds σₙ within 2 % in every averaging window of
 //!   the shearing phase, after consolidation;
 //! - strength generated at a known μ and inverted on a tabulated DEM oracle comes back
 //!   within the grid spacing h: if τ_f rises with μ between the grid points around
