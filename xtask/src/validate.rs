@@ -20,24 +20,6 @@ pub(crate) fn load(name: &str, quick: bool, model: ModelVariant) -> anyhow::Resu
     Ok(l)
 }
 
-/// The recordings a run asked for: MCAP for Foxglove, a VTK series for ParaView.
-struct Recordings {
-    mcap: Option<report::McapSink>,
-    vtk: Option<report::VtkSink>,
-}
-
-impl scenario::FrameSink for Recordings {
-    fn frame(&mut self, frame: &scenario::Frame<'_>) -> std::io::Result<()> {
-        if let Some(m) = &mut self.mcap {
-            m.frame(frame)?;
-        }
-        if let Some(v) = &mut self.vtk {
-            v.frame(frame)?;
-        }
-        Ok(())
-    }
-}
-
 /// Runs a scenario, writing the recordings it asks for as `dir/stem.mcap` and
 /// `dir/stem/stem.pvd` when `dir` is given.
 pub(crate) fn run_recorded(
@@ -47,25 +29,17 @@ pub(crate) fn run_recorded(
     bar: Option<&indicatif::ProgressBar>,
 ) -> anyhow::Result<RunRecord> {
     let outputs = l.scenario.outputs;
-    let mut rec = Recordings {
-        mcap: None,
-        vtk: None,
-    };
+    let mut recs = report::Recordings::new();
     if let Some((dir, stem)) = dir {
         if outputs.mcap {
-            rec.mcap = Some(report::McapSink::create(&dir.join(format!("{stem}.mcap")))?);
+            recs.record_mcap(&dir.join(format!("{stem}.mcap")), None)?;
         }
         if outputs.vtk {
-            rec.vtk = Some(report::VtkSink::create(&dir.join(stem), stem)?);
+            recs.record_vtk(&dir.join(stem), stem)?;
         }
     }
-    let record = run_shown(l, cache, &mut rec, bar)?;
-    if let Some(m) = rec.mcap.take() {
-        m.finish()?;
-    }
-    if let Some(v) = rec.vtk.take() {
-        v.finish()?;
-    }
+    let record = run_shown(l, cache, &mut recs, bar)?;
+    recs.finish()?;
     Ok(record)
 }
 

@@ -7,41 +7,15 @@
 //!   axis;
 //! - `wall_pressure.svg` (with a wall gauge): the earth pressure on the gauge (kPa)
 //!   against time (h).
+//!
+//! The palette and the axis helpers are report's ([`report::charts`]), shared by every
+//! chart of the project.
 
 use crate::failure::Failure;
 use plotters::prelude::*;
+use report::charts::{colour, hours, padded_range, PALETTE};
 use scenario::RunRecord;
 use std::path::{Path, PathBuf};
-
-/// Colours of the sensors, in order (then repeated).
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
-
-/// (lo, hi) of finite values, padded by 10 % (at least `min_pad`); (0, 1) if none.
-fn padded_range(values: impl Iterator<Item = f64>, min_pad: f64) -> (f64, f64) {
-    let (lo, hi) = values
-        .filter(|v| v.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v), hi.max(v))
-        });
-    if lo > hi {
-        return (0.0, 1.0);
-    }
-    let pad = ((hi - lo) * 0.1).max(min_pad);
-    (lo - pad, hi + pad)
-}
-
-fn hours(rec: &RunRecord) -> Vec<f64> {
-    rec.times_s.iter().map(|t| t / 3600.0).collect()
-}
 
 fn time_range_h(rec: &RunRecord) -> f64 {
     rec.times_s.last().map_or(1.0, |t| (t / 3600.0).max(1e-3))
@@ -50,7 +24,7 @@ fn time_range_h(rec: &RunRecord) -> f64 {
 /// The water-content chart as SVG text.
 pub fn water_content_svg(rec: &RunRecord) -> Result<String, String> {
     let e = |x: DrawingAreaErrorKind<_>| x.to_string();
-    let t = hours(rec);
+    let t = hours(&rec.times_s);
     let t_end = time_range_h(rec);
     let pct = |v: &f64| v * 100.0;
     let (y0, y1) = padded_range(
@@ -111,7 +85,7 @@ pub fn water_content_svg(rec: &RunRecord) -> Result<String, String> {
                 PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1))
             });
         for (k, s) in rec.sensors.iter().enumerate() {
-            let c = PALETTE[k % PALETTE.len()];
+            let c = colour(k);
             chart
                 .draw_series(LineSeries::new(
                     t.iter().copied().zip(s.theta.iter().map(pct)),
@@ -151,7 +125,7 @@ pub fn wall_pressure_svg(rec: &RunRecord) -> Option<Result<String, String>> {
     let w = rec.wall.as_ref()?;
     let draw = || -> Result<String, String> {
         let e = |x: DrawingAreaErrorKind<_>| x.to_string();
-        let t = hours(rec);
+        let t = hours(&rec.times_s);
         let t_end = time_range_h(rec);
         let kpa: Vec<f64> = w.pressure_pa.iter().map(|p| p / 1e3).collect();
         let (y0, y1) = padded_range(kpa.iter().copied(), 1e-3);

@@ -1,8 +1,12 @@
-//! `raindem run SCENARIO.ron [--out DIR]`: runs a scenario (scenario's coupling loop)
-//! and writes its results.
+//! `raindem run SCENARIO.ron [--out DIR] [--observed FILE.csv]`: runs a scenario
+//! (scenario's coupling loop) and writes its results.
 //!
 //! Outputs: `summary.json`, `sensors.csv`, `wall.csv` ([`crate::outputs`]), the charts
-//! ([`crate::charts`]) and the recordings ([`crate::recordings`]).
+//! ([`crate::charts`]) and the recordings ([`crate::recordings`]); with `--observed`,
+//! the run beside the site's readings (report's comparison: `comparison.json`,
+//! `comparison.md`, `comparison.svg`). The observed file is read and checked before the
+//! run starts, so a bad one costs no run (exit 2); an observed name the scenario does
+//! not have is warned about then and listed as not compared.
 //!
 //! The run is judged after the outputs are written, so a failed run still leaves its
 //! evidence: a slope that did not reach equilibrium exits 1 with the interval where it
@@ -20,6 +24,8 @@ pub const AFTER_HELP: &str = concat!(
   raindem run my-slope/scenario.ron
       writes my-slope/scenario-out/{summary.json,sensors.csv,wall.csv}
   raindem run april27.ron --out results/april27
+  raindem run my-slope/scenario.ron --observed my-slope/readings.csv
+      also sets the run beside the site's readings (comparison.*)
 
 Outputs:
   summary.json  the run record: sensors' θ, wall pressure, equilibrium, water balance, timings
@@ -28,6 +34,16 @@ Outputs:
   water_content.svg, wall_pressure.svg   charts of the same
   recording.mcap                         particles for Foxglove (outputs: (mcap: true))
   vtk/<name>.pvd, vtk/<name>_NNNNN.vtp   particles for ParaView (outputs: (vtk: true))
+  comparison.json, comparison.md, comparison.svg
+                with --observed: each reading beside the run's value at its time
+                (linear between records, none outside the run), the relative error
+                (simulated − observed)/observed, gauge rises, names not matched
+
+Observed readings (--observed): a CSV in the long format, one reading a row:
+  sensor,time_s,value,unit
+  a,1800,21.5,percent
+  south wall,1800,1.31,kPa
+  units: fraction, percent (θ), Pa, kPa, pressure_unstated (a gauge of unknown unit)
 
 Ctrl-C stops after the current coupling interval and writes what was done.
 
@@ -43,6 +59,9 @@ pub struct RunArgs {
     /// Folder for the results [default: SCENARIO's folder/<SCENARIO name>-out].
     #[arg(long, short, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// The site's readings to set the run beside (CSV `sensor,time_s,value,unit`).
+    #[arg(long, value_name = "FILE.csv")]
+    pub observed: Option<PathBuf>,
 }
 
 /// The default output folder: `<stem>-out` beside the scenario.
@@ -60,6 +79,14 @@ fn default_out(scenario: &Path) -> PathBuf {
 /// Runs `raindem run`.
 pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let l = scenario::load(&a.scenario)?;
+    let observed = match &a.observed {
+        Some(path) => {
+            let o = report::CsvObservations::load(path).map_err(|e| Failure::bad(e.to_string()))?;
+            warn_unmatched(&l, &o);
+            Some(o)
+        }
+        None => None,
+    };
     let out = a.out.clone().unwrap_or_else(|| default_out(&a.scenario));
     crate::create_out_dir(&out)?;
     let s = &l.scenario;
@@ -86,10 +113,10 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         s.numerics.max_settle_steps,
         stop,
     );
-    let result = scenario::run(&l, recs.sink(), &mut |p| progress.report(p));
+    let result = scenario::run(&l, &mut recs, &mut |p| progress.report(p));
     progress.finish();
     // Complete the recordings whatever happened, so what was recorded stays readable.
-    let recorded = recs.finish();
+    let recorded = recordings::finish(recs);
     let rec = match result {
         Ok(rec) => rec,
         Err(e) => {
@@ -102,8 +129,83 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let mut written = outputs::write_tables(&rec, &out)?;
     written.extend(charts::write_charts(&rec, &out)?);
     written.extend(recorded?);
+    let comparison = observed.as_ref().map(|o| report::compare(&rec, o));
+    if let Some(c) = &comparison {
+        written.extend(outputs::write_comparison(&rec, c, &out)?);
+    }
     print_summary(&rec, &written);
+    if let Some(c) = &comparison {
+        print_comparison(c);
+    }
     judge(&l, &rec, &out)
+}
+
+/// Warns, before the run, about observed names the scenario has no sensor or gauge for.
+fn warn_unmatched(l: &LoadedScenario, o: &report::CsvObservations) {
+    use report::Observations;
+    let s = &l.scenario;
+    for series in o.series() {
+        let found = if series.quantity.is_pressure() {
+            s.wall_gauge.as_ref().is_some_and(|g| g.name == series.name)
+        } else {
+            s.sensors.iter().any(|x| x.name == series.name)
+        };
+        if !found {
+            let has = if series.quantity.is_pressure() {
+                match &s.wall_gauge {
+                    Some(g) => format!("its wall gauge is `{}`", g.name),
+                    None => "it has no wall gauge".to_string(),
+                }
+            } else {
+                format!(
+                    "its sensors: {}",
+                    s.sensors
+                        .iter()
+                        .map(|x| x.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            };
+            eprintln!(
+                "warning: {}: `{}` ({}) is not in the scenario ({has}); it is listed as not \
+                 compared",
+                shown(o.path()),
+                series.name,
+                series.quantity.label()
+            );
+        }
+    }
+}
+
+/// Prints the comparison in brief to stdout.
+fn print_comparison(c: &report::Comparison) {
+    for s in &c.series {
+        let compared = s
+            .points
+            .iter()
+            .filter(|p| p.relative_error_pct.is_some())
+            .count();
+        println!(
+            "observed {:>8}: {compared} of {} readings compared, mean |error| {}",
+            s.name,
+            s.points.len(),
+            s.mean_abs_relative_error_pct
+                .map_or("—".to_string(), |m| format!("{m:.2} %"))
+        );
+    }
+    for r in &c.rises {
+        println!(
+            "observed {}: rise error {}, rise/start error {}",
+            r.gauge,
+            r.rise_relative_error_pct
+                .map_or("—".to_string(), |e| format!("{e:+.2} %")),
+            r.rise_fraction_relative_error_pct
+                .map_or("—".to_string(), |e| format!("{e:+.2} %"))
+        );
+    }
+    for u in &c.unmatched {
+        println!("observed {}: not compared: {}", u.name, u.reason);
+    }
 }
 
 /// Prints the outcome to stdout.

@@ -2,7 +2,8 @@
 //!
 //! Subcommands (each has `--help` with examples):
 //! - [`run`](cmd_run): run a scenario, write the record, the sensor and wall CSV and the
-//!   recordings, with a progress bar; Ctrl-C stops cleanly;
+//!   recordings, with a progress bar; Ctrl-C stops cleanly; with `--observed FILE.csv`,
+//!   also the run beside the site's readings (checked before the run starts);
 //! - [`check`](cmd_check): validate a scenario without running it and say what it would
 //!   build;
 //! - [`import`](cmd_import): read and check a terrain file, write it as binary STL;
@@ -50,6 +51,7 @@ Start from a working case:
   raindem init my-slope
   raindem check my-slope/scenario.ron
   raindem run my-slope/scenario.ron --out my-slope/out
+  raindem run my-slope/scenario.ron --observed my-slope/readings.csv
 
 Bring your own terrain:
   raindem import survey.ply --unit-scale 0.001 --out bed.stl

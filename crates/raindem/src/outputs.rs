@@ -5,7 +5,10 @@
 //!   θ column (volumetric, 0..1) per sensor;
 //! - `wall.csv`: `time_s,pressure_pa,force_x_n,force_y_n,force_z_n`, when the scenario
 //!   has a wall gauge (the soil's force on the gauge's facet group, N, and the earth
-//!   pressure against its normal, Pa).
+//!   pressure against its normal, Pa);
+//! - with `--observed`, the run beside the site's readings (report's
+//!   [`report::comparison`]): `comparison.json` (the [`report::Comparison`]),
+//!   `comparison.md` (its tables) and `comparison.svg` (its chart).
 //!
 //! Each file is written whole to a temporary name and then renamed, so a reader (or a
 //! second Ctrl-C) never finds half a file.
@@ -76,14 +79,24 @@ pub fn wall_csv(rec: &RunRecord) -> Option<String> {
 }
 
 /// The files a run writes into its folder (besides `vtk/`).
-pub const RUN_FILES: [&str; 6] = [
+pub const RUN_FILES: [&str; 9] = [
     "summary.json",
     "sensors.csv",
     "wall.csv",
     "water_content.svg",
     "wall_pressure.svg",
     "recording.mcap",
+    COMPARISON_JSON,
+    COMPARISON_MD,
+    COMPARISON_SVG,
 ];
+
+/// The comparison with the observed readings (`--observed`), JSON.
+pub const COMPARISON_JSON: &str = "comparison.json";
+/// The comparison's tables, markdown.
+pub const COMPARISON_MD: &str = "comparison.md";
+/// The comparison's chart, SVG.
+pub const COMPARISON_SVG: &str = "comparison.svg";
 
 /// Removes what an earlier run left in `dir` under the names a run writes (and the VTK
 /// frames of the same scenario), so no stale file — a `wall.csv` of a scenario that
@@ -134,6 +147,31 @@ pub fn write_tables(rec: &RunRecord, dir: &Path) -> Result<Vec<PathBuf>, Failure
         written.push(path);
     }
     Ok(written)
+}
+
+/// Writes `comparison.json`, `comparison.md` and `comparison.svg` into `dir`, returning
+/// the paths written.
+pub fn write_comparison(
+    rec: &RunRecord,
+    c: &report::Comparison,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, Failure> {
+    let json = dir.join(COMPARISON_JSON);
+    write_atomically(&json, &(c.to_json() + "\n"))?;
+    let svg = dir.join(COMPARISON_SVG);
+    let partial = dir.join(format!("{COMPARISON_SVG}.partial"));
+    report::charts::comparison_chart(&partial, &[(rec, c)])
+        .map_err(|e| Failure::failed(e.to_string()))?;
+    std::fs::rename(&partial, &svg).map_err(|e| Failure::write(&svg, e))?;
+    let md = dir.join(COMPARISON_MD);
+    let page = format!(
+        "# {} / {}: observed against simulated\n\n{}",
+        rec.scenario,
+        rec.model,
+        report::markdown::comparison_section(std::slice::from_ref(c), Some(COMPARISON_SVG))
+    );
+    write_atomically(&md, &page)?;
+    Ok(vec![json, md, svg])
 }
 
 #[cfg(test)]

@@ -13,7 +13,13 @@
 //!   and strictly better in one) drawn as a red step line through filled points;
 //! - [`factor_of_safety_chart`]: the rain above, the strength-reduction FS and the
 //!   smallest infinite-slope FS below, against time;
-//! - [`infinite_slope_map_chart`]: the infinite-slope FS per plan column, in classes.
+//! - [`infinite_slope_map_chart`]: the infinite-slope FS per plan column, in classes;
+//! - [`comparison_chart`]: any run's series beside observed readings
+//!   ([`crate::comparison`]), one panel per sensor or gauge.
+//!
+//! The style every chart of the project shares lives here too: [`PALETTE`] (with
+//! [`colour`]), [`padded`] and [`padded_range`] for axis ranges, [`hours`] for time
+//! axes; the `raindem` command line draws its run charts with them.
 
 use std::path::Path;
 
@@ -21,7 +27,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use scenario::record::RunRecord;
 
+use crate::comparison::{simulated_series, Comparison, RiseComparison, SeriesComparison};
 use crate::error::ReportError;
+use crate::observations::Quantity;
 use crate::paper_data::PaperData;
 use crate::summary::rise_fraction;
 
@@ -44,8 +52,28 @@ fn write_svg(path: &Path, svg: &str) -> Result<(), ReportError> {
     std::fs::write(path, svg).map_err(|e| ReportError::io(path, e))
 }
 
-/// A range padded by 10 % on each side (at least `min_pad`), never empty.
-fn padded(lo: f64, hi: f64, min_pad: f64) -> (f64, f64) {
+/// Colours of the series, in order (then repeated): matplotlib's `tab10`.
+pub const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// The `k`-th colour of [`PALETTE`], repeating.
+pub fn colour(k: usize) -> RGBColor {
+    PALETTE[k % PALETTE.len()]
+}
+
+/// A range padded by 10 % on each side (at least `min_pad`), never empty: (0, 1) padded
+/// when `lo..hi` is not a finite range.
+pub fn padded(lo: f64, hi: f64, min_pad: f64) -> (f64, f64) {
     let (lo, hi) = if lo.is_finite() && hi.is_finite() && lo <= hi {
         (lo, hi)
     } else {
@@ -55,30 +83,30 @@ fn padded(lo: f64, hi: f64, min_pad: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Colours of the series, in order.
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
-];
+/// The [`padded`] range of the finite values.
+pub fn padded_range(values: impl IntoIterator<Item = f64>, min_pad: f64) -> (f64, f64) {
+    let (lo, hi) = values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    padded(lo, hi, min_pad)
+}
+
+/// Times in hours from times in seconds.
+pub fn hours(t_s: &[f64]) -> Vec<f64> {
+    t_s.iter().map(|s| s / 3600.0).collect()
+}
 
 /// The colour of a model: the paper's three in fixed colours, others after them.
 fn model_colour(name: &str, i: usize) -> RGBColor {
     match name {
         "proposed" => PALETTE[0],
-        "saturated_water_content" => PALETTE[1],
-        "seepage_force" => PALETTE[2],
-        _ => PALETTE[3 + i % 5],
+        "saturated_water_content" => PALETTE[2],
+        "seepage_force" => PALETTE[3],
+        _ => PALETTE[4 + i % 6],
     }
-}
-
-fn hours(t: &[f64]) -> Vec<f64> {
-    t.iter().map(|s| s / 3600.0).collect()
 }
 
 fn sensor_panel(
@@ -154,7 +182,7 @@ fn sensor_panel(
         .draw_series(std::iter::once(TriangleMarker::new(
             (t_end, row.paper_pct),
             7,
-            PALETTE[2].filled(),
+            PALETTE[3].filled(),
         )))
         .map_err(e)?;
     Ok(())
@@ -185,7 +213,7 @@ fn legend_panel(area: &Area<'_>, path: &Path) -> Result<(), ReportError> {
                 .draw(&Circle::new((35, y), 5, BLACK.filled()))
                 .map_err(e)?,
             _ => area
-                .draw(&TriangleMarker::new((35, y), 7, PALETTE[2].filled()))
+                .draw(&TriangleMarker::new((35, y), 7, PALETTE[3].filled()))
                 .map_err(e)?,
         }
         area.draw(&Text::new(label.to_string(), (60, y - 7), style.clone()))
@@ -467,16 +495,16 @@ pub fn speed_accuracy_chart(
             stair.push((x, y));
         }
         chart
-            .draw_series(LineSeries::new(stair, PALETTE[2].stroke_width(2)))
+            .draw_series(LineSeries::new(stair, PALETTE[3].stroke_width(2)))
             .map_err(e)?
             .label("Pareto front")
             .legend(|(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[2].stroke_width(2))
+                PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[3].stroke_width(2))
             });
         chart
             .draw_series(
                 front.iter().map(|&i| {
-                    Circle::new((points[i].1, points[i].2.abs()), 5, PALETTE[2].filled())
+                    Circle::new((points[i].1, points[i].2.abs()), 5, PALETTE[3].filled())
                 }),
             )
             .map_err(e)?;
@@ -562,7 +590,7 @@ pub fn factor_of_safety_chart(path: &Path, runs: &[&RunRecord]) -> Result<(), Re
             .draw()
             .map_err(e)?;
         for (i, r) in runs.iter().enumerate() {
-            let c = PALETTE[i % PALETTE.len()];
+            let c = colour(i);
             let pts: Vec<(f64, f64)> = hours(&r.times_s)
                 .into_iter()
                 .zip(r.rain_depth_m.iter().map(|d| d * 1e3))
@@ -592,7 +620,7 @@ pub fn factor_of_safety_chart(path: &Path, runs: &[&RunRecord]) -> Result<(), Re
             .label("FS = 1")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
         for (i, r) in runs.iter().enumerate() {
-            let c = PALETTE[i % PALETTE.len()];
+            let c = colour(i);
             let st = r.stability.as_ref().unwrap();
             let name = format!("{} / {}", r.scenario, r.model);
             let sr: Vec<(f64, f64)> = st
@@ -717,6 +745,236 @@ pub fn infinite_slope_map_chart(
                 .map_err(e)?;
         }
         root.present().map_err(e)?;
+    }
+    write_svg(path, &svg)
+}
+
+/// What one panel of the comparison chart shows.
+enum ComparisonPanel<'a> {
+    /// An observed series and the run's series of the same name.
+    Series(&'a SeriesComparison),
+    /// A gauge's rise with no observed series of its own (start and peak only).
+    Rise(&'a RiseComparison),
+}
+
+/// The scale of a panel's values: θ in %, pressure in kPa, or a pressure of unstated
+/// unit divided by its start (the run's by the run's start).
+#[derive(Clone, Copy)]
+enum PanelScale {
+    Percent,
+    KPa,
+    OfStart { simulated: f64, observed: f64 },
+}
+
+impl PanelScale {
+    fn of(quantity: Quantity, simulated_start: Option<f64>, observed_start: f64) -> Self {
+        match quantity {
+            Quantity::WaterContent => PanelScale::Percent,
+            Quantity::PressurePa => PanelScale::KPa,
+            Quantity::PressureUnstated => PanelScale::OfStart {
+                simulated: simulated_start.filter(|s| *s != 0.0).unwrap_or(f64::NAN),
+                observed: observed_start,
+            },
+        }
+    }
+
+    fn simulated(self, v: f64) -> f64 {
+        match self {
+            PanelScale::Percent => 100.0 * v,
+            PanelScale::KPa => v / 1e3,
+            PanelScale::OfStart { simulated, .. } => v / simulated,
+        }
+    }
+
+    fn observed(self, v: f64) -> f64 {
+        match self {
+            PanelScale::OfStart { observed, .. } => v / observed,
+            _ => self.simulated(v),
+        }
+    }
+
+    fn axis(self) -> &'static str {
+        match self {
+            PanelScale::Percent => "θ (%)",
+            PanelScale::KPa => "pressure (kPa)",
+            PanelScale::OfStart { .. } => "p / p(start)",
+        }
+    }
+}
+
+fn comparison_panel(
+    area: &Area<'_>,
+    path: &Path,
+    rec: &RunRecord,
+    panel: &ComparisonPanel<'_>,
+) -> Result<(), ReportError> {
+    let e = |x| chart_err(path, x);
+    let (name, quantity) = match panel {
+        ComparisonPanel::Series(s) => (&s.name, s.quantity),
+        ComparisonPanel::Rise(r) => (&r.gauge, r.quantity),
+    };
+    let scale = match panel {
+        ComparisonPanel::Series(s) => {
+            let first = s.points.first();
+            PanelScale::of(
+                quantity,
+                first.and_then(|p| p.simulated),
+                first.map_or(f64::NAN, |p| p.observed),
+            )
+        }
+        ComparisonPanel::Rise(r) => PanelScale::of(quantity, r.simulated_start, r.observed_start),
+    };
+    let sim: Vec<(f64, f64)> = match simulated_series(rec, name, quantity) {
+        Ok((_, times, values)) => hours(times)
+            .into_iter()
+            .zip(values.iter().map(|&v| scale.simulated(v)))
+            .filter(|(t, v)| t.is_finite() && v.is_finite())
+            .collect(),
+        Err(_) => Vec::new(),
+    };
+    let observed: Vec<(f64, f64)> = match panel {
+        ComparisonPanel::Series(s) => s
+            .points
+            .iter()
+            .map(|p| (p.time_s / 3600.0, scale.observed(p.observed)))
+            .filter(|(t, v)| t.is_finite() && v.is_finite())
+            .collect(),
+        ComparisonPanel::Rise(r) => {
+            vec![(r.start_time_s / 3600.0, scale.observed(r.observed_start))]
+        }
+    };
+    let peak = match panel {
+        ComparisonPanel::Rise(r) => Some((
+            r.start_time_s / 3600.0,
+            r.end_time_s / 3600.0,
+            scale.observed(r.observed_peak),
+        ))
+        .filter(|p| p.2.is_finite()),
+        ComparisonPanel::Series(_) => None,
+    };
+    let times = sim.iter().chain(&observed).map(|p| p.0);
+    let (t0, t1) = times.fold((0.0f64, 0.0f64), |(a, b), t| (a.min(t), b.max(t)));
+    let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
+    let (y0, y1) = padded_range(
+        sim.iter()
+            .chain(&observed)
+            .map(|p| p.1)
+            .chain(peak.map(|p| p.2)),
+        match scale {
+            PanelScale::Percent => 0.5,
+            PanelScale::KPa => 1e-3,
+            PanelScale::OfStart { .. } => 1e-4,
+        },
+    );
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            format!("{name}: {} / {}", rec.scenario, rec.model),
+            ("sans-serif", 16),
+        )
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(60)
+        .build_cartesian_2d(t0..t1 * 1.04, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (h)")
+        .y_desc(scale.axis())
+        .label_style(("sans-serif", 14))
+        .x_labels(5)
+        .y_labels(5)
+        .draw()
+        .map_err(e)?;
+    chart
+        .draw_series(LineSeries::new(sim, PALETTE[0].stroke_width(2)))
+        .map_err(e)?;
+    if let Some((a, b, v)) = peak {
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(a, v), (b, v)],
+                8,
+                5,
+                BLACK.stroke_width(2),
+            ))
+            .map_err(e)?;
+    }
+    chart
+        .draw_series(observed.iter().map(|&p| Circle::new(p, 5, BLACK.filled())))
+        .map_err(e)?;
+    Ok(())
+}
+
+fn comparison_legend(area: &Area<'_>, path: &Path) -> Result<(), ReportError> {
+    let e = |x| chart_err(path, x);
+    let style = ("sans-serif", 17).into_font();
+    area.draw(&PathElement::new(
+        vec![(20, 40), (50, 40)],
+        PALETTE[0].stroke_width(2),
+    ))
+    .map_err(e)?;
+    area.draw(&Circle::new((35, 70), 5, BLACK.filled()))
+        .map_err(e)?;
+    area.draw(&PathElement::new(
+        vec![(20, 100), (50, 100)],
+        BLACK.stroke_width(2),
+    ))
+    .map_err(e)?;
+    for (k, label) in [
+        "simulated (this run)",
+        "observed",
+        "observed peak (dashed; its time not given)",
+    ]
+    .iter()
+    .enumerate()
+    {
+        area.draw(&Text::new(
+            label.to_string(),
+            (60, 33 + 30 * k as i32),
+            style.clone(),
+        ))
+        .map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Draws the observed readings beside the runs into `path` (SVG): one panel per
+/// matched series (the run's series as a line, the observed readings as filled circles)
+/// and one per gauge rise given without a series (the observed start as a circle, the
+/// observed peak as a dashed line over its window). θ is in %, pressure in kPa, a
+/// pressure of unstated unit divided by its start (the run's by the run's own start).
+pub fn comparison_chart(
+    path: &Path,
+    runs: &[(&RunRecord, &Comparison)],
+) -> Result<(), ReportError> {
+    let mut panels: Vec<(&RunRecord, ComparisonPanel<'_>)> = Vec::new();
+    for &(rec, c) in runs {
+        panels.extend(c.series.iter().map(|s| (rec, ComparisonPanel::Series(s))));
+        panels.extend(
+            c.rises
+                .iter()
+                .filter(|r| !c.series.iter().any(|s| s.name == r.gauge))
+                .map(|r| (rec, ComparisonPanel::Rise(r))),
+        );
+    }
+    let n = panels.len() + 1; // + legend
+    let cols = n.min(4);
+    let rows = n.div_ceil(cols).max(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (375 * cols as u32, 380 * rows as u32 + 50))
+            .into_drawing_area();
+        root.fill(&WHITE).map_err(|x| chart_err(path, x))?;
+        let root = root
+            .titled("Observed against simulated", ("sans-serif", 22))
+            .map_err(|x| chart_err(path, x))?;
+        let areas = root.split_evenly((rows, cols));
+        for ((rec, panel), area) in panels.iter().zip(&areas) {
+            comparison_panel(area, path, rec, panel)?;
+        }
+        if let Some(area) = areas.get(panels.len()) {
+            comparison_legend(area, path)?;
+        }
+        root.present().map_err(|x| chart_err(path, x))?;
     }
     write_svg(path, &svg)
 }

@@ -2,7 +2,13 @@
 //! SVG charts, and recordings of a run for Foxglove (MCAP) and ParaView (VTK).
 //!
 //! - [`paper_data`]: Table 2 and Table 3 of Gu et al. (2022) from `data/nanping/*.csv`;
-//! - [`summary`]: [`build_summary`], the `summary.json` structure of issue 4 (relative
+//! - [`observations`]: the [`Observations`] seam, a site's monitored sensors and gauges,
+//!   with the Nanping tables ([`NanpingObservations`]) and a user's CSV
+//!   ([`observed_csv`], [`CsvObservations`]) as its two implementations;
+//! - [`comparison`]: [`compare`], any run beside any observations (the simulated value
+//!   at each observed time, the paper's relative errors, gauge rises, what matched
+//!   nothing);
+//! - [`summary`]: [`build_summary`], the `summary.json` structure (relative
 //!   errors as the paper defines them, the wall-pressure rise as a fraction of its start);
 //! - [`tables`]: Table 2, Table 3, water balance, equilibrium and timings as text and
 //!   markdown;
@@ -13,7 +19,8 @@
 //! - [`mcap_sink`]: [`McapSink`], a [`scenario::FrameSink`] writing `foxglove.PointCloud`
 //!   messages on `/particles` into an MCAP file (Foxglove);
 //! - [`vtk_sink`]: [`VtkSink`], a [`scenario::FrameSink`] writing one `.vtp` per frame
-//!   and a `.pvd` series (ParaView).
+//!   and a `.pvd` series (ParaView);
+//! - [`recordings`]: [`Recordings`], both sinks as the one sink a run is given.
 //!
 //! # Use from the xtask
 //!
@@ -33,28 +40,45 @@
 //! ```
 //!
 //! [`write_validation`] writes, in `out_dir`: `summary.json` ([`Summary`]),
-//! `report.md`, `water_content.svg` and `wall_pressure.svg`; the report links every
+//! `report.md`, `water_content.svg`, `wall_pressure.svg` and `observed.svg` (the runs
+//! beside the tables as observations, [`Summary::comparisons`]); the report links every
 //! `*.mcap` and `*.pvd` it finds in `out_dir` and its immediate subdirectories (and the
 //! run records, `*.json` in `out_dir`), so write the recordings there first. [`charts::speed_accuracy_chart`] draws the
 //! speed-versus-accuracy study.
+//!
+//! Any run beside a user's readings:
+//!
+//! ```no_run
+//! # fn main() -> Result<(), report::ReportError> {
+//! # let rec: scenario::RunRecord = todo!();
+//! let observed = report::CsvObservations::load(std::path::Path::new("readings.csv"))?;
+//! let comparison = report::compare(&rec, &observed);
+//! report::charts::comparison_chart(std::path::Path::new("observed.svg"), &[(&rec, &comparison)])?;
+//! print!("{}", report::markdown::comparison_section(&[comparison], Some("observed.svg")));
+//! # Ok(()) }
+//! ```
 //!
 //! Recordings are sinks passed to the run; finish them after it:
 //!
 //! ```no_run
 //! # fn main() -> Result<(), report::ReportError> {
-//! let mut mcap = report::McapSink::create(std::path::Path::new("target/nanping/april.mcap"))?;
-//! let mut vtk = report::VtkSink::create(std::path::Path::new("target/nanping/vtk"), "april")?;
-//! // … scenario::run(…, &mut mcap, …) calls `FrameSink::frame` once per coupling interval …
-//! mcap.finish()?;
-//! let pvd = vtk.finish()?; // target/nanping/vtk/april.pvd
+//! let mut recs = report::Recordings::new();
+//! recs.record_mcap(std::path::Path::new("target/nanping/april.mcap"), None)?;
+//! recs.record_vtk(std::path::Path::new("target/nanping/vtk"), "april")?;
+//! // … scenario::run(…, &mut recs, …) calls `FrameSink::frame` once per coupling interval …
+//! let written = recs.finish()?; // april.mcap, vtk/april.pvd
 //! # Ok(()) }
 //! ```
 
 pub mod charts;
+pub mod comparison;
 pub mod error;
 pub mod markdown;
 pub mod mcap_sink;
+pub mod observations;
+pub mod observed_csv;
 pub mod paper_data;
+pub mod recordings;
 pub mod summary;
 pub mod tables;
 pub mod vtk_sink;
@@ -63,9 +87,13 @@ use std::path::Path;
 
 use scenario::record::RunRecord;
 
-pub use error::ReportError;
+pub use comparison::{compare, Comparison};
+pub use error::{ObservedError, ReportError};
 pub use mcap_sink::McapSink;
+pub use observations::{NanpingObservations, Observations, Quantity, Unit};
+pub use observed_csv::CsvObservations;
 pub use paper_data::PaperData;
+pub use recordings::Recordings;
 pub use summary::{build_summary, Summary};
 pub use vtk_sink::VtkSink;
 
@@ -79,13 +107,17 @@ pub const FACTOR_OF_SAFETY_SVG: &str = "factor_of_safety.svg";
 /// File name of the infinite-slope map written by [`write_validation`] when a run
 /// computed the FS.
 pub const INFINITE_SLOPE_SVG: &str = "infinite_slope_fs.svg";
+/// File name of the chart of the runs beside the tables as observations, written by
+/// [`write_validation`].
+pub const OBSERVED_SVG: &str = "observed.svg";
 /// File name of the summary written by [`write_validation`].
 pub const SUMMARY_JSON: &str = "summary.json";
 /// File name of the report written by [`write_validation`].
 pub const REPORT_MD: &str = "report.md";
 
-/// Builds the summary and writes `summary.json`, `report.md`, `water_content.svg` and
-/// `wall_pressure.svg` into `out_dir` (created if missing); returns the summary. When a
+/// Builds the summary and writes `summary.json`, `report.md`, `water_content.svg`,
+/// `wall_pressure.svg` and `observed.svg` into `out_dir` (created if missing); returns
+/// the summary. When a
 /// run computed the factor of safety, also `factor_of_safety.svg` and
 /// `infinite_slope_fs.svg` (the last map of the first run that has one).
 ///
@@ -119,6 +151,13 @@ pub fn write_validation(
         },
     ];
     let runs: Vec<&RunRecord> = std::iter::once(april).chain(may).collect();
+    let compared: Vec<(&RunRecord, &Comparison)> =
+        runs.iter().copied().zip(&summary.comparisons).collect();
+    charts::comparison_chart(&out_dir.join(OBSERVED_SVG), &compared)?;
+    charts.push(markdown::Link {
+        label: "The runs beside Table 2 and Table 3 as observations".into(),
+        path: OBSERVED_SVG.into(),
+    });
     if runs.iter().any(|r| r.stability.is_some()) {
         charts::factor_of_safety_chart(&out_dir.join(FACTOR_OF_SAFETY_SVG), &runs)?;
         charts.push(markdown::Link {

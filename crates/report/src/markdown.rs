@@ -1,10 +1,13 @@
 //! `report.md`: what is reconstructed or assumed (first, before any number), then
 //! Table 2 and Table 3 beside the paper's own simulated values, the water balance,
-//! equilibrium, the timings per stage, the charts and the recordings.
+//! equilibrium, the timings per stage, the runs beside the tables as observations
+//! ([`comparison_section`], also the page `raindem run --observed` writes), the charts
+//! and the recordings.
 //!
 //! The errors are written as measured: this module formats the [`Summary`], it never
 //! filters or rounds a comparison towards the paper.
 
+use crate::comparison::Comparison;
 use crate::summary::Summary;
 use crate::tables;
 use scenario::body::MOVING_LOOSE_FRACTION;
@@ -158,6 +161,11 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
 
     fs_section(&mut md, summary);
 
+    if !summary.comparisons.is_empty() {
+        md.push('\n');
+        md.push_str(&comparison_section(&summary.comparisons, None));
+    }
+
     md.push_str("\n## Timings per stage\n\n");
     md.push_str(
         "Wall-clock seconds. The dem stages (neighbours, contacts, forces, integration) are \
@@ -239,4 +247,82 @@ fn fs_section(md: &mut String, summary: &Summary) {
             ));
         }
     }
+}
+
+/// `## Observed against simulated`: the readings and gauge rises of each comparison,
+/// what matched nothing and why, and the chart when one is given (a path relative to
+/// the page).
+pub fn comparison_section(comparisons: &[Comparison], chart: Option<&str>) -> String {
+    let mut md = String::from("## Observed against simulated\n\n");
+    let Some(first) = comparisons.first() else {
+        md.push_str("(no observations were given)\n");
+        return md;
+    };
+    md.push_str(&format!("How: {}.\n\n", first.method));
+    let mut sources: Vec<&str> = Vec::new();
+    for c in comparisons {
+        if !sources.contains(&c.source.as_str()) {
+            sources.push(&c.source);
+        }
+    }
+    for s in sources {
+        md.push_str(&format!("- Observations: {s}\n"));
+    }
+    md.push('\n');
+    if comparisons.iter().any(|c| !c.series.is_empty()) {
+        md.push_str("### Readings\n\n");
+        md.push_str(&tables::comparison_readings(comparisons).to_markdown());
+        md.push('\n');
+        for c in comparisons {
+            for s in &c.series {
+                if let Some(m) = s.mean_abs_relative_error_pct {
+                    md.push_str(&format!(
+                        "- {} / {}, `{}`: mean |error| {m:.2} %\n",
+                        c.scenario, c.model, s.name
+                    ));
+                }
+            }
+        }
+        md.push('\n');
+    }
+    if comparisons.iter().any(|c| !c.rises.is_empty()) {
+        md.push_str("### Gauge rises\n\n");
+        md.push_str(&tables::comparison_rises(comparisons).to_markdown());
+        md.push('\n');
+        for c in comparisons {
+            for r in &c.rises {
+                if let Some(n) = &r.note {
+                    md.push_str(&format!(
+                        "- {} / {}, `{}`: {n}\n",
+                        c.scenario, c.model, r.gauge
+                    ));
+                }
+            }
+        }
+        md.push('\n');
+    }
+    let unmatched: Vec<String> = comparisons
+        .iter()
+        .flat_map(|c| {
+            c.unmatched.iter().map(move |u| {
+                format!(
+                    "- `{}` ({}), in {} / {}: {}\n",
+                    u.name,
+                    u.quantity.label(),
+                    c.scenario,
+                    c.model,
+                    u.reason
+                )
+            })
+        })
+        .collect();
+    if !unmatched.is_empty() {
+        md.push_str("### Observed but not compared\n\n");
+        md.push_str(&unmatched.concat());
+        md.push('\n');
+    }
+    if let Some(path) = chart {
+        md.push_str(&format!("![Observed against simulated]({path})\n\n"));
+    }
+    md
 }

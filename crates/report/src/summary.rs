@@ -1,4 +1,4 @@
-//! The `summary.json` of issue 4: the runs set beside the paper's Table 2 and Table 3.
+//! `summary.json`: the runs set beside the paper's Table 2 and Table 3.
 //!
 //! **Water content (Table 2).** For each monitoring point k the April run's sensor
 //! named k (the digits of its name) gives `simulated_pct = 100 θ_k(t_end)`, θ at the
@@ -21,6 +21,11 @@
 //! its models it is given beside (`paper.difference_relative_error_pct`) with the same
 //! fraction measure (`paper.rise_relative_error_pct`).
 //!
+//! **The same runs as observations.** [`Summary::comparisons`] sets the April run beside
+//! Table 2 and Fig. 4 and each May run beside Table 3 through the generic comparison of
+//! [`crate::comparison`] ([`NanpingObservations`]); its rise-fraction error of a May
+//! run is the `rise_relative_error_pct` above, reached by the same formulas.
+//!
 //! **Undefined values.** A division by a zero (or non-finite) reference, an empty
 //! series, a record with no wall, or a missing sensor gives `null` in the JSON and a line
 //! in `notes` saying why; never NaN.
@@ -28,7 +33,9 @@
 use scenario::record::{MassBalanceRecord, RelaxRecord, RunRecord, Timings};
 use serde::{Deserialize, Serialize};
 
+use crate::comparison::{compare, Comparison};
 use crate::error::ReportError;
+use crate::observations::NanpingObservations;
 use crate::paper_data::{table2_printed_error_pct, table3_printed_error_pct, PaperData};
 
 /// The model names of the paper's Table 3, in its order.
@@ -175,7 +182,7 @@ pub struct EarthPressure {
     pub models: Vec<ModelPressure>,
 }
 
-/// The water balance of the April run, m³ (the shape issue 4 asks for).
+/// The water balance of the April run, m³.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MassBalance {
     /// Rain that fell on the body, m³.
@@ -367,6 +374,12 @@ pub struct Summary {
     pub runs: Vec<RunSummary>,
     /// Why a value is `null`, one line each.
     pub notes: Vec<String>,
+    /// The runs beside the paper's tables taken as observations
+    /// ([`crate::comparison`]): the April run against Table 2 and Fig. 4
+    /// ([`NanpingObservations::table2`]), each May run against Table 3
+    /// ([`NanpingObservations::table3`]).
+    #[serde(default)]
+    pub comparisons: Vec<Comparison>,
 }
 
 /// The sensor of a record matching monitoring point `point`: the one whose name's
@@ -559,6 +572,10 @@ pub fn build_summary(
     let equilibrium_reached = runs.iter().all(|r| r.equilibrium_reached);
     let failed_runs = runs.iter().filter(|r| r.failure.is_some()).count();
 
+    let table3 = NanpingObservations::table3(paper);
+    let mut comparisons = vec![compare(april, &NanpingObservations::table2(paper))];
+    comparisons.extend(may.iter().map(|r| compare(r, &table3)));
+
     Ok(Summary {
         particles: april.particles,
         wall_seconds,
@@ -573,6 +590,7 @@ pub fn build_summary(
         failed_runs,
         runs,
         notes,
+        comparisons,
     })
 }
 

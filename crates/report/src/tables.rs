@@ -1,10 +1,14 @@
 //! Table 2, Table 3, the water balance and the timings as text (aligned columns, for
-//! the terminal) and as markdown (for `report.md`), from a [`Summary`].
+//! the terminal) and as markdown (for `report.md`), from a [`Summary`]; the readings
+//! and gauge rises of any [`Comparison`] ([`comparison_readings`],
+//! [`comparison_rises`]).
 //!
 //! Undefined values (see [`crate::summary`]) are written `—`. Errors are signed,
 //! (simulated − field)/field × 100 %; the paper's printed errors are magnitudes and are
 //! shown as printed in their own column.
 
+use crate::comparison::Comparison;
+use crate::observations::Quantity;
 use crate::summary::{ModelPressure, Summary};
 
 /// Column headers and cell rows of a table.
@@ -322,6 +326,111 @@ pub fn timings(summary: &Summary) -> Table {
             row
         })
         .collect();
+    Table {
+        headers: headers.iter().map(|s| s.to_string()).collect(),
+        rows,
+    }
+}
+
+/// A comparison value in the quantity's display unit: θ in %, Pa, or as read when the
+/// unit is not stated.
+fn quantity_cell(q: Quantity, v: Option<f64>) -> String {
+    match q {
+        Quantity::WaterContent => cell(v.map(|x| 100.0 * x), 2),
+        Quantity::PressurePa => cell(v, 1),
+        Quantity::PressureUnstated => cell(v, 5),
+    }
+}
+
+/// The display unit of a quantity's values in [`comparison_readings`].
+fn quantity_unit(q: Quantity) -> &'static str {
+    match q {
+        Quantity::WaterContent => "θ %",
+        Quantity::PressurePa => "Pa",
+        Quantity::PressureUnstated => "not stated",
+    }
+}
+
+/// Every observed reading beside the run: time, observed, simulated (θ in %, pressure
+/// in Pa; the simulated value of a gauge of unstated unit in Pa) and the signed error.
+pub fn comparison_readings(comparisons: &[Comparison]) -> Table {
+    let headers = [
+        "run",
+        "series",
+        "unit",
+        "t (h)",
+        "observed",
+        "simulated",
+        "error %",
+        "note",
+    ];
+    let mut rows = Vec::new();
+    for c in comparisons {
+        for s in &c.series {
+            for p in &s.points {
+                let sim_q = match s.quantity {
+                    Quantity::PressureUnstated => Quantity::PressurePa,
+                    q => q,
+                };
+                rows.push(vec![
+                    format!("{} / {}", c.scenario, c.model),
+                    s.name.clone(),
+                    quantity_unit(s.quantity).to_string(),
+                    cell(Some(p.time_s / 3600.0), 3),
+                    quantity_cell(s.quantity, Some(p.observed)),
+                    quantity_cell(sim_q, p.simulated),
+                    signed_cell(p.relative_error_pct, 2),
+                    p.note.clone().unwrap_or_default(),
+                ]);
+            }
+        }
+    }
+    Table {
+        headers: headers.iter().map(|s| s.to_string()).collect(),
+        rows,
+    }
+}
+
+/// Every gauge rise beside the run's: start, peak and rise observed and simulated (Pa),
+/// the paper's error on the rise and the error on the rise as a fraction of the start.
+pub fn comparison_rises(comparisons: &[Comparison]) -> Table {
+    let headers = [
+        "run",
+        "gauge",
+        "observed unit",
+        "window (h)",
+        "observed start",
+        "observed peak",
+        "observed rise / start %",
+        "simulated start Pa",
+        "simulated peak Pa",
+        "simulated rise / start %",
+        "error on rise %",
+        "error on rise/start %",
+    ];
+    let mut rows = Vec::new();
+    for c in comparisons {
+        for r in &c.rises {
+            rows.push(vec![
+                format!("{} / {}", c.scenario, c.model),
+                r.gauge.clone(),
+                quantity_unit(r.quantity).to_string(),
+                format!(
+                    "{:.3}–{:.3}",
+                    r.start_time_s / 3600.0,
+                    r.end_time_s / 3600.0
+                ),
+                quantity_cell(r.quantity, Some(r.observed_start)),
+                quantity_cell(r.quantity, Some(r.observed_peak)),
+                cell(r.observed_rise_fraction.map(|f| 100.0 * f), 4),
+                cell(r.simulated_start, 1),
+                cell(r.simulated_peak, 1),
+                cell(r.simulated_rise_fraction.map(|f| 100.0 * f), 4),
+                signed_cell(r.rise_relative_error_pct, 2),
+                signed_cell(r.rise_fraction_relative_error_pct, 2),
+            ]);
+        }
+    }
     Table {
         headers: headers.iter().map(|s| s.to_string()).collect(),
         rows,

@@ -6,6 +6,7 @@ mod calibrate;
 mod check;
 mod help;
 mod import;
+mod observed;
 mod init;
 mod run;
 

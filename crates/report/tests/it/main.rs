@@ -5,6 +5,7 @@ mod charts;
 mod fixtures;
 mod markdown;
 mod mcap;
+mod observed;
 mod nanping_quick;
 mod paper_data;
 mod stability;
