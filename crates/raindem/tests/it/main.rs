@@ -1,14 +1,14 @@
-//! Integration tests of the `raindem` binary: every subcommand run as a process on the
-//! example that `raindem init` writes (tiny and fast), including the bad-input cases,
-//! with the exit code and the message checked.
+//! Integration tests of the `raindem` binary, one subcommand at a time: `--help`,
+//! `import`, `calibrate` and `run --observed` run as a process on the example that
+//! `raindem init` writes (tiny and fast), including their bad-input cases, with the exit
+//! code and the message checked. The new user's path `init` → `check` → `run` is in the
+//! workspace's end-to-end tests (`tests/tests/it/`), which run the binary cargo builds
+//! for these.
 
 mod calibrate;
-mod check;
 mod help;
 mod import;
 mod observed;
-mod init;
-mod run;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -61,27 +61,4 @@ pub fn example(name: &str) -> PathBuf {
     let dir = scratch(name);
     assert_code(&raindem([Path::new("init"), &dir, Path::new("--force")]), 0);
     dir
-}
-
-/// Replaces `old` (which must occur once) by `new` in `path`.
-#[track_caller]
-pub fn edit(path: &Path, old: &str, new: &str) {
-    let text = std::fs::read_to_string(path).unwrap();
-    assert_eq!(
-        text.matches(old).count(),
-        1,
-        "`{old}` in {}",
-        path.display()
-    );
-    std::fs::write(path, text.replacen(old, new, 1)).unwrap();
-}
-
-/// 1-based line of the first occurrence of `needle` in `path`.
-pub fn line_of(path: &Path, needle: &str) -> usize {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .position(|l| l.contains(needle))
-        .expect("needle present")
-        + 1
 }

@@ -6,7 +6,6 @@ mod fixtures;
 mod markdown;
 mod mcap;
 mod observed;
-mod nanping_quick;
 mod paper_data;
 mod stability;
 mod summary;

@@ -9,7 +9,7 @@ use scenario::schema::ModelVariant;
 use std::path::PathBuf;
 
 fn data_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/nanping")
+    crate::repo_root().join("data/nanping")
 }
 
 #[test]

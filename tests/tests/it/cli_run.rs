@@ -3,7 +3,7 @@
 
 use crate::*;
 use std::io::{BufRead, BufReader};
-use std::process::Stdio;
+use std::process::{Command, Stdio};
 
 #[test]
 fn run_writes_the_record_the_tables_the_charts_and_the_recordings() {
@@ -13,6 +13,8 @@ fn run_writes_the_record_the_tables_the_charts_and_the_recordings() {
         "outputs: (mcap: false, vtk: false)",
         "outputs: (mcap: true, vtk: true)",
     );
+    // The new user's path: `init` (in `example`), `check`, then `run`.
+    assert_code(&raindem([Path::new("check"), &dir.join("scenario.ron")]), 0);
     let out_dir = dir.join("results");
     // Results of an earlier run under the same names are replaced, others kept.
     std::fs::create_dir_all(out_dir.join("vtk")).unwrap();
@@ -108,7 +110,7 @@ fn ctrl_c_stops_the_run_and_keeps_what_was_done() {
         "coupling_interval_s: 600.0",
         "coupling_interval_s: 60.0",
     );
-    let mut child = Command::new(env!("CARGO_BIN_EXE_raindem"))
+    let mut child = Command::new(raindem_exe())
         .arg("run")
         .arg(&file)
         .stdout(Stdio::piped())
