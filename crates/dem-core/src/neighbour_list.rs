@@ -11,10 +11,11 @@
 //! are carried the same way; a bonded pair that leaves the list (apart by more than
 //! the skin) loses its bond.
 //!
-//! The grid has cells of edge 2·r_max + s, so every partner of i lies in the 27
-//! cells around i's cell. The grid is dense over the particles' bounding box; if that
-//! box is so sparse that the cell count would exceed 8·N + 4096, the cell edge is
-//! enlarged until it does not (more candidates, still linear memory).
+//! The grid (`geometry`'s `CellGrid`, filled by counting sort) has cells of edge
+//! 2·r_max + s, so every partner of i lies in the 27 cells around i's cell. The grid
+//! is dense over the particles' bounding box; if that box is so sparse that the cell
+//! count would exceed 8·N + 4096, the cell edge is enlarged until it does not (more
+//! candidates, still linear memory).
 //!
 //! The particle index range is cut into *chunks* of about equal work for the
 //! parallel force loop. The cut depends only on the list, never on the number of
@@ -22,6 +23,7 @@
 
 use crate::team::Team;
 use crate::wall::TriMeshWall;
+use geometry::{CellGrid, GridShape};
 use glam::DVec3;
 
 /// Particles per block when rows are built in parallel.
@@ -90,7 +92,7 @@ impl NeighbourList {
         bonds: bool,
     ) {
         let n = pos.len();
-        let grid = CellGrid::new(pos, radius, skin);
+        let grid = cell_grid(pos, radius, skin);
         let old = std::mem::take(self);
         let mut blocks: Vec<Option<Block>> = (0..n.div_ceil(BUILD_BLOCK)).map(|_| None).collect();
         team.for_each_mut(&mut blocks, |b, slot| {
@@ -173,7 +175,7 @@ fn build_block(
     radius: &[f64],
     walls: &[TriMeshWall],
     skin: f64,
-    grid: &CellGrid,
+    grid: &CellGrid<3>,
     old: &NeighbourList,
     carry: Carry,
 ) -> Block {
@@ -198,7 +200,7 @@ fn build_block(
         let row0 = b.j.len();
         let pi = pos[i];
         let ri = radius[i];
-        grid.for_each_near(pi, |j| {
+        grid.for_each_near(pi.to_array(), |j| {
             if j > i {
                 let reach = ri + radius[j] + skin;
                 if (pos[j] - pi).length_squared() < reach * reach {
@@ -280,93 +282,33 @@ fn cut_chunks(start: &[u32], wall_start: &[u32]) -> (Vec<u32>, Vec<u16>) {
     (bounds, chunk_of)
 }
 
-/// A dense cell grid over the particles' bounding box, filled by counting sort.
-struct CellGrid {
-    origin: DVec3,
-    inv_h: f64,
-    dims: [usize; 3],
-    cell_start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl CellGrid {
-    fn new(pos: &[DVec3], radius: &[f64], skin: f64) -> Self {
-        let n = pos.len();
-        let r_max = radius.iter().copied().fold(0.0, f64::max);
-        let (mut lo, mut hi) = (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN));
-        for p in pos {
-            lo = lo.min(*p);
-            hi = hi.max(*p);
-        }
-        if n == 0 {
-            lo = DVec3::ZERO;
-            hi = DVec3::ZERO;
-        }
-        let mut h = (2.0 * r_max + skin).max(1e-12);
-        let cap = 8 * n + 4096;
-        let dims_for = |h: f64| {
-            let e = (hi - lo) / h;
-            [e.x as usize + 1, e.y as usize + 1, e.z as usize + 1]
-        };
-        let mut dims = dims_for(h);
-        while dims.iter().map(|&d| d as u128).product::<u128>() > cap as u128 {
-            h *= 1.5;
-            dims = dims_for(h);
-        }
-        let inv_h = 1.0 / h;
-        let cells = dims[0] * dims[1] * dims[2];
-        let cell_of = |p: DVec3| {
-            let c = (p - lo) * inv_h;
-            let ix = (c.x as usize).min(dims[0] - 1);
-            let iy = (c.y as usize).min(dims[1] - 1);
-            let iz = (c.z as usize).min(dims[2] - 1);
-            (iz * dims[1] + iy) * dims[0] + ix
-        };
-        let mut cell_start = vec![0u32; cells + 1];
-        let ids: Vec<usize> = pos.iter().map(|&p| cell_of(p)).collect();
-        for &c in &ids {
-            cell_start[c + 1] += 1;
-        }
-        for c in 0..cells {
-            cell_start[c + 1] += cell_start[c];
-        }
-        let mut fill = cell_start.clone();
-        let mut items = vec![0u32; n];
-        for (i, &c) in ids.iter().enumerate() {
-            items[fill[c] as usize] = i as u32;
-            fill[c] += 1;
-        }
-        Self {
-            origin: lo,
-            inv_h,
-            dims,
-            cell_start,
-            items,
-        }
+/// The cell grid of a rebuild: cells of edge 2·r_max + s over the particles' bounding
+/// box, enlarged by factors of 1.5 until there are at most 8·N + 4096 cells, holding
+/// the particle indices by counting sort.
+fn cell_grid(pos: &[DVec3], radius: &[f64], skin: f64) -> CellGrid<3> {
+    let n = pos.len();
+    let r_max = radius.iter().copied().fold(0.0, f64::max);
+    let (mut lo, mut hi) = (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN));
+    for p in pos {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
     }
-
-    /// Calls `f(j)` for every particle in the 27 cells around `p`'s cell.
-    #[inline]
-    fn for_each_near(&self, p: DVec3, mut f: impl FnMut(usize)) {
-        let c = (p - self.origin) * self.inv_h;
-        let ci = [c.x as isize, c.y as isize, c.z as isize];
-        let [dx, dy, dz] = self.dims;
-        let range =
-            |k: isize, d: usize| (k - 1).max(0) as usize..=((k + 1).min(d as isize - 1)) as usize;
-        for iz in range(ci[2], dz) {
-            for iy in range(ci[1], dy) {
-                let row = (iz * dy + iy) * dx;
-                let xr = range(ci[0], dx);
-                let (a, b) = (
-                    self.cell_start[row + xr.start()] as usize,
-                    self.cell_start[row + xr.end() + 1] as usize,
-                );
-                for &j in &self.items[a..b] {
-                    f(j as usize);
-                }
-            }
-        }
+    if n == 0 {
+        lo = DVec3::ZERO;
+        hi = DVec3::ZERO;
     }
+    let (lo, hi) = (lo.to_array(), hi.to_array());
+    let mut h = (2.0 * r_max + skin).max(1e-12);
+    let cap = 8 * n + 4096;
+    let mut dims = GridShape::dims_covering(lo, hi, h);
+    while dims.iter().map(|&d| d as u128).product::<u128>() > cap as u128 {
+        h *= 1.5;
+        dims = GridShape::dims_covering(lo, hi, h);
+    }
+    CellGrid::with_points(
+        GridShape::new(lo, h, dims),
+        pos.iter().map(|p| p.to_array()),
+    )
 }
 
 #[cfg(test)]

@@ -27,6 +27,7 @@
 //! scenario weighs it), and tan φ' is either fixed or the friction law's μ at the base
 //! θ (eq. 10 was fitted to direct shear tests, so it is the soil's tan φ'(w)).
 
+use geometry::GridShape;
 use glam::{DVec2, DVec3};
 use terrain_import::height_field::PlanIndex;
 use terrain_import::mesh::GROUP_BED;
@@ -260,13 +261,8 @@ impl ColumnGrid {
 
     /// The cell of a plan point, if inside the grid.
     fn cell_of(&self, p: DVec3) -> Option<usize> {
-        let u = ((p.x - self.origin_m.x) / self.cell_m).floor();
-        let v = ((p.y - self.origin_m.y) / self.cell_m).floor();
-        if u >= 0.0 && v >= 0.0 && (u as usize) < self.nx && (v as usize) < self.ny {
-            Some(v as usize * self.nx + u as usize)
-        } else {
-            None
-        }
+        let shape = GridShape::new(self.origin_m.to_array(), self.cell_m, [self.nx, self.ny]);
+        shape.cell_within([p.x, p.y]).map(|c| shape.index(c))
     }
 
     /// The FS map of one water field.

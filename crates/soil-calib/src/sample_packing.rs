@@ -4,7 +4,7 @@
 //! 0.25–0.40 m. The sample is built without overlaps, then compacted by the servo platen
 //! (`direct_shear.rs`):
 //!
-//! 1. radii rᵢ uniform in [r_min, r_max] from a seeded SplitMix64 stream;
+//! 1. radii rᵢ uniform in [r_min, r_max] from a seeded [`SplitMix64`] stream;
 //! 2. centres on a face-centred cubic lattice of nearest-neighbour spacing
 //!    s = 2·r_max·(1 + g), g = [`LATTICE_GAP`]: the points (s/√2)·(i, j, k) with
 //!    i + j + k even, layer by layer from the floor up, inside the box's plan L × W;
@@ -26,37 +26,13 @@
 //! for uniform radii, with φ_est = [`ESTIMATED_SOLID_FRACTION`].
 
 use dem_core::DVec3;
+use geometry::SplitMix64;
 
 /// Relative gap g between the largest spheres on the lattice.
 pub const LATTICE_GAP: f64 = 0.02;
 /// Solid fraction assumed when sizing the box (a frictionless polydisperse sphere
 /// packing compacts to about 0.62–0.64; the actual value is measured and reported).
 pub const ESTIMATED_SOLID_FRACTION: f64 = 0.62;
-
-/// SplitMix64 (Steele, Lea & Flood 2014): tiny, seedable, and written out so the
-/// sequence never changes with a dependency's version.
-#[derive(Debug, Clone)]
-pub(crate) struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub(crate) fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [lo, hi).
-    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-}
 
 /// Mean sphere volume for radii uniform in [r_min, r_max], m³.
 pub(crate) fn mean_sphere_volume_m3(r_min_m: f64, r_max_m: f64) -> f64 {

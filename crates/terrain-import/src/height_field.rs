@@ -15,65 +15,17 @@
 //! interpolates bilinearly; it is the fast, approximate surface used while relaxing a
 //! sphere packing (the final acceptance uses exact distances).
 
+use geometry::{closest_point_on_triangle, CellGrid, GridShape};
 use glam::{DVec2, DVec3};
 
 use crate::mesh::{TriMesh, GROUP_BED};
 
-/// A uniform plan grid of triangle buckets over a mesh.
+/// A uniform plan grid of triangle buckets over a mesh: each triangle listed in every
+/// cell its plan bounding box touches.
 #[derive(Clone, Debug)]
 pub struct PlanIndex {
     mesh: TriMesh,
-    origin: DVec2,
-    cell_m: f64,
-    nx: usize,
-    ny: usize,
-    /// Bucket k holds `items[start[k]..start[k + 1]]`.
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-/// The closest point to `p` on triangle (a, b, c) (Ericson, Real-Time Collision
-/// Detection, 5.1.5).
-pub fn closest_point_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
-    let ab = b - a;
-    let ac = c - a;
-    let ap = p - a;
-    let d1 = ab.dot(ap);
-    let d2 = ac.dot(ap);
-    if d1 <= 0.0 && d2 <= 0.0 {
-        return a;
-    }
-    let bp = p - b;
-    let d3 = ab.dot(bp);
-    let d4 = ac.dot(bp);
-    if d3 >= 0.0 && d4 <= d3 {
-        return b;
-    }
-    let vc = d1 * d4 - d3 * d2;
-    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-        let v = d1 / (d1 - d3);
-        return a + ab * v;
-    }
-    let cp = p - c;
-    let d5 = ab.dot(cp);
-    let d6 = ac.dot(cp);
-    if d6 >= 0.0 && d5 <= d6 {
-        return c;
-    }
-    let vb = d5 * d2 - d1 * d6;
-    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-        let w = d2 / (d2 - d6);
-        return a + ac * w;
-    }
-    let va = d3 * d6 - d5 * d4;
-    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return b + (c - b) * w;
-    }
-    let denom = 1.0 / (va + vb + vc);
-    let v = vb * denom;
-    let w = vc * denom;
-    a + ab * v + ac * w
+    grid: CellGrid<2>,
 }
 
 impl PlanIndex {
@@ -88,50 +40,17 @@ impl PlanIndex {
         } else {
             extent / 64.0
         };
-        let nx = ((hi.x - lo.x) / cell_m).floor() as usize + 1;
-        let ny = ((hi.y - lo.y) / cell_m).floor() as usize + 1;
-        let origin = lo.truncate();
-        let cell_of = |x: f64, y: f64| -> (usize, usize) {
-            let i = (((x - origin.x) / cell_m).floor().max(0.0) as usize).min(nx - 1);
-            let j = (((y - origin.y) / cell_m).floor().max(0.0) as usize).min(ny - 1);
-            (i, j)
-        };
-        let mut count = vec![0u32; nx * ny + 1];
-        let mut ranges = Vec::with_capacity(mesh.triangles.len());
-        for t in 0..mesh.triangles.len() {
+        let shape = GridShape::covering(lo.truncate().to_array(), hi.truncate().to_array(), cell_m);
+        let plan_boxes = (0..mesh.triangles.len()).map(|t| {
             let [a, b, c] = mesh.corners(t);
-            let (i0, j0) = cell_of(a.x.min(b.x).min(c.x), a.y.min(b.y).min(c.y));
-            let (i1, j1) = cell_of(a.x.max(b.x).max(c.x), a.y.max(b.y).max(c.y));
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    count[j * nx + i + 1] += 1;
-                }
-            }
-            ranges.push((i0, j0, i1, j1));
-        }
-        for k in 1..count.len() {
-            count[k] += count[k - 1];
-        }
-        let start = count.clone();
-        let mut fill = count;
-        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
-        for (t, &(i0, j0, i1, j1)) in ranges.iter().enumerate() {
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let k = j * nx + i;
-                    items[fill[k] as usize] = t as u32;
-                    fill[k] += 1;
-                }
-            }
-        }
+            (
+                [a.x.min(b.x).min(c.x), a.y.min(b.y).min(c.y)],
+                [a.x.max(b.x).max(c.x), a.y.max(b.y).max(c.y)],
+            )
+        });
         PlanIndex {
             mesh: mesh.clone(),
-            origin,
-            cell_m,
-            nx,
-            ny,
-            start,
-            items,
+            grid: CellGrid::with_boxes(shape, plan_boxes),
         }
     }
 
@@ -140,49 +59,13 @@ impl PlanIndex {
         &self.mesh
     }
 
-    fn bucket(&self, i: usize, j: usize) -> &[u32] {
-        let k = j * self.nx + i;
-        &self.items[self.start[k] as usize..self.start[k + 1] as usize]
-    }
-
-    fn cell_range(
-        &self,
-        x0: f64,
-        x1: f64,
-        y0: f64,
-        y1: f64,
-    ) -> Option<(usize, usize, usize, usize)> {
-        let fi = |x: f64| (x - self.origin.x) / self.cell_m;
-        let fj = |y: f64| (y - self.origin.y) / self.cell_m;
-        let (a, b, c, d) = (
-            fi(x0).floor(),
-            fi(x1).floor(),
-            fj(y0).floor(),
-            fj(y1).floor(),
-        );
-        if !(a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()) {
-            return None;
-        }
-        if b < 0.0 || d < 0.0 || a > (self.nx - 1) as f64 || c > (self.ny - 1) as f64 {
-            return None;
-        }
-        let clamp = |v: f64, n: usize| (v.max(0.0) as usize).min(n - 1);
-        Some((
-            clamp(a, self.nx),
-            clamp(c, self.ny),
-            clamp(b, self.nx),
-            clamp(d, self.ny),
-        ))
-    }
-
     /// The highest point of the surface on the vertical line through (x, y), and the
     /// triangle it lies on; `None` where no triangle covers (x, y) in plan. Ties go
     /// to the lowest triangle index.
     pub fn top_surface(&self, x: f64, y: f64) -> Option<(f64, usize)> {
-        let (i, j, _, _) = self.cell_range(x, x, y, y)?;
         let p = DVec2::new(x, y);
         let mut best: Option<(f64, usize)> = None;
-        for &t in self.bucket(i, j) {
+        for &t in self.grid.items_at([x, y]) {
             let [a, b, c] = self.mesh.corners(t as usize);
             if let Some(z) = vertical_hit(p, a, b, c) {
                 let better = match best {
@@ -200,42 +83,41 @@ impl PlanIndex {
     /// The nearest point to `p` on the triangles within `reach_m` in plan of `p`, and
     /// its distance (ties to the lowest triangle index).
     pub fn nearest_within(&self, p: DVec3, reach_m: f64) -> Option<(DVec3, f64)> {
-        let (i0, j0, i1, j1) =
-            self.cell_range(p.x - reach_m, p.x + reach_m, p.y - reach_m, p.y + reach_m)?;
-        let mut best: Option<(DVec3, f64, u32)> = None;
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                for &t in self.bucket(i, j) {
-                    let [a, b, c] = self.mesh.corners(t as usize);
-                    let q = closest_point_on_triangle(p, a, b, c);
-                    let d = (q - p).length();
-                    if best.is_none_or(|(_, bd, bt)| d < bd || (d == bd && t < bt)) {
-                        best = Some((q, d, t));
-                    }
-                }
+        let (lo, hi) = self.plan_cells_within(p, reach_m)?;
+        let mut best: Option<(DVec3, f64, usize)> = None;
+        self.grid.for_each_in(lo, hi, |t| {
+            let [a, b, c] = self.mesh.corners(t);
+            let (q, _) = closest_point_on_triangle(p, a, b, c);
+            let d = (q - p).length();
+            if best.is_none_or(|(_, bd, bt)| d < bd || (d == bd && t < bt)) {
+                best = Some((q, d, t));
             }
-        }
+        });
         best.map(|(q, d, _)| (q, d))
     }
 
     /// The distance from `p` to the nearest triangle within `reach_m` in plan of `p`
     /// (exact point–triangle distance), or `None` if no triangle is that close in plan.
     pub fn distance_within(&self, p: DVec3, reach_m: f64) -> Option<f64> {
-        let (i0, j0, i1, j1) =
-            self.cell_range(p.x - reach_m, p.x + reach_m, p.y - reach_m, p.y + reach_m)?;
+        let (lo, hi) = self.plan_cells_within(p, reach_m)?;
         let mut best: Option<f64> = None;
-        for j in j0..=j1 {
-            for i in i0..=i1 {
-                for &t in self.bucket(i, j) {
-                    let [a, b, c] = self.mesh.corners(t as usize);
-                    let d = (closest_point_on_triangle(p, a, b, c) - p).length();
-                    if best.is_none_or(|b| d < b) {
-                        best = Some(d);
-                    }
-                }
+        self.grid.for_each_in(lo, hi, |t| {
+            let [a, b, c] = self.mesh.corners(t);
+            let d = (closest_point_on_triangle(p, a, b, c).0 - p).length();
+            if best.is_none_or(|b| d < b) {
+                best = Some(d);
             }
-        }
+        });
         best
+    }
+
+    /// The block of cells within `reach_m` of `p` in plan; `None` when it misses the
+    /// grid.
+    fn plan_cells_within(&self, p: DVec3, reach_m: f64) -> Option<([usize; 2], [usize; 2])> {
+        self.grid.shape().cell_range(
+            [p.x - reach_m, p.y - reach_m],
+            [p.x + reach_m, p.y + reach_m],
+        )
     }
 }
 

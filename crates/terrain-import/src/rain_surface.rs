@@ -31,6 +31,7 @@
 
 use std::collections::BTreeMap;
 
+use geometry::{CellGrid, GridShape};
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
@@ -94,99 +95,25 @@ impl RainCatchment {
     }
 }
 
-/// Spheres bucketed in plan.
-struct PlanBuckets {
-    origin: DVec2,
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl PlanBuckets {
-    fn new(centers: &[DVec3], radii: &[f64], cell: f64) -> PlanBuckets {
-        let mut lo = DVec2::splat(f64::INFINITY);
-        let mut hi = DVec2::splat(f64::NEG_INFINITY);
-        for (c, r) in centers.iter().zip(radii) {
-            lo = lo.min(c.truncate() - DVec2::splat(*r));
-            hi = hi.max(c.truncate() + DVec2::splat(*r));
-        }
-        if centers.is_empty() {
-            lo = DVec2::ZERO;
-            hi = DVec2::ZERO;
-        }
-        let nx = ((hi.x - lo.x) / cell).floor() as usize + 1;
-        let ny = ((hi.y - lo.y) / cell).floor() as usize + 1;
-        let range = |c: DVec3, r: f64| {
-            let f =
-                |v: f64, o: f64, n: usize| (((v - o) / cell).floor().max(0.0) as usize).min(n - 1);
-            (
-                f(c.x - r, lo.x, nx),
-                f(c.y - r, lo.y, ny),
-                f(c.x + r, lo.x, nx),
-                f(c.y + r, lo.y, ny),
-            )
-        };
-        let mut count = vec![0u32; nx * ny + 1];
-        for (c, r) in centers.iter().zip(radii) {
-            let (i0, j0, i1, j1) = range(*c, *r);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    count[j * nx + i + 1] += 1;
-                }
-            }
-        }
-        for k in 1..count.len() {
-            count[k] += count[k - 1];
-        }
-        let start = count.clone();
-        let mut fill = count;
-        let mut items = vec![0u32; *start.last().unwrap_or(&0) as usize];
-        for (s, (c, r)) in centers.iter().zip(radii).enumerate() {
-            let (i0, j0, i1, j1) = range(*c, *r);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let k = j * nx + i;
-                    items[fill[k] as usize] = s as u32;
-                    fill[k] += 1;
-                }
-            }
-        }
-        PlanBuckets {
-            origin: lo,
-            cell,
-            nx,
-            ny,
-            start,
-            items,
-        }
+/// Spheres bucketed in plan: cells of side `cell` from the low corner of all the
+/// discs' bounding squares, each sphere listed in every cell its square touches.
+fn plan_buckets(centers: &[DVec3], radii: &[f64], cell: f64) -> CellGrid<2> {
+    let mut lo = DVec2::splat(f64::INFINITY);
+    let mut hi = DVec2::splat(f64::NEG_INFINITY);
+    for (c, r) in centers.iter().zip(radii) {
+        lo = lo.min(c.truncate() - DVec2::splat(*r));
+        hi = hi.max(c.truncate() + DVec2::splat(*r));
     }
-
-    /// Bucket coordinates of (x, y) (may lie outside the grid).
-    fn cell_of(&self, x: f64, y: f64) -> (i64, i64) {
-        let u = ((x - self.origin.x) / self.cell).floor();
-        let v = ((y - self.origin.y) / self.cell).floor();
-        // Saturating casts: NaN and huge values land outside the grid.
-        (
-            u.clamp(-1.0, self.nx as f64) as i64,
-            v.clamp(-1.0, self.ny as f64) as i64,
-        )
+    if centers.is_empty() {
+        lo = DVec2::ZERO;
+        hi = DVec2::ZERO;
     }
-
-    /// The spheres of bucket (i, j); empty outside the grid.
-    fn bucket(&self, i: i64, j: i64) -> &[u32] {
-        if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
-            return &[];
-        }
-        let k = j as usize * self.nx + i as usize;
-        &self.items[self.start[k] as usize..self.start[k + 1] as usize]
-    }
-
-    fn at(&self, x: f64, y: f64) -> &[u32] {
-        let (i, j) = self.cell_of(x, y);
-        self.bucket(i, j)
-    }
+    let shape = GridShape::covering(lo.to_array(), hi.to_array(), cell);
+    let squares = centers
+        .iter()
+        .zip(radii)
+        .map(|(c, &r)| ([c.x - r, c.y - r], [c.x + r, c.y + r]));
+    CellGrid::with_boxes(shape, squares)
 }
 
 fn check_spheres(centers: &[DVec3], radii: &[f64]) -> Result<f64, ImportError> {
@@ -274,7 +201,7 @@ pub fn rain_catchment(
     // The last row/column of cells may stick out of the rectangle; the rectangle
     // reported is the one actually covered.
     let hi = lo + DVec2::new(nx as f64 * h, ny as f64 * h);
-    let buckets = PlanBuckets::new(centers, radii, 2.0 * r_max.max(h));
+    let buckets = plan_buckets(centers, radii, 2.0 * r_max.max(h));
     let bed_index = (!bed.triangles.is_empty()).then(|| PlanIndex::new(bed, 2.0));
     let n = centers.len();
     // Hit codes: particle index, or n + group for bare bed, or u32::MAX for a miss.
@@ -295,7 +222,7 @@ pub fn rain_catchment(
                 for i in 0..nx {
                     let x = lo.x + (i as f64 + 0.5) * h;
                     let mut best: Option<(f64, u32)> = None;
-                    for &s in buckets.at(x, y) {
+                    for &s in buckets.items_at([x, y]) {
                         let c = centers[s as usize];
                         let r = radii[s as usize];
                         let d2 = (x - c.x) * (x - c.x) + (y - c.y) * (y - c.y);
@@ -404,29 +331,23 @@ pub fn contact_count_surface(
     // Plan buckets of side ≥ both search reaches; points as zero-radius discs.
     let reach = plan_r.max(2.0 * r_max + gap);
     let zeros = vec![0.0; centers.len()];
-    let buckets = PlanBuckets::new(centers, &zeros, reach);
+    let buckets = plan_buckets(centers, &zeros, reach);
     let out = (0..centers.len())
         .into_par_iter()
         .map(|i| {
             let c = centers[i];
             let mut contacts = 0;
             let mut top = c.z + radii[i];
-            let (ci, cj) = buckets.cell_of(c.x, c.y);
-            for dj in -1i64..=1 {
-                for di in -1i64..=1 {
-                    for &j in buckets.bucket(ci + di, cj + dj) {
-                        let j = j as usize;
-                        let q = centers[j];
-                        let plan = (q.truncate() - c.truncate()).length();
-                        if plan <= plan_r {
-                            top = top.max(q.z + radii[j]);
-                        }
-                        if j != i && (q - c).length() <= radii[i] + radii[j] + gap {
-                            contacts += 1;
-                        }
-                    }
+            buckets.for_each_near([c.x, c.y], |j| {
+                let q = centers[j];
+                let plan = (q.truncate() - c.truncate()).length();
+                if plan <= plan_r {
+                    top = top.max(q.z + radii[j]);
                 }
-            }
+                if j != i && (q - c).length() <= radii[i] + radii[j] + gap {
+                    contacts += 1;
+                }
+            });
             contacts < params.max_contacts && c.z + radii[i] >= top - depth
         })
         .collect();

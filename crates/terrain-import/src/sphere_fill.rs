@@ -31,6 +31,7 @@
 //! filled reaches that far above the ground (for a loose fill that settles into the
 //! body), and V is that region's volume.
 
+use geometry::{CellGrid, GridShape, SplitMix64};
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
@@ -38,7 +39,6 @@ use crate::error::ImportError;
 use crate::height_field::{volume_between_m3, HeightRaster, PlanIndex};
 use crate::mesh::{TriMesh, GROUP_BED};
 use crate::nanping::mean_sphere_volume_m3;
-use crate::rng::SplitMix64;
 
 /// Sweeps between two prunings of jammed spheres (see [`fill_body`]).
 pub const PRUNE_EVERY: usize = 10;
@@ -143,77 +143,6 @@ pub struct FillReport {
     pub solid_volume_m3: f64,
     /// 1 − solid / fill volume.
     pub porosity: f64,
-}
-
-/// A dense 3D cell grid of sphere indices (counting sort by cell).
-struct CellGrid {
-    origin: DVec3,
-    cell: f64,
-    dims: [usize; 3],
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl CellGrid {
-    fn new(origin: DVec3, extent: DVec3, cell: f64) -> CellGrid {
-        let dims = [0, 1, 2].map(|k| ((extent[k] / cell).ceil() as usize).max(1));
-        CellGrid {
-            origin,
-            cell,
-            dims,
-            start: Vec::new(),
-            items: Vec::new(),
-        }
-    }
-
-    fn coord(&self, p: DVec3) -> [usize; 3] {
-        [0, 1, 2].map(|k| {
-            (((p[k] - self.origin[k]) / self.cell).floor().max(0.0) as usize).min(self.dims[k] - 1)
-        })
-    }
-
-    fn id(&self, c: [usize; 3]) -> usize {
-        (c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0]
-    }
-
-    fn rebuild(&mut self, centers: &[DVec3]) {
-        let n_cells = self.dims[0] * self.dims[1] * self.dims[2];
-        self.start.clear();
-        self.start.resize(n_cells + 1, 0);
-        let ids: Vec<usize> = centers.iter().map(|&p| self.id(self.coord(p))).collect();
-        for &id in &ids {
-            self.start[id + 1] += 1;
-        }
-        for k in 1..=n_cells {
-            self.start[k] += self.start[k - 1];
-        }
-        let mut fill = self.start.clone();
-        self.items.clear();
-        self.items.resize(centers.len(), 0);
-        for (i, &id) in ids.iter().enumerate() {
-            self.items[fill[id] as usize] = i as u32;
-            fill[id] += 1;
-        }
-    }
-
-    /// Calls `f` for every sphere index in the 27 cells around `p`.
-    fn for_neighbours(&self, p: DVec3, mut f: impl FnMut(usize)) {
-        let c = self.coord(p);
-        for dz in -1i64..=1 {
-            for dy in -1i64..=1 {
-                for dx in -1i64..=1 {
-                    let q = [c[0] as i64 + dx, c[1] as i64 + dy, c[2] as i64 + dz];
-                    if (0..3).any(|k| q[k] < 0 || q[k] >= self.dims[k] as i64) {
-                        continue;
-                    }
-                    let id = self.id([q[0] as usize, q[1] as usize, q[2] as usize]);
-                    for &j in &self.items[self.start[id] as usize..self.start[id + 1] as usize] {
-                        f(j as usize);
-                    }
-                }
-            }
-        }
-    }
 }
 
 fn check_params(p: &FillParams) -> Result<(), ImportError> {
@@ -389,7 +318,10 @@ pub fn fill_body(
     let origin = DVec3::new(lo2.x, lo2.y, zlo);
     let extent = DVec3::new(hi2.x - lo2.x, hi2.y - lo2.y, zhi - zlo);
     let gap = params.gap_m;
-    let mut grid = CellGrid::new(origin, extent, 2.0 * b + gap);
+    // A dense cell grid of sphere centres over the body's box.
+    let cell = 2.0 * b + gap;
+    let dims = [0, 1, 2].map(|k| ((extent[k] / cell).ceil() as usize).max(1));
+    let mut grid = CellGrid::new(GridShape::new(origin.to_array(), cell, dims));
     let mut scale = 0.6;
     let mut sweeps = 0;
     let mut max_overlap = f64::INFINITY;
@@ -409,7 +341,7 @@ pub fn fill_body(
         }
         sweeps += 1;
         scale = (scale * 1.02f64).min(1.0);
-        grid.rebuild(&centers);
+        grid.fill_points(centers.iter().map(|c| c.to_array()));
         let s = scale;
         let moves: Vec<(DVec3, f64)> = (0..centers.len())
             .into_par_iter()
@@ -418,7 +350,7 @@ pub fn fill_body(
                 let ri = radii[i] * s;
                 let mut d = DVec3::ZERO;
                 let mut worst: f64 = 0.0;
-                grid.for_neighbours(p, |j| {
+                grid.for_each_near(p.to_array(), |j| {
                     if j == i {
                         return;
                     }
@@ -521,7 +453,7 @@ pub fn fill_body(
     }
 
     // 4. Exact final check, in index order.
-    grid.rebuild(&centers);
+    grid.fill_points(centers.iter().map(|c| c.to_array()));
     let m = centers.len();
     let mut kept = vec![false; m];
     let mut out = SpherePacking::default();
@@ -539,7 +471,7 @@ pub fn fill_body(
         let clear_of = |idx: &PlanIndex| idx.distance_within(p, r).is_none_or(|d| d >= r);
         let mut ok = inside_plan && between && clear_of(&full_bed) && clear_of(&ground_index);
         if ok {
-            grid.for_neighbours(p, |j| {
+            grid.for_each_near(p.to_array(), |j| {
                 if kept[j] && (centers[j] - p).length() < radii[j] + r {
                     ok = false;
                 }
