@@ -6,6 +6,8 @@
 use crate::error::ScenarioError;
 use crate::schema::*;
 use std::path::{Path, PathBuf};
+use terrain_import::nanping::{NanpingResolution, NanpingSlope};
+use terrain_import::{ImportOptions, TerrainFiles, TerrainSource, UpAxis};
 
 /// A scenario with where it came from.
 #[derive(Debug, Clone)]
@@ -114,6 +116,41 @@ pub fn hyetograph(l: &LoadedScenario) -> Result<hydro::Hyetograph, ScenarioError
                 source,
             })?;
             hydro::Hyetograph::from_csv_str(&text, &path.display().to_string()).map_err(hydro_err)
+        }
+    }
+}
+
+/// The slope the scenario's `terrain` section names: its two files read and checked
+/// (paths relative to the scenario file), or the Nanping slope generated.
+pub fn terrain_source(l: &LoadedScenario) -> Result<Box<dyn TerrainSource>, ScenarioError> {
+    match &l.scenario.terrain {
+        Terrain::Nanping { quick } => {
+            let res = if *quick {
+                NanpingResolution::quick()
+            } else {
+                NanpingResolution::full()
+            };
+            Ok(Box::new(NanpingSlope::generate(res)))
+        }
+        Terrain::Files {
+            bed,
+            ground,
+            unit_scale_m,
+            y_up,
+            stl_groups,
+        } => {
+            let opts = ImportOptions {
+                unit_scale_m: *unit_scale_m,
+                up_axis: if *y_up { UpAxis::Y } else { UpAxis::Z },
+                stl_attribute_is_group: *stl_groups,
+            };
+            let files = TerrainFiles::load(&l.resolve(bed), &l.resolve(ground), &opts).map_err(
+                |source| ScenarioError::Terrain {
+                    file: l.file.clone(),
+                    source: Box::new(source),
+                },
+            )?;
+            Ok(Box::new(files))
         }
     }
 }

@@ -1,20 +1,21 @@
 //! Assembling a world: terrain → bed wall and gauge → sphere fill → dem-core world.
 //!
-//! Only this crate turns files into a world (the architecture's rule). The bed mesh
-//! keeps its facet groups as one dem-core wall with groups, so the gauge is a group
-//! force. Particle masses start dry (ρ_dry·V_s); the coupling adds water weight.
+//! Only this crate turns files into a world (the architecture's rule). The slope comes
+//! from any [`TerrainSource`] (the scenario's files or the Nanping generator, chosen by
+//! [`crate::load::terrain_source`]); its bed keeps its facet groups as one dem-core
+//! wall with groups, so the gauge is a group force. Particle masses start dry
+//! (ρ_dry·V_s); the coupling adds water weight.
 
 use crate::error::ScenarioError;
 use crate::load::LoadedScenario;
-use crate::schema::{ContactLawSpec, Terrain};
+use crate::schema::ContactLawSpec;
 use dem_core::{
     ContactModel, DVec3, IntegrationParameters, ParticleSpec, TriMeshWall, WallId, WallMaterial,
     World,
 };
 use std::time::Instant;
-use terrain_import::nanping::{NanpingResolution, NanpingSlope};
 use terrain_import::sphere_fill::{fill_body, FillParams, FillReport};
-use terrain_import::{import, ImportOptions, TriMesh, UpAxis};
+use terrain_import::{FacetGroup, TerrainSource, TriMesh};
 
 /// The terrain meshes (metres, Z up).
 #[derive(Debug, Clone)]
@@ -25,61 +26,6 @@ pub struct TerrainMeshes {
     pub ground: TriMesh,
     /// What was assumed or repaired, in words.
     pub notes: Vec<String>,
-}
-
-/// Reads or generates the terrain.
-pub fn terrain(l: &LoadedScenario) -> Result<TerrainMeshes, ScenarioError> {
-    let file = l.file.clone();
-    match &l.scenario.terrain {
-        Terrain::Nanping { quick } => {
-            let res = if *quick {
-                NanpingResolution::quick()
-            } else {
-                NanpingResolution::full()
-            };
-            let slope = NanpingSlope::generate(res);
-            Ok(TerrainMeshes {
-                bed: slope.bed,
-                ground: slope.ground,
-                notes: vec![format!(
-                    "terrain: the Nanping slope is reconstructed from the paper's description \
-                     (terrain-import nanping.rs, {} variant), not the surveyed drone mesh",
-                    if *quick { "quick" } else { "full" }
-                )],
-            })
-        }
-        Terrain::Files {
-            bed,
-            ground,
-            unit_scale_m,
-            y_up,
-            stl_groups,
-        } => {
-            let opts = ImportOptions {
-                unit_scale_m: *unit_scale_m,
-                up_axis: if *y_up { UpAxis::Y } else { UpAxis::Z },
-                stl_attribute_is_group: *stl_groups,
-            };
-            let mut notes = Vec::new();
-            let mut read = |p: &std::path::Path| {
-                let path = l.resolve(p);
-                import(&path, &opts)
-                    .map(|imp| {
-                        for line in imp.report.summary() {
-                            notes.push(format!("{}: repaired: {line}", path.display()));
-                        }
-                        imp.mesh
-                    })
-                    .map_err(|source| ScenarioError::Terrain {
-                        file: file.clone(),
-                        source: Box::new(source),
-                    })
-            };
-            let bed = read(bed)?;
-            let ground = read(ground)?;
-            Ok(TerrainMeshes { bed, ground, notes })
-        }
-    }
 }
 
 /// The gauge: a facet group of the bed wall.
@@ -112,12 +58,31 @@ pub struct Built {
     pub build_s: f64,
 }
 
-/// Builds the world of a scenario: terrain, fill, particles and walls.
+/// Builds the world of a scenario on the slope its `terrain` section names
+/// ([`crate::load::terrain_source`]): terrain, fill, particles and walls.
 pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
+    let t0 = Instant::now();
+    let source = crate::load::terrain_source(l)?;
+    let mut built = build_on(l, source)?;
+    built.build_s = t0.elapsed().as_secs_f64();
+    Ok(built)
+}
+
+/// Builds the world of a scenario on the slope `source` (the scenario's `terrain`
+/// section is not read): fill, particles, the bed wall and the gauge. The source's
+/// meshes end up in [`Built::terrain`].
+///
+/// The source is a boxed trait object because the scenario picks it at run time, and
+/// it is taken by value so its meshes move into the result. It is asked for its bed
+/// and ground a handful of times per build, so the dynamic dispatch is nothing next
+/// to the fill.
+pub fn build_on(
+    l: &LoadedScenario,
+    source: Box<dyn TerrainSource>,
+) -> Result<Built, ScenarioError> {
     let t0 = Instant::now();
     let s = &l.scenario;
     let f = &l.file;
-    let terrain = terrain(l)?;
     let p = &s.particles;
     let params = FillParams {
         radius_min_m: p.radius_min_m,
@@ -126,7 +91,7 @@ pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
         seed: p.seed,
         ..FillParams::default()
     };
-    let (packing, fill) = fill_body(&terrain.bed, &terrain.ground, &params).map_err(|source| {
+    let (packing, fill) = fill_body(source.bed(), source.ground(), &params).map_err(|source| {
         ScenarioError::Terrain {
             file: f.clone(),
             source: Box::new(source),
@@ -193,7 +158,9 @@ pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
         friction: m.wall_friction,
         normal_damping_ratio: 0.0,
     };
-    let bed = &terrain.bed;
+    // The wall welds its own copy of the bed; the bed itself stays in `Built::terrain`
+    // for the rain surface, the gauge and the stability columns.
+    let bed = source.bed();
     let wall = TriMeshWall::new(
         "bed",
         bed.vertices.clone(),
@@ -209,30 +176,11 @@ pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
         .map_err(dem("mechanics.time_step_safety"))?;
     let gauge = match &s.wall_gauge {
         None => None,
-        Some(g) => {
-            let tris = bed.triangles_in_group(g.group);
-            if tris.is_empty() {
-                return Err(ScenarioError::invalid(
-                    f,
-                    "wall_gauge.group",
-                    g.group,
-                    "no facet of the bed mesh is in this group; check the mesh's groups (Nanping: 1 is the wall's soil side)",
-                ));
-            }
-            let mut n = DVec3::ZERO;
-            let mut area = 0.0;
-            for &t in &tris {
-                n += bed.area_normal(t);
-                area += bed.triangle_area_m2(t);
-            }
-            Some(Gauge {
-                wall: bed_wall,
-                group: g.group,
-                area_m2: area,
-                normal: n.normalize_or_zero(),
-            })
-        }
+        Some(g) => Some(gauge(f, bed, &source.facet_groups(), g.group, bed_wall)?),
     };
+    let notes = source.notes();
+    let (bed, ground) = source.into_meshes();
+    let terrain = TerrainMeshes { bed, ground, notes };
     Ok(Built {
         world,
         bed_wall,
@@ -240,5 +188,40 @@ pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
         gauge,
         fill,
         build_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// The gauge on facet group `group` of the bed: its area and area-weighted normal.
+fn gauge(
+    f: &str,
+    bed: &TriMesh,
+    groups: &[FacetGroup],
+    group: u32,
+    wall: WallId,
+) -> Result<Gauge, ScenarioError> {
+    let tris = bed.triangles_in_group(group);
+    if tris.is_empty() {
+        let have: Vec<String> = groups.iter().map(FacetGroup::to_string).collect();
+        return Err(ScenarioError::invalid(
+            f,
+            "wall_gauge.group",
+            group,
+            format!(
+                "no facet of the bed mesh is in this group; the bed's groups are {}",
+                have.join(", ")
+            ),
+        ));
+    }
+    let mut n = DVec3::ZERO;
+    let mut area = 0.0;
+    for &t in &tris {
+        n += bed.area_normal(t);
+        area += bed.triangle_area_m2(t);
+    }
+    Ok(Gauge {
+        wall,
+        group,
+        area_m2: area,
+        normal: n.normalize_or_zero(),
     })
 }

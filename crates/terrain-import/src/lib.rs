@@ -6,6 +6,9 @@
 //!   safely repaired, with a [`RepairReport`] of what was changed;
 //! - [`nanping::NanpingSlope`]: the deterministic reconstruction of the paper's
 //!   Nanping slope (bed, retaining wall, road, ground surface);
+//! - [`terrain_source::TerrainSource`]: what a slope gives a scenario (bed, ground,
+//!   facet groups), implemented by [`terrain_source::TerrainFiles`] (a bed and a
+//!   ground file) and by the Nanping slope;
 //! - [`sphere_fill::fill_body`]: non-overlapping spheres between a bed and a ground
 //!   surface, ready to be settled by dem-core;
 //! - [`rain_surface::rain_catchment`]: the true rain surface by vertical ray casting
@@ -26,7 +29,9 @@ pub mod rain_surface;
 pub mod rng;
 pub mod sphere_fill;
 pub mod stl;
+pub mod terrain_source;
 
 pub use error::ImportError;
 pub use mesh::{import, import_bytes, ImportOptions, Imported, MeshFormat, TriMesh, UpAxis};
 pub use mesh_check::RepairReport;
+pub use terrain_source::{FacetGroup, TerrainFiles, TerrainSource};

@@ -43,6 +43,7 @@ use crate::height_field::{volume_between_m3, PlanIndex};
 use crate::mesh::{
     import, ImportOptions, Imported, TriMesh, GROUP_BED, GROUP_ROAD, GROUP_WALL, GROUP_WALL_FRONT,
 };
+use crate::terrain_source::{facet_groups_of, FacetGroup, TerrainSource};
 
 /// Plan extent of the sliding body, west to east (x), metres (paper).
 pub const WIDTH_EW_M: f64 = 70.0;
@@ -622,6 +623,54 @@ impl NanpingSlope {
     }
 }
 
+/// What each facet group of the generated bed is.
+fn group_name(id: u32) -> Option<&'static str> {
+    match id {
+        GROUP_BED => Some("sliding bed"),
+        GROUP_WALL => Some("retaining wall, soil side"),
+        GROUP_WALL_FRONT => Some("retaining wall, crest and road side"),
+        GROUP_ROAD => Some("road"),
+        _ => None,
+    }
+}
+
+/// The generated slope as a scenario's terrain: its bed (with wall and road) and its
+/// ground mesh, the groups named, and one note saying the slope is a reconstruction.
+impl TerrainSource for NanpingSlope {
+    fn bed(&self) -> &TriMesh {
+        &self.bed
+    }
+
+    fn ground(&self) -> &TriMesh {
+        &self.ground
+    }
+
+    fn facet_groups(&self) -> Vec<FacetGroup> {
+        facet_groups_of(&self.bed, group_name)
+    }
+
+    fn notes(&self) -> Vec<String> {
+        let variant = if self.resolution == NanpingResolution::quick() {
+            "quick".to_string()
+        } else if self.resolution == NanpingResolution::full() {
+            "full".to_string()
+        } else {
+            format!(
+                "{} × {} bed cells",
+                self.resolution.bed_cells_x, self.resolution.bed_cells_y
+            )
+        };
+        vec![format!(
+            "terrain: the Nanping slope is reconstructed from the paper's description \
+             (terrain-import nanping.rs, {variant} variant), not the surveyed drone mesh"
+        )]
+    }
+
+    fn into_meshes(self: Box<Self>) -> (TriMesh, TriMesh) {
+        (self.bed, self.ground)
+    }
+}
+
 /// Loads a written slope (`bed.stl` with its facet groups, `ground.asc`) from `dir`
 /// through the importers, exactly as a user's own slope would be loaded. Returns
 /// (bed, ground).
@@ -670,5 +719,69 @@ pub fn measure(bed: &TriMesh, ground: &TriMesh, shape: &NanpingShape) -> Nanping
         face_gradient_min_deg: gmin,
         face_gradient_max_deg: gmax,
         body_volume_m3: volume_between_m3(bed, ground, 0.25),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quick_slope_as_a_terrain_source_has_the_meshed_groups() {
+        let slope = NanpingSlope::generate(NanpingResolution::quick());
+        let source: &dyn TerrainSource = &slope;
+        // 23 × 22 bed cells of two facets; along x, 23 wall quads on each of the soil
+        // side, the crest, the road side and the road.
+        let groups = source.facet_groups();
+        let summary: Vec<(u32, &str, usize)> = groups
+            .iter()
+            .map(|g| (g.id, g.name.as_str(), g.facets))
+            .collect();
+        assert_eq!(
+            summary,
+            vec![
+                (GROUP_BED, "sliding bed", 2 * 23 * 22),
+                (GROUP_WALL, "retaining wall, soil side", 2 * 23),
+                (
+                    GROUP_WALL_FRONT,
+                    "retaining wall, crest and road side",
+                    4 * 23
+                ),
+                (GROUP_ROAD, "road", 2 * 23),
+            ]
+        );
+        let bed = source.bed();
+        bed.validate("bed").unwrap();
+        assert_eq!(bed.triangles.len(), groups.iter().map(|g| g.facets).sum());
+        let area = |g: u32| -> f64 {
+            bed.triangles_in_group(g)
+                .iter()
+                .map(|&t| bed.triangle_area_m2(t))
+                .sum()
+        };
+        // The road is 70 m × 7.6 m at z = 0; the wall front is the 0.4 m crest plus the
+        // 3.5 m road-side face along 70 m.
+        assert!((area(GROUP_ROAD) - WIDTH_EW_M * ROAD_WIDTH_M).abs() < 1e-9);
+        let front = WIDTH_EW_M * (WALL_THICKNESS_M + WALL_CREST_M);
+        assert!((area(GROUP_WALL_FRONT) - front).abs() < 1e-9);
+        // The soil side stands in the plane y = 0 and faces the body (north).
+        for t in bed.triangles_in_group(GROUP_WALL) {
+            assert!(bed.corners(t).iter().all(|p| p.y == 0.0));
+            let n = bed.area_normal(t).normalize();
+            assert!((n - DVec3::Y).length() < 1e-12, "{n}");
+        }
+        // A 1 m ground grid over 70 m × 65 m.
+        let ground = source.ground();
+        assert_eq!(ground.vertices.len(), 71 * 66);
+        assert_eq!(ground.triangles.len(), 2 * 70 * 65);
+        let notes = source.notes();
+        assert_eq!(notes.len(), 1);
+        assert!(
+            notes[0].contains("(terrain-import nanping.rs, quick variant)"),
+            "{notes:?}"
+        );
+        let (b, g) = Box::new(slope.clone()).into_meshes();
+        assert_eq!(b, slope.bed);
+        assert_eq!(g, slope.ground);
     }
 }

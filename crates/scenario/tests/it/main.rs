@@ -1,10 +1,11 @@
-//! scenario's integration tests: a tiny scene end to end, bad scenario files, and the
-//! factor of safety.
+//! scenario's integration tests: a tiny scene end to end, bad scenario files, the
+//! factor of safety, and a world built on a terrain source of the tests' own.
 
 mod bad_input;
 mod contact_law;
 mod end_to_end;
 mod stability;
+mod terrain_source;
 
 /// A fixture file of this test binary.
 pub fn fixture(name: &str) -> std::path::PathBuf {
