@@ -36,10 +36,11 @@ pub struct ContactResponse {
 /// A contact law, evaluated in the force loop. `Copy` constants resolved once per
 /// step; every method is called per contact and should inline.
 pub trait ContactLaw: Copy + Send + Sync + 'static {
-    /// The response at overlap `delta_m` (m, > 0 touching; < 0 only for a bonded
-    /// pair of a law that bonds) and normal relative velocity `vn_m_per_s` (m/s,
-    /// > 0 separating). `r_eff_m` gives R* = rᵢrⱼ/(rᵢ + rⱼ) (m) and `m_eff_kg` gives
-    /// m* = mᵢmⱼ/(mᵢ + mⱼ) (kg); a law calls them only if it needs them.
+    /// The response at overlap `delta_m` (m, positive when touching, negative only
+    /// for a bonded pair of a law that bonds) and normal relative velocity
+    /// `vn_m_per_s` (m/s, positive when separating). `r_eff_m` gives
+    /// R* = rᵢrⱼ/(rᵢ + rⱼ) (m) and `m_eff_kg` gives m* = mᵢmⱼ/(mᵢ + mⱼ) (kg); a law
+    /// calls them only if it needs them.
     fn respond(
         &self,
         delta_m: f64,
