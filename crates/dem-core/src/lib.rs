@@ -31,11 +31,11 @@ mod view;
 mod wall;
 mod world;
 
+pub use contact_hertz_mindlin::HertzMindlinLaw;
+pub use contact_law::{ContactLaw, ContactResponse, LinearLaw, LinearWallLaw, PairLaw};
 pub use counters::Counters;
 pub use equilibrium::{RelaxOutcome, RelaxStop, UnbalancedForce};
 pub use error::{DemError, StepError};
-pub use contact_hertz_mindlin::HertzMindlinLaw;
-pub use contact_law::{ContactLaw, ContactResponse, LinearLaw, LinearWallLaw, PairLaw};
 pub use params::{
     BondStrength, ContactModel, ElasticLaw, FrictionRule, HertzMindlin, IntegrationParameters,
     LinearSprings, WallMaterial,

@@ -197,7 +197,11 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
         restitution,
     } = m.contact_law
     {
-        positive(f, "mechanics.contact_law.youngs_modulus_pa", youngs_modulus_pa)?;
+        positive(
+            f,
+            "mechanics.contact_law.youngs_modulus_pa",
+            youngs_modulus_pa,
+        )?;
         if !(poisson_ratio.is_finite() && (0.0..0.5).contains(&poisson_ratio)) {
             return Err(ScenarioError::invalid(
                 f,
