@@ -453,11 +453,7 @@ fn word_hits(s: &str, hits: &mut Vec<(usize, &'static str)>) {
 /// Hits in files whose owners are rewording them, each a file and a piece of its comment
 /// line: `cargo xtask tidy` lists them as waiting rather than failing on them, and lists
 /// an entry that matches nothing as one to delete.
-const AWAITING_OWNERS: &[(&str, &str)] = &[
-    ("crates/report/src/lib.rs", "structure of issue 4"),
-    ("crates/report/src/summary.rs", "of issue 4: the runs"),
-    ("crates/report/src/summary.rs", "the shape issue 4 asks for"),
-];
+const AWAITING_OWNERS: &[(&str, &str)] = &[];
 
 /// Whether a finding is one of [`AWAITING_OWNERS`].
 fn awaiting_owner(f: &Finding) -> bool {
