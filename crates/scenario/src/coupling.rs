@@ -5,9 +5,9 @@
 //! 2. Each coupling interval Δt_c (minutes of rain), with the contact network frozen:
 //!    advance moisture on its own clock (hydro, explicit at its stability limit or
 //!    implicit); the saturated-water-content model instead ramps θ to θs over the rain.
-//! 3. Update each particle: friction μ(θ) from the law (soil-calib), mass
-//!    m = ρ_dry V_s + ρ_w θ V (if the weight changes with water), seepage force
-//!    F = γ_w I V (eqs. 7–8, hydro), as the model variant asks.
+//! 3. Update each particle as the model of Table 3 says (`water_mechanics.rs`):
+//!    friction μ(θ) from the law (soil-calib), mass m = ρ_dry V_s + ρ_w θ V (if the
+//!    weight changes with water), seepage force F = γ_w I V (eqs. 7–8, hydro).
 //! 4. Relax the mechanics to equilibrium; read the sensors and the wall gauge; rebuild
 //!    the network from the new contacts (θ is kept).
 //! 5. A relaxation that runs out of steps is recorded as not in equilibrium, and the
@@ -21,25 +21,59 @@
 //!
 //! The progress callback may stop the run (Ctrl-C): the record then holds what was
 //! done, with `stopped_early` set.
+//!
+//! The phases are methods: `Run::new` (the world, θ₀, friction and weight from
+//! θ₀), `settle`, `start_rain` (hydro, rain surface, model, first record), then
+//! `Rain::interval` per Δt_c (steps 2–4 and the FS probe) and `finish` (the last FS,
+//! mass balance, timings).
 
 use crate::body::{body_state, BodyState};
 use crate::error::ScenarioError;
 use crate::load::{hyetograph, soil_params, LoadedScenario};
-use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_positions};
+use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_positions, PlacedSensor};
 use crate::network::contact_network;
 use crate::record::*;
 use crate::schema::*;
+use crate::stability::Probe;
+use crate::water_mechanics::{
+    dem_error, model_of, Interval, WaterBalance, WaterMechanics, WetParticles,
+};
 use crate::world_build::{build, Built};
 use dem_core::{DVec3, RelaxOutcome, RelaxStop, World};
-use hydro::{FluxLaw, HydroConfig, HydroModel, Scheme, SeepageDirection};
+use hydro::{FluxLaw, HydroConfig, HydroModel, Hyetograph, Scheme, VanGenuchten};
+use soil_calib::{AnyFrictionLaw, ClampRecord, FrictionLaw};
 use std::ops::ControlFlow;
 use std::time::Instant;
 use terrain_import::rain_surface::{
     contact_count_surface, rain_catchment, ContactCountParams, RainParams,
 };
 
-/// Density of water, kg/m³.
-pub const WATER_DENSITY_KG_PER_M3: f64 = 1000.0;
+pub use crate::water_mechanics::WATER_DENSITY_KG_PER_M3;
+
+/// The progress callback of a run: [`ControlFlow::Break`] stops it.
+type ProgressFn<'p> = dyn FnMut(&Progress) -> ControlFlow<()> + 'p;
+
+/// The phase of a run that a [`Progress`] report comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunPhase {
+    /// Settling under gravity (bonding every contact made, when the scenario bonds).
+    Settling,
+    /// Settling again on the bonds made, bonding off.
+    SettlingOnBonds,
+    /// A coupling interval of the rain.
+    Interval,
+}
+
+impl RunPhase {
+    /// The phase's name: "settling", "settling, bonds made", "interval".
+    pub fn name(self) -> &'static str {
+        match self {
+            RunPhase::Settling => "settling",
+            RunPhase::SettlingOnBonds => "settling, bonds made",
+            RunPhase::Interval => "interval",
+        }
+    }
+}
 
 /// What the loop reports while it works.
 #[derive(Debug, Clone, Copy)]
@@ -52,7 +86,9 @@ pub struct Progress {
     pub rain_depth_m: f64,
     /// Mean unbalanced-force ratio after the last relaxation.
     pub ratio: f64,
-    /// "settling", "settling, bonds made" (relaxing on the bonds alone), "interval".
+    /// The phase.
+    pub run_phase: RunPhase,
+    /// The phase's name, [`RunPhase::name`] of `run_phase`.
     pub phase: &'static str,
     /// Mechanics steps taken in this phase so far.
     pub steps: u64,
@@ -207,332 +243,660 @@ pub fn run_cached(
     progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
 ) -> Result<RunRecord, ScenarioError> {
     let t_start = Instant::now();
-    let s = &l.scenario;
-    let f = l.file.as_str();
+    let law = l.scenario.friction_law.validate().map_err(|e| {
+        ScenarioError::invalid(
+            &l.file,
+            format!("friction_law.{}", e.field),
+            "",
+            e.to_string(),
+        )
+    })?;
     let key = settle_key(l);
     let hit = cache.as_ref().filter(|c| c.key == key).cloned();
-    let mut built = match &hit {
-        Some(c) => c.built.clone(),
-        None => build(l)?,
-    };
-    let mut assumptions = built.terrain.notes.clone();
-    let porosity = built.fill.porosity;
-    let world = &mut built.world;
-    let n = world.len();
-    let centers: Vec<DVec3> = world.particles().positions().to_vec();
-    let sensor_pos = sensor_positions(f, &s.sensors, &built.terrain.ground)?;
-    let mut theta = match &hit {
-        Some(c) => c.theta0.clone(),
-        None => initial_theta(&s.initial_moisture, &s.sensors, &sensor_pos, &centers),
-    };
-    let theta0 = theta.clone();
-    let soil = soil_params(s)
-        .build()
-        .map_err(|source| ScenarioError::Hydro {
-            file: f.into(),
-            field: "soil".into(),
-            source,
-        })?;
-    let law = s.friction_law.validate().map_err(|e| {
-        ScenarioError::invalid(f, format!("friction_law.{}", e.field), "", e.to_string())
-    })?;
-    let volume: Vec<f64> = (0..n)
-        .map(|i| world.particles().volume(i) / (1.0 - porosity))
-        .collect();
-    let solid: Vec<f64> = (0..n).map(|i| world.particles().volume(i)).collect();
-    let rho = s.mechanics.density_kg_per_m3;
-    let variant = s.model;
-    let changes_strength = variant != ModelVariant::SeepageForce;
-    let weight_with_water = s.physics.weight_with_water;
-    let mut clamp = soil_calib::ClampRecord::default();
-    let dem_err = |field: &'static str| {
-        move |source| ScenarioError::Dem {
-            file: f.into(),
-            field: field.into(),
-            source,
-        }
-    };
-    // Particle properties from θ (friction and weight); `strength` says whether the
-    // friction and weight follow θ (else they stay at the initial θ).
-    let apply = |world: &mut World,
-                 th: &[f64],
-                 clamp: &mut soil_calib::ClampRecord|
-     -> Result<(), ScenarioError> {
-        for i in 0..n {
-            let mu = law.mu_recorded(th[i], clamp);
-            world.set_friction(i, mu).map_err(dem_err("friction_law"))?;
-            let m = rho * solid[i]
-                + if weight_with_water {
-                    WATER_DENSITY_KG_PER_M3 * th[i] * volume[i]
-                } else {
-                    0.0
-                };
-            world
-                .set_mass(i, m)
-                .map_err(dem_err("mechanics.density_kg_per_m3"))?;
-        }
-        Ok(())
-    };
-    apply(world, &theta, &mut clamp)?;
-    let nu = &s.numerics;
-    let mut stopped = false;
+    let mut run = Run::new(l, hit.as_ref(), law.clone())?;
     let t_settle = Instant::now();
-    let bonded = s.mechanics.bond.is_some();
-    let settle = if let Some(c) = hit {
-        assumptions.extend(c.notes);
-        assumptions.push(
-            "the settled state was reused from an earlier run with the same terrain, particles, \
-             mechanics, soil and initial water (settling is deterministic)"
-                .into(),
+    let settle = run.settle(hit, key, cache, progress)?;
+    let settle_s = t_settle.elapsed().as_secs_f64();
+    let mut rain = run.start_rain(&settle, settle_s, law, cache, sink)?;
+    while !rain.done() {
+        if rain.interval(sink, progress)?.is_break() {
+            break;
+        }
+    }
+    rain.finish(t_start)
+}
+
+/// A run up to the rain: the world, the particles' water, and the record's notes on
+/// them. The phases of the loop are its methods and those of [`Rain`].
+struct Run<'a, L> {
+    l: &'a LoadedScenario,
+    built: Built,
+    /// What water does to each particle's friction and weight.
+    wet: WetParticles<L>,
+    /// Initial water content, set on the fill's positions.
+    theta0: Vec<f64>,
+    /// Water content now.
+    theta: Vec<f64>,
+    /// The sensors' positions on the ground, m.
+    sensor_pos: Vec<DVec3>,
+    soil: VanGenuchten,
+    /// Clamped evaluations of the friction law.
+    clamp: ClampRecord,
+    assumptions: Vec<String>,
+    /// The progress callback asked to stop.
+    stopped: bool,
+}
+
+impl<'a, L: FrictionLaw> Run<'a, L> {
+    /// The world (built, or the settled one of `hit`), the initial θ, and friction and
+    /// weight from it: the same for every model, so one settle serves them all.
+    fn new(
+        l: &'a LoadedScenario,
+        hit: Option<&SettleCache>,
+        law: L,
+    ) -> Result<Self, ScenarioError> {
+        let s = &l.scenario;
+        let f = l.file.as_str();
+        let built = match hit {
+            Some(c) => c.built.clone(),
+            None => build(l)?,
+        };
+        let assumptions = built.terrain.notes.clone();
+        let centers: Vec<DVec3> = built.world.particles().positions().to_vec();
+        let sensor_pos = sensor_positions(f, &s.sensors, &built.terrain.ground)?;
+        let theta = match hit {
+            Some(c) => c.theta0.clone(),
+            None => initial_theta(&s.initial_moisture, &s.sensors, &sensor_pos, &centers),
+        };
+        let soil = soil_params(s)
+            .build()
+            .map_err(|source| ScenarioError::Hydro {
+                file: f.into(),
+                field: "soil".into(),
+                source,
+            })?;
+        let wet = WetParticles::new(
+            law,
+            &built.world,
+            built.fill.porosity,
+            s.mechanics.density_kg_per_m3,
+            s.physics.weight_with_water,
         );
-        c.settle
-    } else {
-        let notes_before = assumptions.len();
+        let mut run = Self {
+            l,
+            built,
+            wet,
+            theta0: theta.clone(),
+            theta,
+            sensor_pos,
+            soil,
+            clamp: ClampRecord::default(),
+            assumptions,
+            stopped: false,
+        };
+        run.wet
+            .set_friction_and_mass(&mut run.built.world, &run.theta, &mut run.clamp, f)?;
+        Ok(run)
+    }
+
+    fn file(&self) -> &'a str {
+        self.l.file.as_str()
+    }
+
+    /// Settle: the cached settled state when `hit` has it, else settle under gravity
+    /// and leave the result in `cache` under `key`.
+    fn settle(
+        &mut self,
+        hit: Option<SettleCache>,
+        key: String,
+        cache: &mut Option<SettleCache>,
+        progress: &mut ProgressFn<'_>,
+    ) -> Result<Relaxed, ScenarioError> {
+        if let Some(c) = hit {
+            self.assumptions.extend(c.notes);
+            self.assumptions.push(
+                "the settled state was reused from an earlier run with the same terrain, particles, \
+                 mechanics, soil and initial water (settling is deterministic)"
+                    .into(),
+            );
+            return Ok(c.settle);
+        }
+        let notes_before = self.assumptions.len();
+        let settle = self.settle_fresh(progress)?;
+        *cache = Some(SettleCache {
+            key,
+            built: self.built.clone(),
+            settle: settle.clone(),
+            notes: self.assumptions[notes_before..].to_vec(),
+            theta0: self.theta.clone(),
+            start_stability: None,
+        });
+        Ok(settle)
+    }
+
+    /// Settles the world at its recommended time step: with bonding on when the scenario
+    /// bonds, then again on the bonds alone with what is left of the step budget.
+    fn settle_fresh(&mut self, progress: &mut ProgressFn<'_>) -> Result<Relaxed, ScenarioError> {
+        let l = self.l;
+        let s = &l.scenario;
+        let f = self.file();
+        let nu = &s.numerics;
+        let world = &mut self.built.world;
         let dt = world.recommended_time_step();
         world
             .set_time_step(dt)
-            .map_err(dem_err("mechanics.time_step_safety"))?;
+            .map_err(|e| dem_error(f, "mechanics.time_step_safety", e))?;
         if let Some(b) = &s.mechanics.bond {
             // The body forms in place: every contact made while it settles is bonded.
-            world.set_bonding(true).map_err(dem_err("mechanics.bond"))?;
-            assumptions.push(format!(
-                "cohesion: contact bonds of tensile strength {} kPa and shear strength {} kPa on \
-             π·min(r)² (particle to particle{}; they resist bending up to σ_t π r³/4), made \
-             while the body settles and only broken afterwards; they stand for the apparent \
-             cohesion that lets the field slope stand steeper than its friction angle, which \
-             the paper's model does not state (data/nanping/cohesion.md for a Nanping run)",
-                b.tensile_strength_pa / 1e3,
-                b.shear_strength_pa / 1e3,
-                if b.to_bed {
-                    ", and to the bed in shear and bending"
-                } else {
-                    ""
-                }
-            ));
+            world
+                .set_bonding(true)
+                .map_err(|e| dem_error(f, "mechanics.bond", e))?;
+            self.assumptions.push(bond_assumption(b));
         }
-        let unstable = |source| ScenarioError::Unstable {
-            file: f.into(),
-            phase: "settling".into(),
-            source,
-        };
-        let mut settle_phase = |world: &mut World,
-                                phase: &'static str,
-                                offset: u64,
-                                budget: u64|
-         -> Result<Relaxed, ScenarioError> {
-            let mut out = relax_reporting(
-                world,
-                Judge::Everything,
-                nu.equilibrium_ratio,
-                nu.equilibrium_hold_steps,
-                budget,
-                &mut |steps, ratio| {
-                    let flow = progress(&Progress {
-                        time_s: 0.0,
-                        duration_s: s.duration_s,
-                        rain_depth_m: 0.0,
-                        ratio,
-                        phase,
-                        steps: offset + steps,
-                        particles: n,
-                    });
-                    stopped |= flow.is_break();
-                    flow
-                },
-            )
-            .map_err(unstable)?;
-            out.outcome.steps += offset;
-            Ok(out)
-        };
-        let mut settle = settle_phase(world, "settling", 0, nu.max_settle_steps)?;
-        if bonded {
+        let mut settle = self.relax_settle(RunPhase::Settling, 0, nu.max_settle_steps, progress)?;
+        if s.mechanics.bond.is_some() {
             // Bonds made; from now on they only break. The body must stand on them
             // alone: relax again with bonding off, on what is left of the budget.
-            world
+            self.built
+                .world
                 .set_bonding(false)
-                .map_err(dem_err("mechanics.bond"))?;
+                .map_err(|e| dem_error(f, "mechanics.bond", e))?;
             let first = settle.outcome.steps;
             let left = nu.max_settle_steps.saturating_sub(first).max(1000);
-            settle = settle_phase(world, "settling, bonds made", first, left)?;
+            settle = self.relax_settle(RunPhase::SettlingOnBonds, first, left, progress)?;
         }
-        *cache = Some(SettleCache {
-            key,
-            built: Built {
-                world: world.clone(),
-                bed_wall: built.bed_wall,
-                terrain: built.terrain.clone(),
-                gauge: built.gauge,
-                fill: built.fill.clone(),
-                build_s: built.build_s,
-            },
-            settle: settle.clone(),
-            notes: assumptions[notes_before..].to_vec(),
-            theta0: theta.clone(),
-            start_stability: None,
-        });
-        settle
-    };
-    let settle_s = t_settle.elapsed().as_secs_f64();
-    world.reset_counters();
-    // Sensors read the settled positions.
-    let settled: Vec<DVec3> = world.particles().positions().to_vec();
-    let sensors = place_sensors(f, &s.sensors, &sensor_pos, &settled)?;
+        Ok(settle)
+    }
 
-    // Hydro on the settled network.
-    let rain = hyetograph(l)?;
-    let flux_law = match s.physics.flux_law {
-        FluxLawSpec::Paper => FluxLaw::Paper,
-        FluxLawSpec::Richards => FluxLaw::default(),
-    };
-    let config = HydroConfig {
-        flux_law,
-        ..HydroConfig::default()
-    };
-    let hydro_err = |field: &'static str| {
-        move |source| ScenarioError::Hydro {
-            file: f.into(),
-            field: field.into(),
+    /// One relaxation of the settle, everything judged, reporting as `phase` with its
+    /// steps counted from `offset`.
+    fn relax_settle(
+        &mut self,
+        phase: RunPhase,
+        offset: u64,
+        budget: u64,
+        progress: &mut ProgressFn<'_>,
+    ) -> Result<Relaxed, ScenarioError> {
+        let l = self.l;
+        let s = &l.scenario;
+        let nu = &s.numerics;
+        let n = self.built.world.len();
+        let stopped = &mut self.stopped;
+        let mut out = relax_reporting(
+            &mut self.built.world,
+            Judge::Everything,
+            nu.equilibrium_ratio,
+            nu.equilibrium_hold_steps,
+            budget,
+            &mut |steps, ratio| {
+                let flow = progress(&Progress {
+                    time_s: 0.0,
+                    duration_s: s.duration_s,
+                    rain_depth_m: 0.0,
+                    ratio,
+                    run_phase: phase,
+                    phase: phase.name(),
+                    steps: offset + steps,
+                    particles: n,
+                });
+                *stopped |= flow.is_break();
+                flow
+            },
+        )
+        .map_err(|source| ScenarioError::Unstable {
+            file: self.l.file.clone(),
+            phase: "settling".into(),
             source,
+        })?;
+        out.outcome.steps += offset;
+        Ok(out)
+    }
+
+    /// The start of the rain on the settled world: sensors placed, the hydro model on
+    /// the contact network with its rain surface, the model of Table 3, the record with
+    /// its first state, and the factor of safety of the settled state.
+    fn start_rain(
+        mut self,
+        settle: &Relaxed,
+        settle_s: f64,
+        fs_law: AnyFrictionLaw,
+        cache: &mut Option<SettleCache>,
+        sink: &mut dyn FrameSink,
+    ) -> Result<Rain<'a, L>, ScenarioError> {
+        let l = self.l;
+        let s = &l.scenario;
+        let f = self.file();
+        self.built.world.reset_counters();
+        // Sensors read the settled positions.
+        let sensors = place_sensors(
+            f,
+            &s.sensors,
+            &self.sensor_pos,
+            self.built.world.particles().positions(),
+        )?;
+        let rain = hyetograph(self.l)?;
+        let mut hydro = self.hydro_model()?;
+        let surface = self.rain_surface()?;
+        hydro
+            .set_rain(&surface, rain.clone())
+            .map_err(|e| hydro_error(f, "rainfall", e))?;
+        let model = model_of::<L>(s, self.soil.theta_s(), rain_end_s(s, &rain));
+        self.assumptions.extend(model.assumption());
+        let rec = self.new_record(settle, settle_s, &sensors);
+        let radii = self.built.world.particles().radii().to_vec();
+        let balance = WaterBalance {
+            hydro: hydro.mass_balance(),
+            storage_m3: hydro.storage_m3(),
+            storage0_m3: hydro.storage_m3(),
+        };
+        let mut rain = Rain {
+            scheme: match s.numerics.hydro_scheme {
+                HydroScheme::Explicit => Scheme::Explicit,
+                HydroScheme::Implicit => Scheme::Implicit,
+            },
+            seepage: vec![DVec3::ZERO; self.built.world.len()],
+            fs: FsProbe {
+                probe: None,
+                record: None,
+                law: fs_law,
+                soil: self.soil,
+            },
+            run: self,
+            model,
+            hydro,
+            rain,
+            sensors,
+            rec,
+            t: 0.0,
+            hydro_s: 0.0,
+            mech_s: 0.0,
+            balance,
+        };
+        rain.record_state(sink)?;
+        let l = rain.run.l;
+        let probe = Probe::new(l, &rain.run.built.terrain, rain.run.porosity(), &radii)?;
+        rain.fs.record = probe.as_ref().map(|p| p.record());
+        rain.fs.probe = probe;
+        rain.start_stability(cache)?;
+        Ok(rain)
+    }
+
+    fn porosity(&self) -> f64 {
+        self.built.fill.porosity
+    }
+
+    /// The hydro model on the settled contact network, initial θ.
+    fn hydro_model(&self) -> Result<HydroModel, ScenarioError> {
+        let l = self.l;
+        let s = &l.scenario;
+        let config = HydroConfig {
+            flux_law: match s.physics.flux_law {
+                FluxLawSpec::Paper => FluxLaw::Paper,
+                FluxLawSpec::Richards => FluxLaw::default(),
+            },
+            ..HydroConfig::default()
+        };
+        let net = contact_network(&self.built.world, self.porosity());
+        HydroModel::new(&net, self.soil, &self.theta, config)
+            .map_err(|e| hydro_error(self.file(), "soil", e))
+    }
+
+    /// The particles the rain falls on, each with its plan area, m²: by vertical rays
+    /// or by the paper's contact-count heuristic (`physics.rain_by_rays`).
+    fn rain_surface(&mut self) -> Result<Vec<(usize, f64)>, ScenarioError> {
+        let terrain_error = |source| ScenarioError::Terrain {
+            file: self.l.file.clone(),
+            source: Box::new(source),
+        };
+        let p = self.built.world.particles();
+        let (settled, radii) = (p.positions(), p.radii());
+        if self.l.scenario.physics.rain_by_rays {
+            let c = rain_catchment(
+                settled,
+                radii,
+                &self.built.terrain.bed,
+                &RainParams::default(),
+            )
+            .map_err(terrain_error)?;
+            self.assumptions.push(format!(
+                "rain: vertical rays on {:.3} m cells; {:.1} m² of the rained plan falls on bare bed or \
+                 misses and leaves as surface water, not counted as rain on the body",
+                c.cell_m,
+                c.bare_area_m2() + c.missed_area_m2
+            ));
+            Ok(c.surface_particles()
+                .into_iter()
+                .map(|i| (i, c.area_m2[i]))
+                .collect())
+        } else {
+            let flags = contact_count_surface(settled, radii, &ContactCountParams::default())
+                .map_err(terrain_error)?;
+            let surface = (0..radii.len())
+                .filter(|&i| flags[i])
+                .map(|i| (i, std::f64::consts::PI * radii[i] * radii[i]))
+                .collect();
+            self.assumptions.push(
+                "rain: the paper's contact-count heuristic picks the surface particles; each gets its plan \
+                 cross-section πr² of rain"
+                    .into(),
+            );
+            Ok(surface)
         }
-    };
-    let net = contact_network(world, porosity);
-    let mut hydro = HydroModel::new(&net, soil, &theta, config).map_err(hydro_err("soil"))?;
-    let radii = world.particles().radii().to_vec();
-    let surface: Vec<(usize, f64)> = if s.physics.rain_by_rays {
-        let c = rain_catchment(&settled, &radii, &built.terrain.bed, &RainParams::default())
-            .map_err(|source| ScenarioError::Terrain {
-                file: f.into(),
-                source: Box::new(source),
-            })?;
-        assumptions.push(format!(
-            "rain: vertical rays on {:.3} m cells; {:.1} m² of the rained plan falls on bare bed or \
-             misses and leaves as surface water, not counted as rain on the body",
-            c.cell_m,
-            c.bare_area_m2() + c.missed_area_m2
-        ));
-        c.surface_particles()
-            .into_iter()
-            .map(|i| (i, c.area_m2[i]))
-            .collect()
-    } else {
-        let flags = contact_count_surface(&settled, &radii, &ContactCountParams::default())
-            .map_err(|source| ScenarioError::Terrain {
-                file: f.into(),
-                source: Box::new(source),
-            })?;
-        assumptions.push(
-            "rain: the paper's contact-count heuristic picks the surface particles; each gets its plan \
-             cross-section πr² of rain"
-                .into(),
-        );
-        (0..n)
-            .filter(|&i| flags[i])
-            .map(|i| (i, std::f64::consts::PI * radii[i] * radii[i]))
-            .collect()
-    };
-    hydro
-        .set_rain(&surface, rain.clone())
-        .map_err(hydro_err("rainfall"))?;
-    let scheme = match nu.hydro_scheme {
-        HydroScheme::Explicit => Scheme::Explicit,
-        HydroScheme::Implicit => Scheme::Implicit,
-    };
-    let direction = match s.physics.seepage_direction {
-        SeepageDirectionSpec::AlongGradient => SeepageDirection::AlongGradient,
-        SeepageDirectionSpec::Fixed((x, y, z)) => SeepageDirection::Fixed(DVec3::new(x, y, z)),
-    };
-    let seepage_on = s.physics.seepage_force && variant != ModelVariant::SaturatedWaterContent;
-    // The end of the rain, for the saturated model's ramp.
-    let rain_end = rain
-        .steps()
+    }
+
+    /// The record at the start of the rain: the settle, empty series.
+    fn new_record(&self, settle: &Relaxed, settle_s: f64, sensors: &[PlacedSensor]) -> RunRecord {
+        let l = self.l;
+        let s = &l.scenario;
+        let built = &self.built;
+        RunRecord {
+            scenario: s.name.clone(),
+            model: s.model.record_name().into(),
+            assumptions: self.assumptions.clone(),
+            particles: built.world.len(),
+            porosity: self.porosity(),
+            bed_facets: built.terrain.bed.triangles_in_group(0).len(),
+            settle: relax_record(settle),
+            times_s: Vec::new(),
+            rain_depth_m: Vec::new(),
+            sensors: sensors
+                .iter()
+                .map(|p| SensorSeries {
+                    name: p.name.clone(),
+                    position_m: p.position_m.to_array(),
+                    radius_m: p.radius_m,
+                    particles: p.particles.len(),
+                    theta: Vec::new(),
+                })
+                .collect(),
+            wall: built.gauge.map(|g| WallSeries {
+                name: s
+                    .wall_gauge
+                    .as_ref()
+                    .map(|w| w.name.clone())
+                    .unwrap_or_default(),
+                area_m2: g.area_m2,
+                normal: g.normal.to_array(),
+                force_n: Vec::new(),
+                pressure_pa: Vec::new(),
+            }),
+            relaxations: Vec::new(),
+            equilibrium_reached: settle.outcome.reached(),
+            mean_theta: Vec::new(),
+            bonds: Vec::new(),
+            friction_clamped: 0,
+            stopped_early: false,
+            failure: None,
+            mass_balance: MassBalanceRecord::default(),
+            timings: Timings {
+                build_s: built.build_s,
+                settle_s,
+                ..Timings::default()
+            },
+            stability: None,
+        }
+    }
+}
+
+/// The record's sentence on the contact bonds of `b`.
+fn bond_assumption(b: &Bond) -> String {
+    format!(
+        "cohesion: contact bonds of tensile strength {} kPa and shear strength {} kPa on \
+     π·min(r)² (particle to particle{}; they resist bending up to σ_t π r³/4), made \
+     while the body settles and only broken afterwards; they stand for the apparent \
+     cohesion that lets the field slope stand steeper than its friction angle, which \
+     the paper's model does not state (data/nanping/cohesion.md for a Nanping run)",
+        b.tensile_strength_pa / 1e3,
+        b.shear_strength_pa / 1e3,
+        if b.to_bed {
+            ", and to the bed in shear and bending"
+        } else {
+            ""
+        }
+    )
+}
+
+/// The end of the rain, for the saturated model's ramp: the end of the last interval
+/// of rain, within the run, and at least one coupling interval, s.
+fn rain_end_s(s: &Scenario, rain: &Hyetograph) -> f64 {
+    rain.steps()
         .filter(|&(_, i)| i > 0.0)
         .map(|(t, _)| rain.next_change_after(t).unwrap_or(s.duration_s))
         .fold(0.0, f64::max)
         .min(s.duration_s)
-        .max(nu.coupling_interval_s.min(s.duration_s));
-    match variant {
-        ModelVariant::SaturatedWaterContent => assumptions.push(format!(
-            "model saturated_water_content: θ ramps linearly from its initial value to θs = {} over the \
-             rain ({rain_end} s); friction and weight follow θ; no transfer, no seepage force",
-            soil.theta_s()
-        )),
-        ModelVariant::SeepageForce => assumptions.push(
-            "model seepage_force: moisture moves as in the proposed model, but only the seepage force acts; \
-             friction and weight keep their initial values"
-                .into(),
-        ),
-        ModelVariant::Proposed => {}
+        .max(s.numerics.coupling_interval_s.min(s.duration_s))
+}
+
+/// A hydro error on a scenario field.
+fn hydro_error(file: &str, field: &str, source: hydro::HydroError) -> ScenarioError {
+    ScenarioError::Hydro {
+        file: file.into(),
+        field: field.into(),
+        source,
+    }
+}
+
+/// The factor-of-safety probe of a run (`stability.rs`) and what it has found. It
+/// takes tan φ' from the friction law as `infinite_slope.rs` reads it.
+struct FsProbe {
+    probe: Option<Probe>,
+    record: Option<StabilityRecord>,
+    law: AnyFrictionLaw,
+    soil: VanGenuchten,
+}
+
+impl FsProbe {
+    /// Assesses the state at `time_s`, when the scenario asks for an FS.
+    fn assess(
+        &mut self,
+        world: &World,
+        time_s: f64,
+        theta: &[f64],
+        volumes_m3: &[f64],
+        file: &str,
+    ) -> Result<(), ScenarioError> {
+        if let (Some(p), Some(r)) = (&self.probe, self.record.as_mut()) {
+            p.assess(
+                r, world, time_s, theta, volumes_m3, &self.soil, &self.law, file,
+            )?;
+        }
+        Ok(())
     }
 
-    let mut rec = RunRecord {
-        scenario: s.name.clone(),
-        model: variant.record_name().into(),
-        assumptions,
-        particles: n,
-        porosity,
-        bed_facets: built.terrain.bed.triangles_in_group(0).len(),
-        settle: relax_record(&settle),
-        times_s: Vec::new(),
-        rain_depth_m: Vec::new(),
-        sensors: sensors
-            .iter()
-            .map(|p| SensorSeries {
-                name: p.name.clone(),
-                position_m: p.position_m.to_array(),
-                radius_m: p.radius_m,
-                particles: p.particles.len(),
-                theta: Vec::new(),
-            })
-            .collect(),
-        wall: built.gauge.map(|g| WallSeries {
-            name: s
-                .wall_gauge
-                .as_ref()
-                .map(|w| w.name.clone())
-                .unwrap_or_default(),
-            area_m2: g.area_m2,
-            normal: g.normal.to_array(),
-            force_n: Vec::new(),
-            pressure_pa: Vec::new(),
-        }),
-        relaxations: Vec::new(),
-        equilibrium_reached: settle.outcome.reached(),
-        mean_theta: Vec::new(),
-        bonds: Vec::new(),
-        friction_clamped: 0,
-        stopped_early: false,
-        failure: None,
-        mass_balance: MassBalanceRecord::default(),
-        timings: Timings {
-            build_s: built.build_s,
-            settle_s,
-            ..Timings::default()
-        },
-        stability: None,
-    };
-    let gauge = built.gauge;
-    let bed_wall = built.bed_wall;
-    let mut seepage = vec![DVec3::ZERO; n];
-    let mut record_state = |rec: &mut RunRecord,
-                            world: &World,
-                            theta: &[f64],
-                            seepage: &[DVec3],
-                            t: f64|
-     -> Result<(), ScenarioError> {
-        rec.times_s.push(t);
-        rec.rain_depth_m.push(rain.depth_between_m(0.0, t));
-        for (series, placed) in rec.sensors.iter_mut().zip(&sensors) {
-            series.theta.push(read_sensor(placed, theta, &volume));
+    /// Whether every recorded state is assessed.
+    fn every_interval(&self) -> bool {
+        self.probe.as_ref().is_some_and(|p| p.every_interval())
+    }
+
+    /// Whether only the settled state and the last recorded state are assessed.
+    fn start_and_end(&self) -> bool {
+        self.probe.as_ref().is_some_and(|p| !p.every_interval())
+    }
+}
+
+/// A run during the rain: the hydro model, the model of Table 3, the record so far.
+struct Rain<'a, L> {
+    run: Run<'a, L>,
+    model: Box<dyn WaterMechanics<L>>,
+    hydro: HydroModel,
+    scheme: Scheme,
+    rain: Hyetograph,
+    sensors: Vec<PlacedSensor>,
+    /// The external force on each particle, N.
+    seepage: Vec<DVec3>,
+    fs: FsProbe,
+    rec: RunRecord,
+    /// Time from the start of the rain, s.
+    t: f64,
+    /// Wall-clock time in hydro and in the mechanics, s.
+    hydro_s: f64,
+    mech_s: f64,
+    /// The water balance as of the last recorded state: a run that fails mid-interval
+    /// reports the balance its series end at, not that of the interval it lost.
+    balance: WaterBalance,
+}
+
+impl<L: FrictionLaw> Rain<'_, L> {
+    /// Whether the run is over: the caller stopped it, or the event is done.
+    fn done(&self) -> bool {
+        let l = self.run.l;
+        let s = &l.scenario;
+        self.run.stopped || self.t >= s.duration_s * (1.0 - 1e-12)
+    }
+
+    /// The factor of safety of the settled state: from the cache when the same
+    /// stability block assessed it, else assessed and left in the cache.
+    fn start_stability(&mut self, cache: &mut Option<SettleCache>) -> Result<(), ScenarioError> {
+        let stability_key =
+            serde_json::to_string(&self.run.l.scenario.stability).unwrap_or_default();
+        let cached_start = cache
+            .as_ref()
+            .and_then(|c| c.start_stability.as_ref())
+            .filter(|(k, _)| *k == stability_key)
+            .map(|(_, r)| r.clone());
+        match (cached_start, self.fs.record.is_some()) {
+            (Some(r), true) => self.fs.record = Some(r),
+            _ => {
+                self.assess()?;
+                if let (Some(c), Some(r)) = (cache.as_mut(), &self.fs.record) {
+                    c.start_stability = Some((stability_key, r.clone()));
+                }
+            }
         }
-        if let (Some(w), Some(g)) = (rec.wall.as_mut(), gauge) {
-            let force = world.wall(bed_wall).group_force(g.group);
+        Ok(())
+    }
+
+    /// Assesses the factor of safety of the state now.
+    fn assess(&mut self) -> Result<(), ScenarioError> {
+        let run = &self.run;
+        self.fs.assess(
+            &run.built.world,
+            self.t,
+            &run.theta,
+            run.wet.volumes_m3(),
+            run.file(),
+        )
+    }
+
+    /// One coupling interval: the water over it, what the water does to each particle,
+    /// the relaxation, the record and the factor of safety. Breaks when the relaxation
+    /// blew up (the record says why).
+    fn interval(
+        &mut self,
+        sink: &mut dyn FrameSink,
+        progress: &mut ProgressFn<'_>,
+    ) -> Result<ControlFlow<()>, ScenarioError> {
+        let l = self.run.l;
+        let s = &l.scenario;
+        let f = self.run.file();
+        self.advance_water()?;
+        let tm = Instant::now();
+        let run = &mut self.run;
+        let world = &mut run.built.world;
+        self.model
+            .set_strength_and_weight(&run.wet, world, &run.theta, &mut run.clamp, f)?;
+        self.model.set_cohesion(world, &run.theta, f)?;
+        world.external_forces_mut().copy_from_slice(&self.seepage);
+        let Some(out) = self.relax_interval() else {
+            return Ok(ControlFlow::Break(()));
+        };
+        self.mech_s += tm.elapsed().as_secs_f64();
+        self.rec.relaxations.push(relax_record(&out));
+        self.rec.equilibrium_reached &= out.outcome.reached();
+        self.record_state(sink)?;
+        if self.fs.every_interval() {
+            self.assess()?;
+        }
+        self.balance.hydro = self.hydro.mass_balance();
+        self.balance.storage_m3 = self.hydro.storage_m3();
+        if self.model.transfers_water() {
+            let net = contact_network(&self.run.built.world, self.run.porosity());
+            self.hydro
+                .set_network(&net)
+                .map_err(|e| hydro_error(f, "network", e))?;
+        }
+        self.run.stopped |= progress(&Progress {
+            time_s: self.t,
+            duration_s: s.duration_s,
+            rain_depth_m: self.rain.depth_between_m(0.0, self.t),
+            ratio: out.outcome.ratio.mean_ratio,
+            run_phase: RunPhase::Interval,
+            phase: RunPhase::Interval.name(),
+            steps: out.outcome.steps,
+            particles: self.run.built.world.len(),
+        })
+        .is_break();
+        Ok(ControlFlow::Continue(()))
+    }
+
+    /// The water over the next interval, as the model moves it, and its external force;
+    /// the clock moves to the interval's end.
+    fn advance_water(&mut self) -> Result<(), ScenarioError> {
+        let l = self.run.l;
+        let s = &l.scenario;
+        let interval = Interval {
+            start_s: self.t,
+            length_s: s.numerics.coupling_interval_s.min(s.duration_s - self.t),
+            scheme: self.scheme,
+        };
+        let th = Instant::now();
+        let run = &mut self.run;
+        self.model
+            .advance_water(&mut self.hydro, interval, &run.theta0, &mut run.theta)
+            .map_err(|e| hydro_error(run.l.file.as_str(), "numerics.hydro_scheme", e))?;
+        if let Some(forces) = self.model.external_forces_n(&self.hydro) {
+            self.seepage = forces;
+        }
+        self.hydro_s += th.elapsed().as_secs_f64();
+        self.t += interval.length_s;
+        Ok(())
+    }
+
+    /// Relaxes the body; `None` when it blew up, the record then saying why.
+    fn relax_interval(&mut self) -> Option<Relaxed> {
+        let l = self.run.l;
+        let nu = &l.scenario.numerics;
+        match relax_reporting(
+            &mut self.run.built.world,
+            Judge::Body,
+            nu.equilibrium_ratio,
+            nu.equilibrium_hold_steps,
+            nu.max_relax_steps,
+            &mut |_, _| ControlFlow::Continue(()),
+        ) {
+            Ok(out) => Some(out),
+            Err(source) => {
+                // The slope blew up: keep the record so far, and say why it stops.
+                let e = ScenarioError::Unstable {
+                    file: self.run.l.file.clone(),
+                    phase: format!("the interval ending at t = {} s", self.t),
+                    source,
+                };
+                self.rec.failure = Some(e.to_string());
+                self.rec.equilibrium_reached = false;
+                None
+            }
+        }
+    }
+
+    /// Records the state now: rain, sensors, wall gauge, mean θ, bonds, and a frame.
+    fn record_state(&mut self, sink: &mut dyn FrameSink) -> Result<(), ScenarioError> {
+        let (run, rec, t) = (&self.run, &mut self.rec, self.t);
+        let (world, theta, volume) = (&run.built.world, &run.theta, run.wet.volumes_m3());
+        rec.times_s.push(t);
+        rec.rain_depth_m.push(self.rain.depth_between_m(0.0, t));
+        for (series, placed) in rec.sensors.iter_mut().zip(&self.sensors) {
+            series.theta.push(read_sensor(placed, theta, volume));
+        }
+        if let (Some(w), Some(g)) = (rec.wall.as_mut(), run.built.gauge) {
+            let force = world.wall(run.built.bed_wall).group_force(g.group);
             w.force_n.push(force.to_array());
             w.pressure_pa.push(-force.dot(g.normal) / g.area_m2);
         }
         let total_v: f64 = volume.iter().sum();
         rec.mean_theta
-            .push(theta.iter().zip(&volume).map(|(t, v)| t * v).sum::<f64>() / total_v);
-        if bonded {
+            .push(theta.iter().zip(volume).map(|(t, v)| t * v).sum::<f64>() / total_v);
+        if run.l.scenario.mechanics.bond.is_some() {
             rec.bonds.push(world.bond_count() + world.wall_bond_count());
         }
         let p = world.particles();
@@ -542,180 +906,48 @@ pub fn run_cached(
             radii_m: p.radii(),
             theta,
             friction: p.frictions(),
-            seepage_force_n: seepage,
+            seepage_force_n: &self.seepage,
             velocity_m_per_s: p.velocities(),
         })?;
         Ok(())
-    };
-    record_state(&mut rec, world, &theta, &seepage, 0.0)?;
-    // The factor of safety (stability.rs): on the settled state, then as asked.
-    let probe = crate::stability::Probe::new(l, &built.terrain, porosity, &radii)?;
-    let mut stability = probe.as_ref().map(|p| p.record());
-    let assess = |stability: &mut Option<StabilityRecord>,
-                  world: &World,
-                  theta: &[f64],
-                  t: f64|
-     -> Result<(), ScenarioError> {
-        if let (Some(p), Some(r)) = (&probe, stability.as_mut()) {
-            p.assess(r, world, t, theta, &volume, &soil, &law, f)?;
-        }
-        Ok(())
-    };
-    let stability_key = serde_json::to_string(&s.stability).unwrap_or_default();
-    let cached_start = cache
-        .as_ref()
-        .and_then(|c| c.start_stability.as_ref())
-        .filter(|(k, _)| *k == stability_key)
-        .map(|(_, r)| r.clone());
-    match (cached_start, stability.is_some()) {
-        (Some(r), true) => stability = Some(r),
-        _ => {
-            assess(&mut stability, world, &theta, 0.0)?;
-            if let (Some(c), Some(r)) = (cache.as_mut(), &stability) {
-                c.start_stability = Some((stability_key, r.clone()));
-            }
-        }
     }
 
-    let mut t = 0.0;
-    let mut hydro_s = 0.0;
-    let mut mech_s = 0.0;
-    let storage0 = hydro.storage_m3();
-    // The water balance as of the last recorded state: a run that fails mid-interval
-    // reports the balance its series end at, not that of the interval it lost.
-    let mut balance = (hydro.mass_balance(), storage0);
-    while !stopped && t < s.duration_s * (1.0 - 1e-12) {
-        let step = nu.coupling_interval_s.min(s.duration_s - t);
-        let th = Instant::now();
-        match variant {
-            ModelVariant::SaturatedWaterContent => {
-                let frac = ((t + step) / rain_end).min(1.0);
-                for i in 0..n {
-                    theta[i] = theta0[i] + (soil.theta_s() - theta0[i]) * frac;
-                }
-            }
-            _ => {
-                hydro
-                    .advance(step, scheme)
-                    .map_err(hydro_err("numerics.hydro_scheme"))?;
-                theta.copy_from_slice(hydro.theta());
-            }
+    /// The end of the run: the factor of safety of the last state (when only the start
+    /// and the end are asked for), the friction law's clamps, the water balance and the
+    /// timings.
+    fn finish(mut self, t_start: Instant) -> Result<RunRecord, ScenarioError> {
+        // Not after a failure: the world is then past its last recorded state; not when
+        // the caller stopped the run: a search takes minutes.
+        if self.fs.start_and_end()
+            && self.rec.times_s.len() > 1
+            && self.rec.failure.is_none()
+            && !self.run.stopped
+        {
+            self.assess()?;
         }
-        if seepage_on {
-            seepage = match s.physics.seepage_form {
-                SeepageForm::PorePressure => hydro.pore_pressure_forces_n(),
-                SeepageForm::TotalHead => hydro.seepage_forces_n(direction),
-            };
+        let run = &self.run;
+        let mut rec = self.rec;
+        rec.stability = self.fs.record;
+        rec.stopped_early = run.stopped;
+        let clamp = &run.clamp;
+        rec.friction_clamped = (clamp.below_range + clamp.above_range) as usize;
+        if clamp.below_range + clamp.above_range > 0 {
+            rec.assumptions.push(format!(
+                "friction law clamped outside its calibrated range: {} evaluations below, {} above",
+                clamp.below_range, clamp.above_range
+            ));
         }
-        hydro_s += th.elapsed().as_secs_f64();
-        t += step;
-        let tm = Instant::now();
-        if changes_strength {
-            apply(world, &theta, &mut clamp)?;
-        }
-        world.external_forces_mut().copy_from_slice(&seepage);
-        let out = match relax_reporting(
-            world,
-            Judge::Body,
-            nu.equilibrium_ratio,
-            nu.equilibrium_hold_steps,
-            nu.max_relax_steps,
-            &mut |_, _| ControlFlow::Continue(()),
-        ) {
-            Ok(out) => out,
-            Err(source) => {
-                // The slope blew up: keep the record so far, and say why it stops.
-                let e = ScenarioError::Unstable {
-                    file: f.into(),
-                    phase: format!("the interval ending at t = {t} s"),
-                    source,
-                };
-                rec.failure = Some(e.to_string());
-                rec.equilibrium_reached = false;
-                break;
-            }
-        };
-        mech_s += tm.elapsed().as_secs_f64();
-        rec.relaxations.push(relax_record(&out));
-        rec.equilibrium_reached &= out.outcome.reached();
-        record_state(&mut rec, world, &theta, &seepage, t)?;
-        if probe.as_ref().is_some_and(|p| p.every_interval()) {
-            assess(&mut stability, world, &theta, t)?;
-        }
-        balance = (hydro.mass_balance(), hydro.storage_m3());
-        if variant != ModelVariant::SaturatedWaterContent {
-            let net = contact_network(world, porosity);
-            hydro.set_network(&net).map_err(hydro_err("network"))?;
-        }
-        stopped |= progress(&Progress {
-            time_s: t,
-            duration_s: s.duration_s,
-            rain_depth_m: rain.depth_between_m(0.0, t),
-            ratio: out.outcome.ratio.mean_ratio,
-            phase: "interval",
-            steps: out.outcome.steps,
-            particles: n,
-        })
-        .is_break();
+        rec.mass_balance =
+            self.model
+                .mass_balance(&self.balance, &run.wet, &run.theta0, &run.theta);
+        let c = run.built.world.counters();
+        rec.timings.hydro_s = self.hydro_s;
+        rec.timings.mechanics_s = self.mech_s;
+        rec.timings.dem_neighbours_s = c.neighbours.as_secs_f64();
+        rec.timings.dem_contacts_s = c.contacts.as_secs_f64();
+        rec.timings.dem_forces_s = c.forces.as_secs_f64();
+        rec.timings.dem_integration_s = c.integration.as_secs_f64();
+        rec.timings.total_s = t_start.elapsed().as_secs_f64();
+        Ok(rec)
     }
-    // The end of the event, when only the start and the end are asked for (not after a
-    // failure: the world is then past its last recorded state; not when the caller
-    // stopped the run: a search takes minutes).
-    if probe.as_ref().is_some_and(|p| !p.every_interval())
-        && rec.times_s.len() > 1
-        && rec.failure.is_none()
-        && !stopped
-    {
-        assess(&mut stability, world, &theta, t)?;
-    }
-    rec.stability = stability;
-    rec.stopped_early = stopped;
-    rec.friction_clamped = (clamp.below_range + clamp.above_range) as usize;
-    if clamp.below_range + clamp.above_range > 0 {
-        rec.assumptions.push(format!(
-            "friction law clamped outside its calibrated range: {} evaluations below, {} above",
-            clamp.below_range, clamp.above_range
-        ));
-    }
-    rec.mass_balance = if variant == ModelVariant::SaturatedWaterContent {
-        let stored: f64 = theta
-            .iter()
-            .zip(&theta0)
-            .zip(&volume)
-            .map(|((a, b), v)| (a - b) * v)
-            .sum();
-        MassBalanceRecord {
-            rain_in_m3: 0.0,
-            storage_change_m3: stored,
-            runoff_m3: 0.0,
-            boundary_out_m3: 0.0,
-            closure_relative: 0.0,
-        }
-    } else {
-        let (b, storage) = balance;
-        let storage_change = storage - storage0;
-        let residual =
-            b.rain_in_m3 + b.boundary_in_m3 - storage_change - b.runoff_m3 - b.boundary_out_m3;
-        let scale = b.rain_in_m3.abs().max(storage_change.abs());
-        MassBalanceRecord {
-            rain_in_m3: b.rain_in_m3,
-            storage_change_m3: storage_change,
-            runoff_m3: b.runoff_m3,
-            boundary_out_m3: b.boundary_out_m3,
-            closure_relative: if scale > 0.0 {
-                residual.abs() / scale
-            } else {
-                residual.abs()
-            },
-        }
-    };
-    let c = world.counters();
-    rec.timings.hydro_s = hydro_s;
-    rec.timings.mechanics_s = mech_s;
-    rec.timings.dem_neighbours_s = c.neighbours.as_secs_f64();
-    rec.timings.dem_contacts_s = c.contacts.as_secs_f64();
-    rec.timings.dem_forces_s = c.forces.as_secs_f64();
-    rec.timings.dem_integration_s = c.integration.as_secs_f64();
-    rec.timings.total_s = t_start.elapsed().as_secs_f64();
-    Ok(rec)
 }

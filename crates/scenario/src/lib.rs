@@ -26,6 +26,7 @@ pub mod network;
 pub mod record;
 pub mod schema;
 pub mod stability;
+pub mod water_mechanics;
 pub mod world_build;
 
 pub use coupling::{run, run_cached, Progress, SettleCache};
