@@ -1034,19 +1034,22 @@ pub(crate) fn build_geometry(
             reason: format!("node {i}: soil index must be below {}", soils.len()),
         });
     }
-    let m = net.edge_count();
     let k = net.dimension() as f64;
     let volume_m3: Vec<f64> = (0..n).map(|i| net.volume_m3(i)).collect();
     let z_m: Vec<f64> = (0..n).map(|i| net.height_m(i)).collect();
-    let mut lsum: Vec<f64> = (0..n).map(|i| net.wall_contact_length_sum_m(i)).collect();
+    // Σ L_ic of eq. 4: the wall contacts first, then the water-carrying edges.
+    let mut lsum = vec![0.0; n];
+    for (i, l) in net.wall_contacts() {
+        lsum[i] += l;
+    }
+    let m = net.edge_count();
     let mut edge_i = Vec::with_capacity(m);
     let mut edge_j = Vec::with_capacity(m);
     let mut edge_len_m = Vec::with_capacity(m);
     let mut edge_dz_m = Vec::with_capacity(m);
     let mut edge_offset_m = Vec::with_capacity(m);
     let mut degree = vec![0u32; n];
-    for e in 0..m {
-        let ed = net.edge(e);
+    for ed in net.edges() {
         lsum[ed.i] += ed.l_ic_m;
         lsum[ed.j] += ed.l_jc_m;
         edge_i.push(ed.i as u32);
@@ -1058,6 +1061,7 @@ pub(crate) fn build_geometry(
         degree[ed.i] += 1;
         degree[ed.j] += 1;
     }
+    let m = edge_i.len();
     // eq. 4 geometric weight w_i = k V_i / Σ_c L_ic (0 for an isolated node without walls).
     let w_m2: Vec<f64> = (0..n)
         .map(|i| {

@@ -7,7 +7,7 @@
 //!
 //! The geometric part of eq. 4, `w_i = k·Vᵢ / Σ_c L_ic` (m², k the number of space
 //! dimensions, 3 for a packing), sums L_ic over *all* contacts of i, including contacts with
-//! walls, which carry no water ([`Network::wall_contact_length_sum_m`]). With wall contacts
+//! walls, which carry no water ([`Network::wall_contacts`]). With wall contacts
 //! counted, every node of a regular lattice has the same `w_i` and the network reproduces
 //! continuum diffusion up to the boundary; without them a boundary node of eq. 4 conducts
 //! more than an interior one.
@@ -34,21 +34,28 @@ pub struct Edge {
 }
 
 /// The view of a particle packing (or lattice) that hydro needs.
+///
+/// Implemented by [`OwnedNetwork`] (lattices, columns, the column tool) and by a view
+/// that reads a DEM world's contacts where they are stored (scenario's
+/// `ContactNetwork`), so the network is not copied before hydro builds its geometry.
 pub trait Network {
     /// Number of nodes.
     fn node_count(&self) -> usize;
-    /// Number of edges.
-    fn edge_count(&self) -> usize;
     /// Equivalent continuous volume Vᵢ of node i, m³.
     fn volume_m3(&self, i: usize) -> f64;
     /// Height zᵢ of the centre of node i, m (upward).
     fn height_m(&self, i: usize) -> f64;
-    /// Edge `e` (0 ≤ e < `edge_count`).
-    fn edge(&self, e: usize) -> Edge;
-    /// Σ L_ic over the wall contacts of node i (contacts that carry no water but count in the
-    /// denominator of eq. 4), m. Default 0 (no wall contacts).
-    fn wall_contact_length_sum_m(&self, _i: usize) -> f64 {
-        0.0
+    /// Every edge once, in the same order on every call.
+    fn edges(&self) -> impl Iterator<Item = Edge> + '_;
+    /// Number of edges [`Network::edges`] yields. Default: counts them.
+    fn edge_count(&self) -> usize {
+        self.edges().count()
+    }
+    /// The wall contacts, each as (node i, L_ic in m): contacts that carry no water but
+    /// count in the Σ L_ic of eq. 4. A node may appear several times; its lengths add.
+    /// Default: none.
+    fn wall_contacts(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        std::iter::empty()
     }
     /// Number of space dimensions k, the factor of eq. 4. Default 3.
     fn dimension(&self) -> usize {
@@ -110,10 +117,11 @@ impl OwnedNetwork {
         let mut o = Self::new(net.dimension());
         for i in 0..net.node_count() {
             o.add_node(net.volume_m3(i), net.height_m(i));
-            o.wall_length_sum_m[i] = net.wall_contact_length_sum_m(i);
         }
-        for e in 0..net.edge_count() {
-            let ed = net.edge(e);
+        for (i, l) in net.wall_contacts() {
+            o.wall_length_sum_m[i] += l;
+        }
+        for ed in net.edges() {
             o.add_edge(ed.i, ed.j, ed.l_ic_m, ed.l_jc_m, ed.branch);
         }
         o
@@ -212,16 +220,22 @@ impl OwnedNetwork {
                     reason: format!("height {z} must be finite"),
                 });
             }
-            let w = net.wall_contact_length_sum_m(i);
-            if !(w >= 0.0 && w.is_finite()) {
+        }
+        for (c, (i, l)) in net.wall_contacts().enumerate() {
+            if i >= n {
                 return Err(HydroError::InvalidNetwork {
-                    what: format!("node {i} wall_contact_length_sum_m"),
-                    reason: format!("{w} must be finite and >= 0"),
+                    what: format!("wall contact {c}"),
+                    reason: format!("node {i} must be below node_count {n}"),
+                });
+            }
+            if !(l >= 0.0 && l.is_finite()) {
+                return Err(HydroError::InvalidNetwork {
+                    what: format!("wall contact {c} of node {i}"),
+                    reason: format!("contact distance {l} must be finite and >= 0"),
                 });
             }
         }
-        for e in 0..net.edge_count() {
-            let ed = net.edge(e);
+        for (e, ed) in net.edges().enumerate() {
             if ed.i >= n || ed.j >= n || ed.i == ed.j {
                 return Err(HydroError::InvalidNetwork {
                     what: format!("edge {e}"),
@@ -267,17 +281,22 @@ impl Network for OwnedNetwork {
     fn height_m(&self, i: usize) -> f64 {
         self.height_m[i]
     }
-    fn edge(&self, e: usize) -> Edge {
-        Edge {
+    fn edges(&self) -> impl Iterator<Item = Edge> + '_ {
+        (0..self.edge_i.len()).map(|e| Edge {
             i: self.edge_i[e] as usize,
             j: self.edge_j[e] as usize,
             l_ic_m: self.l_ic_m[e],
             l_jc_m: self.l_jc_m[e],
             branch: self.branch[e],
-        }
+        })
     }
-    fn wall_contact_length_sum_m(&self, i: usize) -> f64 {
-        self.wall_length_sum_m[i]
+    /// One entry per node, its Σ L_ic over walls (zero sums skipped).
+    fn wall_contacts(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.wall_length_sum_m
+            .iter()
+            .copied()
+            .enumerate()
+            .filter(|&(_, l)| l != 0.0)
     }
     fn dimension(&self) -> usize {
         self.dimension
@@ -294,13 +313,15 @@ mod tests {
         assert_eq!(net.node_count(), 24);
         assert_eq!(net.edge_count(), 3 * 3 * 2 + 4 * 2 * 2 + 4 * 3);
         let mut sum = [0.0; 24];
-        for e in 0..net.edge_count() {
-            let ed = net.edge(e);
+        for ed in net.edges() {
             sum[ed.i] += ed.l_ic_m;
             sum[ed.j] += ed.l_jc_m;
         }
-        for i in 0..24 {
-            assert!((sum[i] + net.wall_contact_length_sum_m(i) - 0.3).abs() < 1e-15);
+        for (i, l) in net.wall_contacts() {
+            sum[i] += l;
+        }
+        for s in sum {
+            assert!((s - 0.3).abs() < 1e-15);
         }
         OwnedNetwork::validate(&net).unwrap();
     }

@@ -31,7 +31,7 @@ use crate::body::{body_state, BodyState};
 use crate::error::ScenarioError;
 use crate::load::{hyetograph, soil_params, LoadedScenario};
 use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_positions, PlacedSensor};
-use crate::network::contact_network;
+use crate::network::ContactNetwork;
 use crate::record::*;
 use crate::schema::*;
 use crate::stability::Probe;
@@ -536,7 +536,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             },
             ..HydroConfig::default()
         };
-        let net = contact_network(&self.built.world, self.porosity());
+        let net = ContactNetwork::new(&self.built.world, self.porosity());
         HydroModel::new(&net, self.soil, &self.theta, config)
             .map_err(|e| hydro_error(self.file(), "soil", e))
     }
@@ -810,7 +810,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
         self.balance.hydro = self.hydro.mass_balance();
         self.balance.storage_m3 = self.hydro.storage_m3();
         if self.model.transfers_water() {
-            let net = contact_network(&self.run.built.world, self.run.porosity());
+            let net = ContactNetwork::new(&self.run.built.world, self.run.porosity());
             self.hydro
                 .set_network(&net)
                 .map_err(|e| hydro_error(f, "network", e))?;
