@@ -34,7 +34,9 @@ mod world;
 pub use contact_hertz_mindlin::HertzMindlinLaw;
 pub use contact_law::{ContactLaw, ContactResponse, LinearLaw, LinearWallLaw, PairLaw};
 pub use counters::Counters;
-pub use equilibrium::{RelaxOutcome, RelaxStop, UnbalancedForce};
+pub use equilibrium::{
+    EquilibriumJudge, MeanRatio, RelaxOutcome, RelaxPlan, RelaxStop, UnbalancedForce,
+};
 pub use error::{DemError, StepError};
 pub use params::{
     BondStrength, ContactModel, ElasticLaw, FrictionRule, HertzMindlin, IntegrationParameters,

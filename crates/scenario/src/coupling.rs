@@ -39,7 +39,9 @@ use crate::water_mechanics::{
     dem_error, model_of, Interval, WaterBalance, WaterMechanics, WetParticles,
 };
 use crate::world_build::{build, Built};
-use dem_core::{DVec3, RelaxOutcome, RelaxStop, World};
+use dem_core::{
+    DVec3, EquilibriumJudge, MeanRatio, RelaxOutcome, RelaxPlan, UnbalancedForce, World,
+};
 use hydro::{FluxLaw, HydroConfig, HydroModel, Hyetograph, Scheme, VanGenuchten};
 use soil_calib::{AnyFrictionLaw, ClampRecord, FrictionLaw};
 use std::ops::ControlFlow;
@@ -116,6 +118,29 @@ pub enum Judge {
     Body,
 }
 
+/// Judges the body as [`Judge`] says, keeping the body state of the last check.
+struct Judged {
+    judge: Judge,
+    bonds: bool,
+    state: Option<BodyState>,
+}
+
+impl EquilibriumJudge for Judged {
+    fn judge(&mut self, world: &World, target: f64) -> (UnbalancedForce, bool) {
+        match self.judge {
+            Judge::Everything => MeanRatio.judge(world, target),
+            Judge::Body => {
+                // The body (bonds walked, a union–find) is needed at every check only
+                // when it is what is judged; the settle needs it once, for its record.
+                let b = body_state(world, self.bonds);
+                let r = (b.ratio, b.in_equilibrium(target, world.len()));
+                self.state = Some(b);
+                r
+            }
+        }
+    }
+}
+
 /// Relaxes until the judged state (see [`Judge`]) has stayed in equilibrium, mean
 /// unbalanced-force ratio at or below `target`, at every check (one per 100 steps)
 /// over `hold_steps`, or `max_steps` are spent; reports (steps so far, ratio) every
@@ -129,49 +154,22 @@ pub fn relax_reporting(
     max_steps: u64,
     report: &mut dyn FnMut(u64, f64) -> ControlFlow<()>,
 ) -> Result<Relaxed, dem_core::StepError> {
-    const CHECK: u64 = 100;
-    let need = hold_steps.div_ceil(CHECK).max(1);
+    let plan = RelaxPlan {
+        target_ratio: target,
+        max_steps,
+        check_every: 100,
+        hold_steps,
+        report_every: 2000,
+    };
     let bonds = world.contact_model().bond.any();
-    let n_all = world.len();
-    let (mut done, mut held) = (0u64, 0u64);
-    loop {
-        let n = CHECK.min(max_steps - done);
-        world.run(n)?;
-        done += n;
-        // The body (bonds walked, a union–find) is needed at every check only when it
-        // is what is judged; the settle needs it once, for its record.
-        let state = (judge == Judge::Body).then(|| body_state(world, bonds));
-        let (ratio, ok) = match &state {
-            None => {
-                let r = world.unbalanced_force();
-                (r, r.mean_ratio <= target)
-            }
-            Some(b) => (b.ratio, b.in_equilibrium(target, n_all)),
-        };
-        held = if ok { held + 1 } else { 0 };
-        let reached = held >= need;
-        let end = reached || done >= max_steps;
-        let flow = if end || done.is_multiple_of(2000) {
-            report(done, ratio.mean_ratio)
-        } else {
-            ControlFlow::Continue(())
-        };
-        if end || flow.is_break() {
-            let state = state.unwrap_or_else(|| body_state(world, bonds));
-            return Ok(Relaxed {
-                outcome: RelaxOutcome {
-                    stop: if reached {
-                        RelaxStop::ReachedTarget
-                    } else {
-                        RelaxStop::StepBudget
-                    },
-                    steps: done,
-                    ratio,
-                },
-                state,
-            });
-        }
-    }
+    let mut judged = Judged {
+        judge,
+        bonds,
+        state: None,
+    };
+    let outcome = world.relax(&plan, &mut judged, report)?;
+    let state = judged.state.unwrap_or_else(|| body_state(world, bonds));
+    Ok(Relaxed { outcome, state })
 }
 
 fn relax_record(r: &Relaxed) -> RelaxRecord {
