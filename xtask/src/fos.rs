@@ -10,6 +10,7 @@
 
 use crate::Opts;
 use scenario::schema::FsSchedule;
+use scenario::RunPhase;
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 
@@ -26,7 +27,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     l.scenario.stability.factor_of_safety = FsSchedule::StartAndEnd;
     let t0 = std::time::Instant::now();
     let rec = scenario::run(&l, &mut scenario::NoFrames, &mut |p| {
-        if p.phase == "interval" {
+        if p.phase == RunPhase::Interval {
             return ControlFlow::Break(());
         }
         eprintln!(

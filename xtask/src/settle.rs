@@ -23,7 +23,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     let rec = scenario::run(&l, &mut scenario::NoFrames, &mut |p| {
         eprintln!(
             "  {:>7} steps  ratio {:.2e}  ({})",
-            p.steps, p.ratio, p.phase
+            p.steps, p.ratio, p.phase.name()
         );
         std::ops::ControlFlow::Continue(())
     })?;

@@ -70,7 +70,7 @@ fn run_shown(
             p.ratio,
             p.steps,
             p.particles,
-            p.phase
+            p.phase.name()
         );
         match bar {
             Some(b) => {

@@ -97,7 +97,7 @@ impl RunProgress {
 
     /// The line describing `p`.
     fn message(&mut self, p: &Progress) -> String {
-        if p.phase.starts_with("settling") {
+        if p.phase.is_settling() {
             return format!(
                 "settling {} particles: {} / {} steps, ratio {:.2e} (target {:.0e})",
                 p.particles, p.steps, self.max_settle_steps, p.ratio, self.target_ratio
@@ -124,7 +124,7 @@ impl RunProgress {
 
     /// Called by the run at every report.
     pub fn report(&mut self, p: &Progress) -> ControlFlow<()> {
-        if p.phase.starts_with("settling") {
+        if p.phase.is_settling() {
             self.last_settling = Some(Instant::now());
         }
         let msg = self.message(p);
@@ -135,7 +135,7 @@ impl RunProgress {
             }
             None => {
                 // At most one plain line every 2 s during settling; every interval.
-                let due = !p.phase.starts_with("settling")
+                let due = !p.phase.is_settling()
                     || self
                         .last_plain
                         .is_none_or(|t| t.elapsed() >= Duration::from_secs(2));

@@ -34,7 +34,7 @@ use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_position
 use crate::network::ContactNetwork;
 use crate::record::*;
 use crate::schema::*;
-use crate::stability::Probe;
+use crate::stability::{Probe, StateWater};
 use crate::water_mechanics::{
     dem_error, model_of, Interval, WaterBalance, WaterMechanics, WetParticles,
 };
@@ -43,7 +43,7 @@ use dem_core::{
     DVec3, EquilibriumJudge, MeanRatio, RelaxOutcome, RelaxPlan, UnbalancedForce, World,
 };
 use hydro::{FluxLaw, HydroConfig, HydroModel, Hyetograph, Scheme, VanGenuchten};
-use soil_calib::{AnyFrictionLaw, ClampRecord, FrictionLaw};
+use soil_calib::{ClampRecord, FrictionLaw};
 use std::ops::ControlFlow;
 use std::time::Instant;
 use terrain_import::rain_surface::{
@@ -75,6 +75,11 @@ impl RunPhase {
             RunPhase::Interval => "interval",
         }
     }
+
+    /// True while the world settles, before the rain.
+    pub fn is_settling(self) -> bool {
+        matches!(self, RunPhase::Settling | RunPhase::SettlingOnBonds)
+    }
 }
 
 /// What the loop reports while it works.
@@ -89,9 +94,7 @@ pub struct Progress {
     /// Mean unbalanced-force ratio after the last relaxation.
     pub ratio: f64,
     /// The phase.
-    pub run_phase: RunPhase,
-    /// The phase's name, [`RunPhase::name`] of `run_phase`.
-    pub phase: &'static str,
+    pub phase: RunPhase,
     /// Mechanics steps taken in this phase so far.
     pub steps: u64,
     /// Number of particles.
@@ -251,11 +254,11 @@ pub fn run_cached(
     })?;
     let key = settle_key(l);
     let hit = cache.as_ref().filter(|c| c.key == key).cloned();
-    let mut run = Run::new(l, hit.as_ref(), law.clone())?;
+    let mut run = Run::new(l, hit.as_ref(), law)?;
     let t_settle = Instant::now();
     let settle = run.settle(hit, key, cache, progress)?;
     let settle_s = t_settle.elapsed().as_secs_f64();
-    let mut rain = run.start_rain(&settle, settle_s, law, cache, sink)?;
+    let mut rain = run.start_rain(&settle, settle_s, cache, sink)?;
     while !rain.done() {
         if rain.interval(sink, progress)?.is_break() {
             break;
@@ -432,8 +435,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                     duration_s: s.duration_s,
                     rain_depth_m: 0.0,
                     ratio,
-                    run_phase: phase,
-                    phase: phase.name(),
+                    phase,
                     steps: offset + steps,
                     particles: n,
                 });
@@ -457,7 +459,6 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         mut self,
         settle: &Relaxed,
         settle_s: f64,
-        fs_law: AnyFrictionLaw,
         cache: &mut Option<SettleCache>,
         sink: &mut dyn FrameSink,
     ) -> Result<Rain<'a, L>, ScenarioError> {
@@ -496,7 +497,6 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             fs: FsProbe {
                 probe: None,
                 record: None,
-                law: fs_law,
                 soil: self.soil,
             },
             run: self,
@@ -675,28 +675,32 @@ fn hydro_error(file: &str, field: &str, source: hydro::HydroError) -> ScenarioEr
 }
 
 /// The factor-of-safety probe of a run (`stability.rs`) and what it has found. It
-/// takes tan φ' from the friction law as `infinite_slope.rs` reads it.
+/// takes tan φ' from the particles' friction law as `infinite_slope.rs` reads it.
 struct FsProbe {
     probe: Option<Probe>,
     record: Option<StabilityRecord>,
-    law: AnyFrictionLaw,
     soil: VanGenuchten,
 }
 
 impl FsProbe {
-    /// Assesses the state at `time_s`, when the scenario asks for an FS.
-    fn assess(
+    /// Assesses the state at `time_s` of particles whose water is `wet`, when the
+    /// scenario asks for an FS.
+    fn assess<L: FrictionLaw>(
         &mut self,
         world: &World,
         time_s: f64,
         theta: &[f64],
-        volumes_m3: &[f64],
+        wet: &WetParticles<L>,
         file: &str,
     ) -> Result<(), ScenarioError> {
         if let (Some(p), Some(r)) = (&self.probe, self.record.as_mut()) {
-            p.assess(
-                r, world, time_s, theta, volumes_m3, &self.soil, &self.law, file,
-            )?;
+            let water = StateWater {
+                theta,
+                volumes_m3: wet.volumes_m3(),
+                retention: &self.soil,
+                law: wet.law(),
+            };
+            p.assess(r, world, time_s, &water, file)?;
         }
         Ok(())
     }
@@ -771,7 +775,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
             &run.built.world,
             self.t,
             &run.theta,
-            run.wet.volumes_m3(),
+            &run.wet,
             run.file(),
         )
     }
@@ -818,8 +822,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
             duration_s: s.duration_s,
             rain_depth_m: self.rain.depth_between_m(0.0, self.t),
             ratio: out.outcome.ratio.mean_ratio,
-            run_phase: RunPhase::Interval,
-            phase: RunPhase::Interval.name(),
+            phase: RunPhase::Interval,
             steps: out.outcome.steps,
             particles: self.run.built.world.len(),
         })

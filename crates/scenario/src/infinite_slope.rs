@@ -123,7 +123,7 @@ pub enum TanPhi<'a> {
     /// One value everywhere.
     Fixed(f64),
     /// The friction law's μ at the column's base θ.
-    Law(&'a soil_calib::AnyFrictionLaw),
+    Law(&'a dyn soil_calib::FrictionLaw),
 }
 
 /// The water and weight of the particles, for [`ColumnGrid::evaluate`].

@@ -29,7 +29,7 @@ pub mod stability;
 pub mod water_mechanics;
 pub mod world_build;
 
-pub use coupling::{run, run_cached, Progress, SettleCache};
+pub use coupling::{run, run_cached, Progress, RunPhase, SettleCache};
 pub use error::ScenarioError;
 pub use load::{load, parse_str, LoadedScenario};
 pub use record::{Frame, FrameSink, NoFrames, RunRecord, StabilityRecord, MOVING_SPEED_M_PER_S};

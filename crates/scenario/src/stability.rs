@@ -26,6 +26,20 @@ use dem_core::{
 };
 use std::time::Instant;
 
+/// The water of a recorded state, and the soil it is in: what the infinite-slope map
+/// reads besides the world.
+#[derive(Clone, Copy)]
+pub struct StateWater<'a> {
+    /// Water content θ per particle.
+    pub theta: &'a [f64],
+    /// Equivalent volumes V = V_solid/(1 − n) per particle, m³.
+    pub volumes_m3: &'a [f64],
+    /// The soil's retention curve.
+    pub retention: &'a hydro::VanGenuchten,
+    /// The friction law μ(θ), tan φ' of a column whose scenario gives no angle.
+    pub law: &'a dyn soil_calib::FrictionLaw,
+}
+
 /// The failure criteria of the strength reduction, in words (for records and reports).
 pub const CRITERIA: &str = "a trial at F fails when more than displaced_fraction of the \
     body's particles (when the scenario bonds, those joined to the bed by a chain of \
@@ -255,12 +269,15 @@ impl Probe {
         rec: &mut StabilityRecord,
         world: &World,
         time_s: f64,
-        theta: &[f64],
-        volumes_m3: &[f64],
-        retention: &hydro::VanGenuchten,
-        law: &soil_calib::AnyFrictionLaw,
+        water: &StateWater<'_>,
         file: &str,
     ) -> Result<(), ScenarioError> {
+        let StateWater {
+            theta,
+            volumes_m3,
+            retention,
+            law,
+        } = *water;
         let mut point = strength_reduction_point(world, time_s, &self.settings);
         let i = &self.spec.infinite_slope;
         let map = self

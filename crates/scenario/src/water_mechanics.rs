@@ -66,6 +66,11 @@ impl<L: FrictionLaw> WetParticles<L> {
         }
     }
 
+    /// The friction law μ(θ).
+    pub fn law(&self) -> &L {
+        &self.law
+    }
+
     /// Equivalent volumes V = V_s / (1 − n), m³ (the weights of θ means).
     pub fn volumes_m3(&self) -> &[f64] {
         &self.volume_m3
@@ -73,9 +78,7 @@ impl<L: FrictionLaw> WetParticles<L> {
 
     /// μ at water content `theta`, a clamp outside the law's range counted in `clamp`.
     pub fn friction(&self, theta: f64, clamp: &mut ClampRecord) -> f64 {
-        let v = self.law.mu_at(theta);
-        clamp.record(theta, v);
-        v.mu
+        self.law.mu_recorded(theta, clamp)
     }
 
     /// Mass of particle `i` at water content `theta`, kg: ρ_dry V_s, plus ρ_w θ V when
@@ -245,7 +248,8 @@ pub trait WaterMechanics<L: FrictionLaw> {
     fn external_forces_n(&self, hydro: &HydroModel) -> Option<Vec<DVec3>>;
 
     /// Sets each particle's friction coefficient and mass from `theta` (the water at
-    /// the interval's end), or leaves them.
+    /// the interval's end), or leaves them. Default: μ(θ) and the wet weight
+    /// ([`WetParticles::set_friction_and_mass`]).
     fn set_strength_and_weight(
         &self,
         wet: &WetParticles<L>,
@@ -253,7 +257,9 @@ pub trait WaterMechanics<L: FrictionLaw> {
         theta: &[f64],
         clamp: &mut ClampRecord,
         file: &str,
-    ) -> Result<(), ScenarioError>;
+    ) -> Result<(), ScenarioError> {
+        wet.set_friction_and_mass(world, theta, clamp, file)
+    }
 
     /// Sets a cohesion or bond strength per particle from `theta`, for a model whose
     /// water holds the grains together (suction stress). Default: nothing, the bonds
@@ -297,17 +303,6 @@ impl<L: FrictionLaw> WaterMechanics<L> for Proposed {
 
     fn external_forces_n(&self, hydro: &HydroModel) -> Option<Vec<DVec3>> {
         self.seepage.map(|s| s.forces_n(hydro))
-    }
-
-    fn set_strength_and_weight(
-        &self,
-        wet: &WetParticles<L>,
-        world: &mut World,
-        theta: &[f64],
-        clamp: &mut ClampRecord,
-        file: &str,
-    ) -> Result<(), ScenarioError> {
-        wet.set_friction_and_mass(world, theta, clamp, file)
     }
 }
 
@@ -361,17 +356,6 @@ impl<L: FrictionLaw> WaterMechanics<L> for SaturatedWaterContent {
 
     fn external_forces_n(&self, _hydro: &HydroModel) -> Option<Vec<DVec3>> {
         None
-    }
-
-    fn set_strength_and_weight(
-        &self,
-        wet: &WetParticles<L>,
-        world: &mut World,
-        theta: &[f64],
-        clamp: &mut ClampRecord,
-        file: &str,
-    ) -> Result<(), ScenarioError> {
-        wet.set_friction_and_mass(world, theta, clamp, file)
     }
 
     /// No rain enters and none leaves: the balance is the water added by the ramp,

@@ -119,6 +119,13 @@ pub trait FrictionLaw {
     /// calibrated range, where the clamped law is flat; for a table, the slope of the
     /// segment to the right of a knot (to the left at the last knot).
     fn dmu_dw_per_pct(&self, w_pct: f64) -> f64;
+
+    /// μ at `theta`, counting a clamp in `record`.
+    fn mu_recorded(&self, theta: f64, record: &mut ClampRecord) -> f64 {
+        let v = self.mu_at(theta);
+        record.record(theta, v);
+        v.mu
+    }
 }
 
 /// The sign of dμ/dw: whether wetting raises or lowers the friction.
@@ -792,13 +799,6 @@ impl AnyFrictionLaw {
     /// [`FrictionLawSpec::to_ron_string`]).
     pub fn spec(&self) -> &FrictionLawSpec {
         &self.spec
-    }
-
-    /// μ at `theta`, counting a clamp in `record`.
-    pub fn mu_recorded(&self, theta: f64, record: &mut ClampRecord) -> f64 {
-        let v = self.mu_at(theta);
-        record.record(theta, v);
-        v.mu
     }
 }
 

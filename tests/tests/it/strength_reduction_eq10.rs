@@ -2,6 +2,7 @@
 //! layer of blocks, FS rises with water below the law's peak at 22.5 % and falls above
 //! it, each FS within the search's resolution of the sliding condition μ/tan β.
 
+use soil_calib::FrictionLaw;
 use dem_core::{
     factor_of_safety, Bracket, ContactModel, DVec3, Fixity, IntegrationParameters, ParticleSpec,
     StrengthReductionSettings, TriMeshWall, WallMaterial, World,

@@ -2,7 +2,7 @@
 //! round-off, and every number finite.
 
 use crate::fixture;
-use scenario::{load, run, NoFrames};
+use scenario::{load, run, NoFrames, RunPhase};
 
 #[test]
 fn tiny_basin_runs_end_to_end_and_closes_its_water_balance() {
@@ -68,7 +68,7 @@ fn a_run_stopped_by_its_caller_keeps_what_it_did_and_says_so() {
     let l = load(&fixture("tiny/tiny.ron")).unwrap();
     let mut intervals = 0;
     let rec = run(&l, &mut NoFrames, &mut |p| {
-        if p.phase == "interval" {
+        if p.phase == RunPhase::Interval {
             intervals += 1;
         }
         if intervals == 2 {
