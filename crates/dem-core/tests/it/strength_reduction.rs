@@ -203,14 +203,16 @@ fn a_state_out_of_equilibrium_is_refused() {
 
 #[test]
 fn the_same_state_gives_the_same_fs_on_one_and_two_threads() {
-    // 48 × 48 = 2304 spheres: more than one chunk of the force loop (1024 each), with
-    // radii jittered ±5 % at a spacing of 2r so that neighbours touch.
+    // 48 × 48 = 2304 spheres: two chunks of the force loop (one per 1024 particles),
+    // with radii jittered ±5 % at a spacing of 2r so that neighbours touch. The
+    // sliding condition μ/F = tan β puts FS near 1.37; a coarse tolerance keeps the
+    // trials to the two ends and two halvings, each compared across thread counts.
     let w = layer(48, 0.2, 0.1, 20.0, 0.5, 3e-4);
     assert!(w.contact_count() > 100, "{}", w.contact_count());
     let s = StrengthReductionSettings {
         f_min: 1.0,
         f_max: 2.0,
-        tolerance: 0.05,
+        tolerance: 0.25,
         ..StrengthReductionSettings::default()
     };
     let run = |threads: usize| {
