@@ -33,6 +33,7 @@
 use scenario::record::RunRecord;
 use serde::{Deserialize, Serialize};
 
+use crate::error::{NoMatch, StartPeakError};
 use crate::observations::{Observations, ObservedRise, ObservedSeries, Quantity};
 use crate::summary::{relative_error_pct, rise_fraction};
 
@@ -110,7 +111,7 @@ impl Sampled {
     }
 
     /// Why there is no value, in words, at `t_s`.
-    fn why_not(self, t_s: f64) -> Option<String> {
+    pub(crate) fn why_not(self, t_s: f64) -> Option<String> {
         match self {
             Sampled::Value(_) => None,
             Sampled::BeforeRun { first_s } => Some(format!(
@@ -253,7 +254,7 @@ pub fn simulated_series<'a>(
     rec: &'a RunRecord,
     name: &str,
     quantity: Quantity,
-) -> Result<(MatchedTo, &'a [f64], &'a [f64]), String> {
+) -> Result<(MatchedTo, &'a [f64], &'a [f64]), NoMatch> {
     if quantity.is_pressure() {
         return match &rec.wall {
             Some(w) if w.name == name => Ok((
@@ -261,13 +262,13 @@ pub fn simulated_series<'a>(
                 rec.times_s.as_slice(),
                 w.pressure_pa.as_slice(),
             )),
-            Some(w) => Err(format!(
-                "no wall gauge named `{name}` in the run (its gauge is `{}`)",
-                w.name
-            )),
-            None => Err(format!(
-                "no wall gauge named `{name}`: the run has no wall gauge"
-            )),
+            Some(w) => Err(NoMatch::OtherGauge {
+                name: name.to_string(),
+                gauge: w.name.clone(),
+            }),
+            None => Err(NoMatch::NoGauge {
+                name: name.to_string(),
+            }),
         };
     }
     match rec.sensors.iter().find(|s| s.name == name) {
@@ -276,18 +277,10 @@ pub fn simulated_series<'a>(
             rec.times_s.as_slice(),
             s.theta.as_slice(),
         )),
-        None => Err(format!(
-            "no sensor named `{name}` in the run (its sensors: {})",
-            if rec.sensors.is_empty() {
-                "none".to_string()
-            } else {
-                rec.sensors
-                    .iter()
-                    .map(|s| s.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            }
-        )),
+        None => Err(NoMatch::NoSensor {
+            name: name.to_string(),
+            sensors: rec.sensors.iter().map(|s| s.name.clone()).collect(),
+        }),
     }
 }
 
@@ -351,25 +344,24 @@ fn simulated_start_and_peak(
     values: &[f64],
     start_s: f64,
     end_s: f64,
-) -> Result<(f64, f64), String> {
-    let start = match sample(times, values, start_s) {
-        Sampled::Value(v) => v,
-        other => return Err(other.why_not(start_s).unwrap_or_default()),
+) -> Result<(f64, f64), StartPeakError> {
+    let value_at = |time_s: f64| match sample(times, values, time_s) {
+        Sampled::Value(v) => Ok(v),
+        sampled => Err(StartPeakError::NotSampled { time_s, sampled }),
     };
-    let at_end = match sample(times, values, end_s) {
-        Sampled::Value(v) => v,
-        other => return Err(other.why_not(end_s).unwrap_or_default()),
-    };
+    let start = value_at(start_s)?;
+    let at_end = value_at(end_s)?;
     if end_s <= start_s + TIME_TOLERANCE_S {
-        return Err(format!(
-            "the window ends at t = {end_s} s, not after its start at t = {start_s} s"
-        ));
+        return Err(StartPeakError::EmptyWindow { start_s, end_s });
     }
     let mut peak = at_end;
     for (&t, &v) in times.iter().zip(values) {
         if t > start_s + TIME_TOLERANCE_S && t <= end_s + TIME_TOLERANCE_S {
             if !v.is_finite() {
-                return Err(format!("the run's value at t = {t} s is {v}"));
+                return Err(StartPeakError::RunValueNotFinite {
+                    time_s: t,
+                    value: v,
+                });
             }
             peak = peak.max(v);
         }
@@ -389,7 +381,7 @@ fn compare_rise(r: &ObservedRise, times: &[f64], values: &[f64]) -> RiseComparis
         match simulated_start_and_peak(times, values, r.start_time_s, end_time_s) {
             Ok((s, p)) => (Some(s), Some(p)),
             Err(why) => {
-                notes.push(why);
+                notes.push(why.to_string());
                 (None, None)
             }
         };
@@ -460,14 +452,14 @@ pub fn compare(rec: &RunRecord, obs: &dyn Observations) -> Comparison {
     for s in obs.series() {
         match simulated_series(rec, &s.name, s.quantity) {
             Ok((to, times, values)) => series.push(compare_series(s, to, times, values)),
-            Err(why) => not_matched(&s.name, s.quantity, why),
+            Err(why) => not_matched(&s.name, s.quantity, why.to_string()),
         }
     }
     let mut rises = Vec::new();
     for r in obs.rises() {
         match simulated_series(rec, &r.gauge, r.quantity) {
             Ok((_, times, values)) => rises.push(compare_rise(&r, times, values)),
-            Err(why) => not_matched(&r.gauge, r.quantity, why),
+            Err(why) => not_matched(&r.gauge, r.quantity, why.to_string()),
         }
     }
     Comparison {
@@ -696,6 +688,65 @@ mod tests {
         assert_eq!(
             c.unmatched[0].reason,
             "no wall gauge named `east` in the run (its gauge is `w`)"
+        );
+    }
+
+    #[test]
+    fn a_window_without_a_start_or_peak_says_why() {
+        let t = [0.0, 600.0, 1200.0];
+        let v = [1.0, 2.0, 3.0];
+        let cases = [
+            (
+                simulated_start_and_peak(&t, &v, -60.0, 600.0),
+                "t = -60 s is before the run's first record (t = 0 s): outside the run",
+            ),
+            (
+                simulated_start_and_peak(&t, &v, 0.0, 1800.0),
+                "t = 1800 s is after the run's last record (t = 1200 s): outside the run",
+            ),
+            (
+                simulated_start_and_peak(&t, &v, 600.0, 600.0),
+                "the window ends at t = 600 s, not after its start at t = 600 s",
+            ),
+            (
+                simulated_start_and_peak(&t, &[1.0, f64::NAN, 3.0], 0.0, 1200.0),
+                "the run's value at t = 600 s is NaN",
+            ),
+            (
+                simulated_start_and_peak(&[], &[], 0.0, 1200.0),
+                "the run recorded no values",
+            ),
+        ];
+        for (got, want) in cases {
+            assert_eq!(got.unwrap_err().to_string(), want);
+        }
+        // The start is the value at 0 s, 1; the peak over (0, 1200] s is 3.
+        assert_eq!(
+            simulated_start_and_peak(&t, &v, 0.0, 1200.0),
+            Ok((1.0, 3.0))
+        );
+    }
+
+    #[test]
+    fn a_pressure_series_with_no_gauge_in_the_run_is_named() {
+        let mut rec = record();
+        rec.wall = None;
+        assert_eq!(
+            simulated_series(&rec, "w", Quantity::PressurePa).unwrap_err(),
+            NoMatch::NoGauge { name: "w".into() }
+        );
+        assert_eq!(
+            simulated_series(&rec, "w", Quantity::PressurePa)
+                .unwrap_err()
+                .to_string(),
+            "no wall gauge named `w`: the run has no wall gauge"
+        );
+        rec.sensors.clear();
+        assert_eq!(
+            simulated_series(&rec, "a", Quantity::WaterContent)
+                .unwrap_err()
+                .to_string(),
+            "no sensor named `a` in the run (its sensors: none)"
         );
     }
 }

@@ -174,3 +174,106 @@ impl ReportError {
         }
     }
 }
+
+/// Why a recorded series has no start and peak ([`crate::summary::start_and_peak`], the
+/// window of a gauge rise in [`crate::comparison`]); each message is a note in the
+/// summary or the comparison.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StartPeakError {
+    /// The times and the values differ in length.
+    #[error("{times} record times but {values} values")]
+    LengthMismatch {
+        /// Record times.
+        times: usize,
+        /// Values.
+        values: usize,
+    },
+    /// The series has no records.
+    #[error("the series is empty")]
+    Empty,
+    /// The first record is not at t = 0.
+    #[error("the first record is at t = {time_s} s, not at t = 0")]
+    FirstNotAtZero {
+        /// The first record time, s.
+        time_s: f64,
+    },
+    /// The value at t = 0 is NaN or infinite.
+    #[error("the value at t = 0 is {value}")]
+    StartNotFinite {
+        /// The value.
+        value: f64,
+    },
+    /// A value after t = 0 is NaN or infinite.
+    #[error("the value at t = {time_s} s is {value}")]
+    NotFinite {
+        /// The record time, s.
+        time_s: f64,
+        /// The value.
+        value: f64,
+    },
+    /// Nothing was recorded after t = 0.
+    #[error("no record after t = 0")]
+    NoneAfterStart,
+    /// The run has no value at the start or the end of a window.
+    #[error("{}", .sampled.why_not(*.time_s).unwrap_or_default())]
+    NotSampled {
+        /// The time asked for, s.
+        time_s: f64,
+        /// What the run's series gave there.
+        sampled: crate::comparison::Sampled,
+    },
+    /// A window that does not end after its start.
+    #[error("the window ends at t = {end_s} s, not after its start at t = {start_s} s")]
+    EmptyWindow {
+        /// Start of the window, s.
+        start_s: f64,
+        /// End of the window, s.
+        end_s: f64,
+    },
+    /// A run's value inside a window is NaN or infinite.
+    #[error("the run's value at t = {time_s} s is {value}")]
+    RunValueNotFinite {
+        /// The record time, s.
+        time_s: f64,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// Why an observed name matches no series of a run
+/// ([`crate::comparison::simulated_series`]); the message is the reason in
+/// [`crate::comparison::Unmatched`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NoMatch {
+    /// A pressure series named after a gauge the run does not have.
+    #[error("no wall gauge named `{name}` in the run (its gauge is `{gauge}`)")]
+    OtherGauge {
+        /// The observed name.
+        name: String,
+        /// The run's gauge.
+        gauge: String,
+    },
+    /// A pressure series, and the run has no wall gauge.
+    #[error("no wall gauge named `{name}`: the run has no wall gauge")]
+    NoGauge {
+        /// The observed name.
+        name: String,
+    },
+    /// A water-content series named after a sensor the run does not have.
+    #[error("no sensor named `{name}` in the run (its sensors: {})", names_or_none(.sensors))]
+    NoSensor {
+        /// The observed name.
+        name: String,
+        /// The run's sensors.
+        sensors: Vec<String>,
+    },
+}
+
+/// `a, b, c`, or `none` for no names.
+fn names_or_none(names: &[String]) -> String {
+    if names.is_empty() {
+        "none".to_string()
+    } else {
+        names.join(", ")
+    }
+}

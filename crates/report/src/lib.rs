@@ -88,7 +88,7 @@ use std::path::Path;
 use scenario::record::RunRecord;
 
 pub use comparison::{compare, Comparison};
-pub use error::{ObservedError, ReportError};
+pub use error::{NoMatch, ObservedError, ReportError, StartPeakError};
 pub use mcap_sink::McapSink;
 pub use observations::{NanpingObservations, Observations, Quantity, Unit};
 pub use observed_csv::CsvObservations;

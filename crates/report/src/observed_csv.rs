@@ -262,8 +262,8 @@ mod tests {
     use super::*;
     use crate::observations::Quantity;
 
-    fn parse(text: &str) -> Result<CsvObservations, String> {
-        CsvObservations::parse(text, Path::new("obs.csv")).map_err(|e| e.to_string())
+    fn parse(text: &str) -> Result<CsvObservations, ReportError> {
+        CsvObservations::parse(text, Path::new("obs.csv"))
     }
 
     #[test]
@@ -353,7 +353,7 @@ mod tests {
             ),
         ];
         for (text, want) in cases {
-            assert_eq!(parse(text).unwrap_err(), want, "{text:?}");
+            assert_eq!(parse(text).unwrap_err().to_string(), want, "{text:?}");
         }
     }
 

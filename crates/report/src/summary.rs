@@ -34,7 +34,7 @@ use scenario::record::{MassBalanceRecord, RelaxRecord, RunRecord, Timings};
 use serde::{Deserialize, Serialize};
 
 use crate::comparison::{compare, Comparison};
-use crate::error::ReportError;
+use crate::error::{ReportError, StartPeakError};
 use crate::observations::NanpingObservations;
 use crate::paper_data::{table2_printed_error_pct, table3_printed_error_pct, PaperData};
 
@@ -62,22 +62,21 @@ pub fn rise_fraction(start: f64, peak: f64) -> Option<f64> {
 
 /// Start (value at t = 0) and peak (max over t > 0) of a series, or why they are
 /// undefined.
-pub fn start_and_peak(times_s: &[f64], values: &[f64]) -> Result<(f64, f64), String> {
+pub fn start_and_peak(times_s: &[f64], values: &[f64]) -> Result<(f64, f64), StartPeakError> {
     if times_s.len() != values.len() {
-        return Err(format!(
-            "{} record times but {} values",
-            times_s.len(),
-            values.len()
-        ));
+        return Err(StartPeakError::LengthMismatch {
+            times: times_s.len(),
+            values: values.len(),
+        });
     }
     let (Some(&t0), Some(&p0)) = (times_s.first(), values.first()) else {
-        return Err("the series is empty".into());
+        return Err(StartPeakError::Empty);
     };
     if t0.abs() > 1e-9 {
-        return Err(format!("the first record is at t = {t0} s, not at t = 0"));
+        return Err(StartPeakError::FirstNotAtZero { time_s: t0 });
     }
     if !p0.is_finite() {
-        return Err(format!("the value at t = 0 is {p0}"));
+        return Err(StartPeakError::StartNotFinite { value: p0 });
     }
     let mut peak: Option<f64> = None;
     for (&t, &v) in times_s.iter().zip(values) {
@@ -85,11 +84,14 @@ pub fn start_and_peak(times_s: &[f64], values: &[f64]) -> Result<(f64, f64), Str
             continue;
         }
         if !v.is_finite() {
-            return Err(format!("the value at t = {t} s is {v}"));
+            return Err(StartPeakError::NotFinite {
+                time_s: t,
+                value: v,
+            });
         }
         peak = Some(peak.map_or(v, |p| p.max(v)));
     }
-    let peak = peak.ok_or("no record after t = 0")?;
+    let peak = peak.ok_or(StartPeakError::NoneAfterStart)?;
     Ok((p0, peak))
 }
 

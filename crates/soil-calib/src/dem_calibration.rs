@@ -48,8 +48,22 @@ pub struct DemRun<'a> {
 pub struct DemEnvelope {
     /// The particle friction.
     pub mu: f64,
-    /// The fit over the table's normal stresses, or why there is none.
-    pub fit: Result<MohrCoulombFit, String>,
+    /// The fit over the table's normal stresses, or why there is none (serialised as
+    /// `{"Ok": fit}` or `{"Err": "message"}`).
+    #[serde(serialize_with = "fit_or_message")]
+    pub fit: Result<MohrCoulombFit, DirectShearError>,
+}
+
+/// Serialises an envelope's fit as serde serialises a `Result`, the error as its
+/// message.
+fn fit_or_message<S: serde::Serializer>(
+    fit: &Result<MohrCoulombFit, DirectShearError>,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    match fit {
+        Ok(f) => serializer.serialize_newtype_variant("Result", 0, "Ok", f),
+        Err(e) => serializer.serialize_newtype_variant("Result", 1, "Err", &e.to_string()),
+    }
 }
 
 /// Everything a DEM calibration produced.
@@ -155,7 +169,7 @@ pub fn calibrate_on_dem(
                 .collect();
             DemEnvelope {
                 mu,
-                fit: envelope_of(&at).map_err(|e| e.to_string()),
+                fit: envelope_of(&at),
             }
         })
         .collect();
@@ -181,4 +195,30 @@ pub fn calibrate_on_dem(
         runs,
         seconds: started.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mohr_coulomb::fit_mohr_coulomb;
+
+    /// The JSON of an envelope is serde's JSON of a `Result` whose error is the
+    /// message: `{"Ok": fit}` or `{"Err": "message"}`.
+    #[test]
+    fn an_envelope_serialises_its_error_as_the_message() {
+        for stresses in [&[1e4, 2e4][..], &[1e4][..]] {
+            let strengths: Vec<f64> = stresses.iter().map(|s| 0.5 * s).collect();
+            let fit = fit_mohr_coulomb(stresses, &strengths).map_err(DirectShearError::Envelope);
+            let as_string: Result<MohrCoulombFit, String> = fit.clone().map_err(|e| e.to_string());
+            let want = serde_json::json!({ "mu": 0.1, "fit": as_string });
+            let got = serde_json::to_value(DemEnvelope { mu: 0.1, fit }).unwrap();
+            assert_eq!(got, want);
+        }
+        let one = fit_mohr_coulomb(&[1e4], &[5e3]).map_err(DirectShearError::Envelope);
+        let json = serde_json::to_value(DemEnvelope { mu: 0.1, fit: one }).unwrap();
+        assert!(json["fit"]["Err"]
+            .as_str()
+            .unwrap()
+            .starts_with("the Mohr–Coulomb fit of the peaks: 1 distinct normal stress"));
+    }
 }

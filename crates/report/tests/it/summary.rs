@@ -3,6 +3,7 @@
 
 use report::build_summary;
 use report::summary::{relative_error_pct, rise_fraction, start_and_peak};
+use report::StartPeakError;
 
 use crate::fixtures::{april, bare, may, may_runs, paper};
 
@@ -37,16 +38,45 @@ fn start_is_at_t0_and_peak_after_it() {
         start_and_peak(&[0.0, 1.0, 2.0], &[5.0, 3.0, 4.0]),
         Ok((5.0, 4.0))
     );
-    assert!(start_and_peak(&[], &[]).unwrap_err().contains("empty"));
-    assert!(start_and_peak(&[0.0], &[1.0])
-        .unwrap_err()
-        .contains("no record after"));
-    assert!(start_and_peak(&[1.0, 2.0], &[1.0, 2.0])
-        .unwrap_err()
-        .contains("not at t = 0"));
-    assert!(start_and_peak(&[0.0, 1.0], &[1.0])
-        .unwrap_err()
-        .contains("2 record times but 1"));
+    assert_eq!(start_and_peak(&[], &[]), Err(StartPeakError::Empty));
+    assert_eq!(
+        start_and_peak(&[0.0], &[1.0]),
+        Err(StartPeakError::NoneAfterStart)
+    );
+    assert_eq!(
+        start_and_peak(&[1.0, 2.0], &[1.0, 2.0]),
+        Err(StartPeakError::FirstNotAtZero { time_s: 1.0 })
+    );
+    assert_eq!(
+        start_and_peak(&[0.0, 1.0], &[1.0]),
+        Err(StartPeakError::LengthMismatch {
+            times: 2,
+            values: 1
+        })
+    );
+    let messages = [
+        (start_and_peak(&[], &[]), "the series is empty"),
+        (start_and_peak(&[0.0], &[1.0]), "no record after t = 0"),
+        (
+            start_and_peak(&[1.0, 2.0], &[1.0, 2.0]),
+            "the first record is at t = 1 s, not at t = 0",
+        ),
+        (
+            start_and_peak(&[0.0, 1.0], &[1.0]),
+            "2 record times but 1 values",
+        ),
+        (
+            start_and_peak(&[0.0, 1.0], &[f64::NAN, 1.0]),
+            "the value at t = 0 is NaN",
+        ),
+        (
+            start_and_peak(&[0.0, 1.5], &[1.0, f64::INFINITY]),
+            "the value at t = 1.5 s is inf",
+        ),
+    ];
+    for (got, want) in messages {
+        assert_eq!(got.unwrap_err().to_string(), want);
+    }
 }
 
 #[test]
