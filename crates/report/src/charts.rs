@@ -26,6 +26,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use scenario::record::RunRecord;
+use scenario::schema::ModelVariant;
 
 use crate::comparison::{simulated_series, Comparison, RiseComparison, SeriesComparison};
 use crate::error::ReportError;
@@ -99,13 +100,12 @@ pub fn hours(t_s: &[f64]) -> Vec<f64> {
     t_s.iter().map(|s| s / 3600.0).collect()
 }
 
-/// The colour of a model: the paper's three in fixed colours, others after them.
-fn model_colour(name: &str, i: usize) -> RGBColor {
-    match name {
-        "proposed" => PALETTE[0],
-        "saturated_water_content" => PALETTE[2],
-        "seepage_force" => PALETTE[3],
-        _ => PALETTE[4 + i % 6],
+/// The colour of a model, fixed per model.
+fn model_colour(model: ModelVariant) -> RGBColor {
+    match model {
+        ModelVariant::Proposed => PALETTE[0],
+        ModelVariant::SaturatedWaterContent => PALETTE[2],
+        ModelVariant::SeepageForce => PALETTE[3],
     }
 }
 
@@ -276,7 +276,7 @@ pub fn wall_pressure_chart(
     let field_ratio = rise_fraction(field.start, field.peak).map(|f| 1.0 + f);
     let mut series: Vec<Series> = Vec::new();
     let mut t_end: f64 = 0.0;
-    for (i, r) in may.iter().enumerate() {
+    for r in may {
         let Some(w) = &r.wall else { continue };
         let Some(&p0) = w.pressure_pa.first() else {
             continue;
@@ -293,16 +293,15 @@ pub fn wall_pressure_chart(
         if let Some(&(t, _)) = pts.last() {
             t_end = t_end.max(t);
         }
-        series.push((r.model.clone(), model_colour(&r.model, i), pts));
+        series.push((r.model.to_string(), model_colour(r.model), pts));
     }
     let t_end = if t_end > 0.0 { t_end } else { 1.0 };
     let paper_marks: Vec<(String, RGBColor, f64)> = may
         .iter()
-        .enumerate()
-        .filter_map(|(i, r)| {
-            let p = paper.table3.model(&r.model)?;
+        .filter_map(|r| {
+            let p = paper.table3.model(r.model)?;
             let f = rise_fraction(p.start, p.peak)?;
-            Some((r.model.clone(), model_colour(&r.model, i), 1.0 + f))
+            Some((r.model.to_string(), model_colour(r.model), 1.0 + f))
         })
         .collect();
     let mut lo: f64 = 1.0;

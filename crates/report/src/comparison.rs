@@ -31,6 +31,7 @@
 //! error and a note; never NaN.
 
 use scenario::record::RunRecord;
+use scenario::schema::ModelVariant;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{NoMatch, StartPeakError};
@@ -218,8 +219,9 @@ pub struct Unmatched {
 pub struct Comparison {
     /// The run's scenario.
     pub scenario: String,
-    /// The run's model variant.
-    pub model: String,
+    /// The run's model variant, written as its record name.
+    #[serde(with = "scenario::schema::model_record_name")]
+    pub model: ModelVariant,
     /// Where the observations come from.
     pub source: String,
     /// How the values are compared, in words.
@@ -464,7 +466,7 @@ pub fn compare(rec: &RunRecord, obs: &dyn Observations) -> Comparison {
     }
     Comparison {
         scenario: rec.scenario.clone(),
-        model: rec.model.clone(),
+        model: rec.model,
         source: obs.source(),
         method: METHOD.to_string(),
         series,

@@ -17,6 +17,8 @@
 
 use std::path::{Path, PathBuf};
 
+use scenario::schema::ModelVariant;
+
 use crate::error::ReportError;
 
 /// Table 2 relative errors as printed by the paper, %, points 1–7. They are magnitudes:
@@ -26,10 +28,10 @@ pub const TABLE2_PRINTED_ERROR_PCT: [f64; 7] = [4.17, 8.32, 2.04, 1.01, 1.98, 0.
 /// Table 3 errors on the pressure rise as printed by the paper, %, per model. Magnitudes
 /// of (simulated rise − monitored rise)/monitored rise; the proposed model's −11.58 % is
 /// printed as 11.5.
-pub const TABLE3_PRINTED_ERROR_PCT: [(&str, f64); 3] = [
-    ("proposed", 11.5),
-    ("saturated_water_content", 17.82),
-    ("seepage_force", 38.99),
+pub const TABLE3_PRINTED_ERROR_PCT: [(ModelVariant, f64); 3] = [
+    (ModelVariant::Proposed, 11.5),
+    (ModelVariant::SaturatedWaterContent, 17.82),
+    (ModelVariant::SeepageForce, 38.99),
 ];
 
 /// The printed Table 2 error of a point (1-based), if the paper has one.
@@ -39,10 +41,10 @@ pub fn table2_printed_error_pct(point: u32) -> Option<f64> {
 }
 
 /// The printed Table 3 error of a model, if the paper has one.
-pub fn table3_printed_error_pct(model: &str) -> Option<f64> {
+pub fn table3_printed_error_pct(model: ModelVariant) -> Option<f64> {
     TABLE3_PRINTED_ERROR_PCT
         .iter()
-        .find(|(name, _)| *name == model)
+        .find(|(m, _)| *m == model)
         .map(|(_, e)| *e)
 }
 
@@ -75,14 +77,17 @@ pub struct PressureRow {
 pub struct Table3 {
     /// The monitored wall pressure.
     pub field: PressureRow,
-    /// The paper's simulations, by model name, in file order.
-    pub models: Vec<(String, PressureRow)>,
+    /// The paper's simulations, by model, in file order.
+    pub models: Vec<(ModelVariant, PressureRow)>,
 }
 
 impl Table3 {
     /// The paper's row for a model, if the table has it.
-    pub fn model(&self, name: &str) -> Option<&PressureRow> {
-        self.models.iter().find(|(n, _)| n == name).map(|(_, r)| r)
+    pub fn model(&self, model: ModelVariant) -> Option<&PressureRow> {
+        self.models
+            .iter()
+            .find(|(m, _)| *m == model)
+            .map(|(_, r)| r)
     }
 }
 
@@ -231,7 +236,7 @@ const RISE_TOLERANCE: f64 = 2e-5;
 pub fn parse_table3(text: &str, path: &Path) -> Result<Table3, ReportError> {
     let header = ["series", "start", "peak", "rise"];
     let mut field = None;
-    let mut models: Vec<(String, PressureRow)> = Vec::new();
+    let mut models: Vec<(ModelVariant, PressureRow)> = Vec::new();
     for (line, f) in data_lines(text, path, &header)? {
         let name = f[0];
         if name.is_empty() {
@@ -257,8 +262,23 @@ pub fn parse_table3(text: &str, path: &Path) -> Result<Table3, ReportError> {
                 ),
             });
         }
-        let duplicate =
-            (name == "field" && field.is_some()) || models.iter().any(|(n, _)| n == name);
+        let model = match name {
+            "field" => None,
+            _ => Some(
+                ModelVariant::from_record_name(name).ok_or_else(|| ReportError::Parse {
+                    path: path.to_path_buf(),
+                    line,
+                    message: format!(
+                        "series `{name}` is neither `field` nor a model: write one of field, {}",
+                        ModelVariant::ALL.map(ModelVariant::record_name).join(", ")
+                    ),
+                })?,
+            ),
+        };
+        let duplicate = match model {
+            None => field.is_some(),
+            Some(m) => models.iter().any(|(n, _)| *n == m),
+        };
         if duplicate {
             return Err(ReportError::Parse {
                 path: path.to_path_buf(),
@@ -266,10 +286,9 @@ pub fn parse_table3(text: &str, path: &Path) -> Result<Table3, ReportError> {
                 message: format!("series `{name}` appears twice: keep one row per series"),
             });
         }
-        if name == "field" {
-            field = Some(row);
-        } else {
-            models.push((name.to_string(), row));
+        match model {
+            None => field = Some(row),
+            Some(m) => models.push((m, row)),
         }
     }
     let field = field.ok_or_else(|| ReportError::Parse {

@@ -31,6 +31,7 @@
 //! in `notes` saying why; never NaN.
 
 use scenario::record::{MassBalanceRecord, RelaxRecord, RunRecord, Timings};
+use scenario::schema::ModelVariant;
 use serde::{Deserialize, Serialize};
 
 use crate::comparison::{compare, Comparison};
@@ -38,8 +39,8 @@ use crate::error::{ReportError, StartPeakError};
 use crate::observations::NanpingObservations;
 use crate::paper_data::{table2_printed_error_pct, table3_printed_error_pct, PaperData};
 
-/// The model names of the paper's Table 3, in its order.
-pub const MODELS: [&str; 3] = ["proposed", "saturated_water_content", "seepage_force"];
+/// The models of the paper's Table 3, in its order.
+pub const MODELS: [ModelVariant; 3] = ModelVariant::ALL;
 
 /// (simulated − reference)/reference × 100 %, `None` when the reference is zero or
 /// either value is not finite.
@@ -155,8 +156,10 @@ pub struct PaperModelPressure {
 /// One model's wall pressure from a May run, Pa, and the paper's beside it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelPressure {
-    /// `proposed`, `saturated_water_content` or `seepage_force` (the record's `model`).
-    pub name: String,
+    /// The record's `model`, written `proposed`, `saturated_water_content` or
+    /// `seepage_force`.
+    #[serde(with = "scenario::schema::model_record_name")]
+    pub name: ModelVariant,
     /// The run's scenario name.
     pub scenario: String,
     /// Pressure at t = 0, Pa.
@@ -216,8 +219,9 @@ impl From<MassBalanceRecord> for MassBalance {
 pub struct RunSummary {
     /// The scenario's name.
     pub scenario: String,
-    /// The model variant.
-    pub model: String,
+    /// The model variant, written as its record name.
+    #[serde(with = "scenario::schema::model_record_name")]
+    pub model: ModelVariant,
     /// Particles.
     pub particles: usize,
     /// Porosity of the packing.
@@ -332,7 +336,7 @@ impl RunSummary {
             |count: fn(&RelaxRecord) -> usize| r.relaxations.iter().map(count).max().unwrap_or(0);
         RunSummary {
             scenario: r.scenario.clone(),
-            model: r.model.clone(),
+            model: r.model,
             particles: r.particles,
             porosity: r.porosity,
             records: r.times_s.len(),
@@ -516,7 +520,7 @@ pub fn build_summary(
         let err = frac
             .zip(field_frac)
             .and_then(|(s, fl)| relative_error_pct(s, fl));
-        let paper_row = paper.table3.model(&r.model).map(|p| {
+        let paper_row = paper.table3.model(r.model).map(|p| {
             let pf = rise_fraction(p.start, p.peak);
             PaperModelPressure {
                 start: p.start,
@@ -527,7 +531,7 @@ pub fn build_summary(
                     .zip(field_frac)
                     .and_then(|(a, b)| relative_error_pct(a, b)),
                 difference_relative_error_pct: relative_error_pct(p.rise, f.rise),
-                printed_error_pct: table3_printed_error_pct(&r.model),
+                printed_error_pct: table3_printed_error_pct(r.model),
             }
         });
         if paper_row.is_none() {
@@ -538,13 +542,13 @@ pub fn build_summary(
                     .table3
                     .models
                     .iter()
-                    .map(|(n, _)| n.as_str())
+                    .map(|(n, _)| n.record_name())
                     .collect::<Vec<_>>()
                     .join(", ")
             ));
         }
         models.push(ModelPressure {
-            name: r.model.clone(),
+            name: r.model,
             scenario: r.scenario.clone(),
             start,
             peak,

@@ -466,7 +466,7 @@ pub fn run_cached(
 
     let mut rec = RunRecord {
         scenario: s.name.clone(),
-        model: variant.record_name().into(),
+        model: variant,
         assumptions,
         particles: n,
         porosity,

@@ -9,6 +9,8 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::schema::ModelVariant;
+
 /// Outcome of one relaxation to equilibrium.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RelaxRecord {
@@ -116,8 +118,10 @@ pub struct Timings {
 pub struct RunRecord {
     /// The scenario's name.
     pub scenario: String,
-    /// The model variant (`proposed`, `saturated_water_content`, `seepage_force`).
-    pub model: String,
+    /// The model variant, written as its record name (`proposed`,
+    /// `saturated_water_content`, `seepage_force`).
+    #[serde(with = "crate::schema::model_record_name")]
+    pub model: ModelVariant,
     /// Everything the run assumed that the data did not give, in words.
     pub assumptions: Vec<String>,
     /// Number of particles.

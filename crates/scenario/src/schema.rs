@@ -327,6 +327,13 @@ pub enum ModelVariant {
 }
 
 impl ModelVariant {
+    /// The three models in the order of the paper's Table 3.
+    pub const ALL: [ModelVariant; 3] = [
+        ModelVariant::Proposed,
+        ModelVariant::SaturatedWaterContent,
+        ModelVariant::SeepageForce,
+    ];
+
     /// The name used in records (`proposed`, `saturated_water_content`, `seepage_force`).
     pub fn record_name(self) -> &'static str {
         match self {
@@ -334,6 +341,45 @@ impl ModelVariant {
             ModelVariant::SaturatedWaterContent => "saturated_water_content",
             ModelVariant::SeepageForce => "seepage_force",
         }
+    }
+
+    /// The model whose [`ModelVariant::record_name`] is `name`.
+    pub fn from_record_name(name: &str) -> Option<ModelVariant> {
+        ModelVariant::ALL
+            .into_iter()
+            .find(|m| m.record_name() == name)
+    }
+}
+
+/// The record name.
+impl std::fmt::Display for ModelVariant {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.record_name())
+    }
+}
+
+/// Serde of a [`ModelVariant`] as its record name (`"proposed"`, …), the form of run
+/// records and of everything made from them (a scenario's RON names the variant
+/// `Proposed`, …): `#[serde(with = "scenario::schema::model_record_name")]`.
+pub mod model_record_name {
+    use super::ModelVariant;
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes the record name.
+    pub fn serialize<S: Serializer>(model: &ModelVariant, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(model.record_name())
+    }
+
+    /// Reads a record name; any other string is refused with the accepted names.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ModelVariant, D::Error> {
+        let name = String::deserialize(d)?;
+        ModelVariant::from_record_name(&name).ok_or_else(|| {
+            D::Error::unknown_variant(
+                &name,
+                &["proposed", "saturated_water_content", "seepage_force"],
+            )
+        })
     }
 }
 
@@ -556,4 +602,58 @@ pub struct Stability {
     pub strength_reduction: StrengthReductionSpec,
     /// The infinite-slope cross-check.
     pub infinite_slope: InfiniteSlopeSpec,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, PartialEq, Serialize, Deserialize)]
+    struct Named {
+        #[serde(with = "model_record_name")]
+        model: ModelVariant,
+    }
+
+    #[test]
+    fn a_model_is_written_by_its_record_name_and_read_back() {
+        for (model, name) in [
+            (ModelVariant::Proposed, "proposed"),
+            (
+                ModelVariant::SaturatedWaterContent,
+                "saturated_water_content",
+            ),
+            (ModelVariant::SeepageForce, "seepage_force"),
+        ] {
+            let json = format!(r#"{{"model":"{name}"}}"#);
+            assert_eq!(serde_json::to_string(&Named { model }).unwrap(), json);
+            assert_eq!(
+                serde_json::from_str::<Named>(&json).unwrap(),
+                Named { model }
+            );
+            assert_eq!(model.to_string(), name);
+            // Padded like the name itself, for tables.
+            assert_eq!(format!("{model:<25}|"), format!("{name:<25}|"));
+            assert_eq!(ModelVariant::from_record_name(name), Some(model));
+        }
+        let e = serde_json::from_str::<Named>(r#"{"model":"Proposed"}"#).unwrap_err();
+        assert!(
+            e.to_string().starts_with(
+                "unknown variant `Proposed`, expected one of `proposed`, \
+                 `saturated_water_content`, `seepage_force` at line 1"
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_scenario_names_the_model_by_its_variant() {
+        assert_eq!(
+            ron::to_string(&ModelVariant::SeepageForce).unwrap(),
+            "SeepageForce"
+        );
+        assert_eq!(
+            ron::from_str::<ModelVariant>("SaturatedWaterContent").unwrap(),
+            ModelVariant::SaturatedWaterContent
+        );
+    }
 }

@@ -80,7 +80,7 @@ fn the_quick_nanping_validation_runs_end_to_end_and_closes_its_water_balance() {
         .iter()
         .map(|m| m["name"].as_str().unwrap())
         .collect();
-    for name in ["proposed", "saturated_water_content", "seepage_force"] {
+    for name in ModelVariant::ALL.map(ModelVariant::record_name) {
         assert!(models.contains(&name), "{name} missing from {models:?}");
     }
     for m in ep["models"].as_array().unwrap() {
@@ -110,10 +110,10 @@ fn the_quick_nanping_validation_runs_end_to_end_and_closes_its_water_balance() {
         mb["closure_relative"]
     );
     for r in std::iter::once(&april).chain(&runs) {
-        if r.model != "saturated_water_content" {
+        if r.model != ModelVariant::SaturatedWaterContent {
             assert!(r.mass_balance.closure_relative <= 1e-9, "{}", r.model);
         }
-        assert_all_finite(&serde_json::to_value(r).unwrap(), &r.model);
+        assert_all_finite(&serde_json::to_value(r).unwrap(), r.model.record_name());
     }
 }
 

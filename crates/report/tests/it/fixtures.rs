@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use report::PaperData;
 use scenario::record::{RunRecord, SensorSeries, WallSeries};
+use scenario::schema::ModelVariant;
 
 /// The repository's `data/nanping`.
 pub fn nanping_dir() -> PathBuf {
@@ -29,12 +30,12 @@ pub fn out_dir(name: &str) -> PathBuf {
 ///
 /// Built from JSON so that fields the record gains later (with serde defaults) do not
 /// break the fixtures.
-pub fn bare(model: &str) -> RunRecord {
+pub fn bare(model: ModelVariant) -> RunRecord {
     let relax =
         serde_json::json!({"reached": true, "steps": 100, "mean_ratio": 1e-4, "max_ratio": 1e-3});
     let v = serde_json::json!({
         "scenario": format!("test {model}"),
-        "model": model,
+        "model": model.record_name(),
         "assumptions": [format!("{model}: assumed for the test")],
         "particles": 1234,
         "porosity": 0.4,
@@ -63,7 +64,7 @@ pub const APRIL_FINAL_THETA: [f64; 7] = [0.25, 0.364, 0.2550, 0.178, 0.212, 0.02
 /// The April run: sensors "1".."7" starting at the paper's initial values and ending at
 /// [`APRIL_FINAL_THETA`].
 pub fn april() -> RunRecord {
-    let mut r = bare("proposed");
+    let mut r = bare(ModelVariant::Proposed);
     r.scenario = "nanping 2022-04-27".into();
     let initial = [0.2404, 0.3499, 0.2402, 0.1478, 0.2120, 0.0198, 0.1677];
     r.sensors = (0..7)
@@ -83,7 +84,7 @@ pub fn april() -> RunRecord {
 }
 
 /// A May run of `model` whose wall reads `pressure_pa` at 0, 1, 2, 3 h.
-pub fn may(model: &str, pressure_pa: [f64; 4]) -> RunRecord {
+pub fn may(model: ModelVariant, pressure_pa: [f64; 4]) -> RunRecord {
     let mut r = bare(model);
     r.scenario = "nanping 2022-05-12".into();
     r.wall = Some(WallSeries {
@@ -100,9 +101,12 @@ pub fn may(model: &str, pressure_pa: [f64; 4]) -> RunRecord {
 /// force not at all.
 pub fn may_runs() -> Vec<RunRecord> {
     vec![
-        may("proposed", [1000.0, 1005.0, 1010.0, 1008.0]),
-        may("saturated_water_content", [2000.0, 2010.0, 2005.0, 2004.0]),
-        may("seepage_force", [1000.0, 999.0, 998.0, 1000.0]),
+        may(ModelVariant::Proposed, [1000.0, 1005.0, 1010.0, 1008.0]),
+        may(
+            ModelVariant::SaturatedWaterContent,
+            [2000.0, 2010.0, 2005.0, 2004.0],
+        ),
+        may(ModelVariant::SeepageForce, [1000.0, 999.0, 998.0, 1000.0]),
     ]
 }
 

@@ -4,6 +4,7 @@ use std::path::Path;
 
 use report::paper_data::{parse_table2, parse_table3};
 use report::ReportError;
+use scenario::schema::ModelVariant;
 
 use crate::fixtures::paper;
 
@@ -19,7 +20,10 @@ fn committed_tables_have_the_papers_numbers() {
     assert_eq!(p.table3.field.start, 3.99667);
     assert_eq!(p.table3.field.peak, 4.02214);
     assert_eq!(p.table3.models.len(), 3);
-    assert_eq!(p.table3.model("seepage_force").unwrap().rise, 0.01554);
+    assert_eq!(
+        p.table3.model(ModelVariant::SeepageForce).unwrap().rise,
+        0.01554
+    );
 }
 
 fn parse_message(r: Result<impl std::fmt::Debug, ReportError>) -> String {
@@ -74,10 +78,22 @@ fn table3_checks_rise_and_field_row() {
         parse_message(parse_table3(no_field, path)),
         "t3.csv:0: no `field` row: add the monitored start,peak,rise"
     );
-    let ok = "series,start,peak,rise\nfield,1.0,1.5,0.5\nx,2,3,1\n";
+    let unknown = "series,start,peak,rise\nfield,1.0,1.5,0.5\nx,2,3,1\n";
+    assert_eq!(
+        parse_message(parse_table3(unknown, path)),
+        "t3.csv:3: series `x` is neither `field` nor a model: write one of field, proposed, \
+         saturated_water_content, seepage_force"
+    );
+    let twice = "series,start,peak,rise\nfield,1.0,1.5,0.5\nproposed,2,3,1\nproposed,2,3,1\n";
+    assert_eq!(
+        parse_message(parse_table3(twice, path)),
+        "t3.csv:4: series `proposed` appears twice: keep one row per series"
+    );
+    let ok = "series,start,peak,rise\nfield,1.0,1.5,0.5\nseepage_force,2,3,1\n";
     let t = parse_table3(ok, path).unwrap();
     assert_eq!(t.field.rise, 0.5);
-    assert_eq!(t.model("x").unwrap().peak, 3.0);
+    assert_eq!(t.model(ModelVariant::SeepageForce).unwrap().peak, 3.0);
+    assert_eq!(t.model(ModelVariant::Proposed), None);
 }
 
 #[test]

@@ -4,6 +4,7 @@
 use report::build_summary;
 use report::summary::{relative_error_pct, rise_fraction, start_and_peak};
 use report::StartPeakError;
+use scenario::schema::ModelVariant;
 
 use crate::fixtures::{april, bare, may, may_runs, paper};
 
@@ -132,11 +133,8 @@ fn earth_pressure_rise_is_compared_as_a_fraction() {
         0.006_372_805_36,
         1e-11
     ));
-    let names: Vec<&str> = e.models.iter().map(|m| m.name.as_str()).collect();
-    assert_eq!(
-        names,
-        ["proposed", "saturated_water_content", "seepage_force"]
-    );
+    let names: Vec<ModelVariant> = e.models.iter().map(|m| m.name).collect();
+    assert_eq!(names, report::summary::MODELS);
     let p = &e.models[0];
     assert_eq!(
         (p.start, p.peak, p.rise),
@@ -182,14 +180,20 @@ fn degenerate_records_give_null_and_a_note_not_nan() {
     let mut a = april();
     a.sensors.remove(6); // no sensor 7
     a.sensors[0].theta.clear(); // sensor 1 read nothing
-    let mut zero_start = may("saturated_water_content", [0.0, 1.0, 2.0, 3.0]);
+    let mut zero_start = may(ModelVariant::SaturatedWaterContent, [0.0, 1.0, 2.0, 3.0]);
     zero_start.equilibrium_reached = false;
     let runs = vec![
-        bare("proposed"),
+        bare(ModelVariant::Proposed),
         zero_start,
-        may("other_model", [1.0, 2.0, 3.0, 4.0]),
+        may(ModelVariant::SeepageForce, [1.0, 2.0, 3.0, 4.0]),
     ];
-    let s = build_summary(&a, &runs, &paper(), 0.0).unwrap();
+    // A Table 3 without the seepage-force row.
+    let mut paper = paper();
+    paper
+        .table3
+        .models
+        .retain(|(m, _)| *m != ModelVariant::SeepageForce);
+    let s = build_summary(&a, &runs, &paper, 0.0).unwrap();
     assert_eq!(s.water_content[0].simulated_pct, None);
     assert_eq!(s.water_content[0].relative_error_pct, None);
     assert_eq!(s.water_content[6].sensor, None);
@@ -205,7 +209,7 @@ fn degenerate_records_give_null_and_a_note_not_nan() {
     assert!(!json.contains("NaN"));
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert!(v["water_content"][0]["simulated_pct"].is_null());
-    assert!(report::build_summary(&a, &runs, &paper(), f64::NAN).is_err());
+    assert!(report::build_summary(&a, &runs, &paper, f64::NAN).is_err());
 }
 
 #[test]
