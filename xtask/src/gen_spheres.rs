@@ -4,8 +4,8 @@
 //! [0.25, 0.40] m. The default (n = 27, a = 0.82 m) gives 19 683 spheres in a
 //! 22.14 m box.
 
-use crate::rng::SplitMix64;
 use crate::Opts;
+use geometry::SplitMix64;
 use std::io::Write;
 
 pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {

@@ -17,7 +17,6 @@ mod calibrate;
 mod diag;
 mod fos;
 mod gen_spheres;
-mod rng;
 mod settle;
 mod speed_accuracy;
 mod tidy;

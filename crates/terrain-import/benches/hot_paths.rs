@@ -7,12 +7,12 @@
 use std::sync::OnceLock;
 
 use divan::Bencher;
+use geometry::SplitMix64;
 use glam::DVec3;
 use terrain_import::nanping::{NanpingResolution, NanpingSlope};
 use terrain_import::rain_surface::{
     contact_count_surface, rain_catchment, ContactCountParams, RainParams,
 };
-use terrain_import::rng::SplitMix64;
 use terrain_import::sphere_fill::{fill_body, FillParams};
 
 fn main() {

@@ -26,7 +26,6 @@ pub mod nanping;
 mod obj;
 mod ply;
 pub mod rain_surface;
-pub mod rng;
 pub mod sphere_fill;
 pub mod stl;
 pub mod terrain_source;
