@@ -26,23 +26,13 @@
 //! for uniform radii, with φ_est = [`ESTIMATED_SOLID_FRACTION`].
 
 use dem_core::DVec3;
-use geometry::SplitMix64;
+use geometry::{mean_sphere_volume_m3, SplitMix64};
 
 /// Relative gap g between the largest spheres on the lattice.
 pub const LATTICE_GAP: f64 = 0.02;
 /// Solid fraction assumed when sizing the box (a frictionless polydisperse sphere
 /// packing compacts to about 0.62–0.64; the actual value is measured and reported).
 pub const ESTIMATED_SOLID_FRACTION: f64 = 0.62;
-
-/// Mean sphere volume for radii uniform in [r_min, r_max], m³.
-pub(crate) fn mean_sphere_volume_m3(r_min_m: f64, r_max_m: f64) -> f64 {
-    let r3 = if r_max_m > r_min_m {
-        (r_max_m.powi(4) - r_min_m.powi(4)) / (4.0 * (r_max_m - r_min_m))
-    } else {
-        r_min_m.powi(3)
-    };
-    4.0 / 3.0 * std::f64::consts::PI * r3
-}
 
 /// Box plan side L = W, m, for `n` spheres compacted to H/L = `height_to_length`.
 pub(crate) fn plan_side_m(n: usize, r_min_m: f64, r_max_m: f64, height_to_length: f64) -> f64 {
@@ -103,16 +93,5 @@ mod tests {
         }
         // Same seed, same packing.
         assert_eq!(p, loose_fcc_packing(300, 0.25, 0.4, l, w, 7));
-    }
-
-    #[test]
-    fn mean_volume_of_uniform_radii() {
-        // E[r³] over U(1, 2) = (16 − 1)/(4·1) = 3.75.
-        let v = mean_sphere_volume_m3(1.0, 2.0);
-        assert!((v - 4.0 / 3.0 * std::f64::consts::PI * 3.75).abs() < 1e-12);
-        assert!(
-            (mean_sphere_volume_m3(0.5, 0.5) - 4.0 / 3.0 * std::f64::consts::PI / 8.0).abs()
-                < 1e-15
-        );
     }
 }

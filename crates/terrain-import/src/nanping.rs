@@ -35,6 +35,7 @@
 
 use std::path::Path;
 
+use geometry::mean_sphere_volume_m3;
 use glam::{DVec2, DVec3};
 
 use crate::error::ImportError;
@@ -77,17 +78,6 @@ pub const WALL_THICKNESS_M: f64 = 0.4;
 pub const ROAD_WIDTH_M: f64 = 7.6;
 /// Length of the steep cut band above the wall, metres (invented).
 pub const STEEP_BAND_M: f64 = 6.0;
-
-/// Mean volume of a sphere whose radius is uniform on [a, b], m³:
-/// (4/3)π E(r³) with E(r³) = (b⁴ − a⁴) / (4 (b − a)).
-pub fn mean_sphere_volume_m3(a: f64, b: f64) -> f64 {
-    let er3 = if b > a {
-        (b.powi(4) - a.powi(4)) / (4.0 * (b - a))
-    } else {
-        a.powi(3)
-    };
-    4.0 / 3.0 * std::f64::consts::PI * er3
-}
 
 /// Body volume that holds `n` spheres of radius uniform on [a, b] at porosity
 /// `porosity`, m³: n · V̄ / (1 − porosity).

@@ -31,14 +31,13 @@
 //! filled reaches that far above the ground (for a loose fill that settles into the
 //! body), and V is that region's volume.
 
-use geometry::{CellGrid, GridShape, SplitMix64};
+use geometry::{mean_sphere_volume_m3, CellGrid, GridShape, SplitMix64};
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
 use crate::error::ImportError;
 use crate::height_field::{volume_between_m3, HeightRaster, PlanIndex};
 use crate::mesh::{TriMesh, GROUP_BED};
-use crate::nanping::mean_sphere_volume_m3;
 
 /// Sweeps between two prunings of jammed spheres (see [`fill_body`]).
 pub const PRUNE_EVERY: usize = 10;
