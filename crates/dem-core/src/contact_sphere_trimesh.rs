@@ -132,6 +132,7 @@ fn tri_has(wall: &TriMeshWall, tri: u32, v: u32) -> bool {
 
 /// Detects the contacts of sphere `i` and appends them to `out`, carrying histories
 /// over from `prev` (the sphere's contacts of the last step).
+#[allow(clippy::too_many_arguments)] // one sphere and its chunk's scratch, as the contact stage holds them
 pub(crate) fn detect(
     i: usize,
     x: DVec3,

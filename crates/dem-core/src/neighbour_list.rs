@@ -81,6 +81,7 @@ impl NeighbourList {
     }
 
     /// Rebuilds the lists for the current positions, carrying shear histories over.
+    #[allow(clippy::too_many_arguments)] // the arrays and walls as the neighbour stage holds them
     pub fn rebuild(
         &mut self,
         team: &Team<'_>,
@@ -168,7 +169,7 @@ struct Carry {
     bonds: bool,
 }
 
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments)] // one block of `rebuild`: its range and all `rebuild` was given
 fn build_block(
     range: std::ops::Range<usize>,
     pos: &[DVec3],

@@ -250,7 +250,7 @@ impl HydroModel {
 /// Jacobi-preconditioned conjugate gradients for `A x = b` with
 /// `(A x)ᵢ = diagᵢ xᵢ + Σ_e coef_e (xᵢ − x_other)` (symmetric positive definite when
 /// diag > 0). Sequential; returns the iterations used.
-#[allow(clippy::too_many_arguments)]
+#[allow(clippy::too_many_arguments)] // the matrix as assembled (diagonal, edges, coefficients), b, x, stop rule
 pub(crate) fn pcg(
     diag: &[f64],
     ei: &[u32],
