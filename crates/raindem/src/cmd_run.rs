@@ -102,8 +102,8 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let mut recs = recordings::open(&l, &a.scenario, &out)?;
     let stop = match ctrl_c_flag() {
         Ok(f) => Some(f),
-        Err(note) => {
-            eprintln!("warning: {note}");
+        Err(e) => {
+            eprintln!("warning: Ctrl-C will not stop the run cleanly: {e}");
             None
         }
     };

@@ -20,9 +20,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-/// Installs the Ctrl-C handler and returns its flag. Fails (as a note, not an error) if
-/// a handler is already installed.
-pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, String> {
+/// Installs the Ctrl-C handler and returns its flag. Fails (for a note, not an error) if
+/// a handler is already installed or the system refuses one.
+pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, ctrlc::Error> {
     let flag = Arc::new(AtomicBool::new(false));
     let f = flag.clone();
     ctrlc::set_handler(move || {
@@ -34,8 +34,7 @@ pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, String> {
             "\nraindem: Ctrl-C: stopping after the current interval and writing what was done \
              (Ctrl-C again to exit at once)"
         );
-    })
-    .map_err(|e| format!("Ctrl-C will not stop the run cleanly: {e}"))?;
+    })?;
     Ok(flag)
 }
 
