@@ -589,7 +589,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         let built = &self.built;
         RunRecord {
             scenario: s.name.clone(),
-            model: s.model.record_name().into(),
+            model: s.model,
             assumptions: self.assumptions.clone(),
             particles: built.world.len(),
             porosity: self.porosity(),
@@ -771,13 +771,8 @@ impl<L: FrictionLaw> Rain<'_, L> {
     /// Assesses the factor of safety of the state now.
     fn assess(&mut self) -> Result<(), ScenarioError> {
         let run = &self.run;
-        self.fs.assess(
-            &run.built.world,
-            self.t,
-            &run.theta,
-            &run.wet,
-            run.file(),
-        )
+        self.fs
+            .assess(&run.built.world, self.t, &run.theta, &run.wet, run.file())
     }
 
     /// One coupling interval: the water over it, what the water does to each particle,

@@ -118,12 +118,21 @@ pub fn infinite_slope_fs(c: &Column) -> Result<Option<f64>, InfiniteSlopeError> 
 }
 
 /// Where tan φ' comes from.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub enum TanPhi<'a> {
     /// One value everywhere.
     Fixed(f64),
     /// The friction law's μ at the column's base θ.
     Law(&'a dyn soil_calib::FrictionLaw),
+}
+
+impl std::fmt::Debug for TanPhi<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TanPhi::Fixed(t) => f.debug_tuple("Fixed").field(t).finish(),
+            TanPhi::Law(l) => f.debug_tuple("Law").field(&l.calibrated_range()).finish(),
+        }
+    }
 }
 
 /// The water and weight of the particles, for [`ColumnGrid::evaluate`].

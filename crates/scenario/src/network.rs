@@ -86,8 +86,11 @@ mod tests {
         }
         // The second sphere sits on the first along the unit vector (0.6, 0, 0.8) at
         // centre distance 0.19 m.
-        w.set_position(1, DVec3::new(0.0, 0.0, 0.09) + 0.19 * DVec3::new(0.6, 0.0, 0.8))
-            .unwrap();
+        w.set_position(
+            1,
+            DVec3::new(0.0, 0.0, 0.09) + 0.19 * DVec3::new(0.6, 0.0, 0.8),
+        )
+        .unwrap();
         let mat = WallMaterial {
             kn_n_per_m: 1e5,
             ks_n_per_m: 5e4,
