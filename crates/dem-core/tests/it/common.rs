@@ -127,3 +127,26 @@ pub fn grid_floor(half: f64, n: usize, mat: WallMaterial) -> TriMeshWall {
     }
     TriMeshWall::new("grid floor", v, t, None, mat).unwrap()
 }
+
+/// Steps `w` in steps of `t_c`/2000 after giving particle `idx` the speed `v0` along −z,
+/// until the contact it makes ends; returns (contact duration, velocity after), the
+/// duration a whole number of steps.
+pub fn bounce(mut w: World, idx: usize, t_c: f64, v0: f64) -> (f64, DVec3) {
+    w.set_time_step(t_c / 2000.0).unwrap();
+    w.set_velocity(idx, DVec3::new(0.0, 0.0, -v0)).unwrap();
+    let (mut t_start, mut t_end) = (None, None);
+    for _ in 0..200_000 {
+        w.step().unwrap();
+        let touching = w.contact_count() + w.wall_contact_count() > 0;
+        if touching && t_start.is_none() {
+            t_start = Some(w.time_s());
+        }
+        if !touching && t_start.is_some() {
+            t_end = Some(w.time_s());
+            break;
+        }
+    }
+    let t_start = t_start.expect("the sphere reaches what it falls on");
+    let t_end = t_end.expect("the contact ends within 200 000 steps");
+    (t_end - t_start, w.particles().velocities()[idx])
+}

@@ -78,27 +78,6 @@ fn reference_restitution(m_eff: f64, r_eff: f64, e_star: f64, e: f64, v: f64) ->
     }
 }
 
-/// Runs particle `idx` at speed v0 along −z into what the world holds; returns the
-/// contact duration and the velocity after, along +z.
-fn bounce(mut w: World, idx: usize, t_c: f64, v0: f64) -> (f64, f64) {
-    w.set_time_step(t_c / 2000.0).unwrap();
-    w.set_velocity(idx, DVec3::new(0.0, 0.0, -v0)).unwrap();
-    let (mut t_start, mut t_end) = (None, None);
-    for _ in 0..200_000 {
-        w.step().unwrap();
-        let touching = w.contact_count() + w.wall_contact_count() > 0;
-        if touching && t_start.is_none() {
-            t_start = Some(w.time_s());
-        }
-        if !touching && t_start.is_some() {
-            t_end = Some(w.time_s());
-            break;
-        }
-    }
-    let v = w.particles().velocities()[idx];
-    (t_end.unwrap() - t_start.unwrap(), v.z)
-}
-
 /// A sphere just above a rigid floor: (world, m* = m, R* = r, E* = E/(1 − ν²)).
 fn over_floor(e: f64) -> (World, f64, f64, f64) {
     let mut w = world(e);
@@ -146,7 +125,8 @@ fn an_undamped_hertz_impact_lasts_as_hertz_says_and_rebounds_at_full_speed() {
     for v0 in [0.2, 1.0] {
         let (w, m, r, e_star) = over_floor(1.0);
         let t_c = hertz_duration_s(m, r, e_star, v0);
-        let (dur, vz) = bounce(w, 0, t_c, v0);
+        let (dur, v) = bounce(w, 0, t_c, v0);
+        let vz = v.z;
         assert!(
             (dur - t_c).abs() <= 2.0 * t_c / 2000.0,
             "wall v={v0}: {dur} vs {t_c}"
@@ -170,7 +150,7 @@ fn the_damped_restitution_matches_the_reference_and_not_the_impact_speed() {
         for v0 in [0.2, 1.0] {
             let (w, m, r, e_star) = over_floor(e);
             let t_c = hertz_duration_s(m, r, e_star, v0);
-            let (_, vz) = bounce(w, 0, t_c, v0);
+            let vz = bounce(w, 0, t_c, v0).1.z;
             let reference = reference_restitution(m, r, e_star, e, v0);
             // The O(Δt) error of the dashpot evaluated at the half-step velocity.
             assert!(

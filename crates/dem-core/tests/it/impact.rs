@@ -9,28 +9,12 @@ use crate::common::*;
 use dem_core::{DVec3, World};
 use std::f64::consts::PI;
 
-/// Runs a sphere of radius r into whatever the world holds at speed v0 along −z
-/// and returns (contact duration, speed after, component of velocity after along +z).
-fn bounce(mut w: World, idx: usize, m_eff: f64, v0: f64) -> (f64, f64, f64) {
-    let t_c = PI * (m_eff / K).sqrt();
-    let dt = t_c / 2000.0;
-    w.set_time_step(dt).unwrap();
-    w.set_velocity(idx, DVec3::new(0.0, 0.0, -v0)).unwrap();
-    let mut t_start = None;
-    let mut t_end = None;
-    for _ in 0..200_000 {
-        w.step().unwrap();
-        let touching = w.contact_count() + w.wall_contact_count() > 0;
-        if touching && t_start.is_none() {
-            t_start = Some(w.time_s());
-        }
-        if !touching && t_start.is_some() {
-            t_end = Some(w.time_s());
-            break;
-        }
-    }
-    let v = w.particles().velocities()[idx];
-    (t_end.unwrap() - t_start.unwrap(), v.length(), v.z)
+/// Runs a sphere into whatever the world holds at speed v0 along −z and returns
+/// (contact duration, speed after, component of velocity after along +z), in steps of
+/// T/2000 with T = π√(m_eff/k) the linear contact's duration.
+fn bounce_linear(w: World, idx: usize, m_eff: f64, v0: f64) -> (f64, f64, f64) {
+    let (dur, v) = bounce(w, idx, PI * (m_eff / K).sqrt(), v0);
+    (dur, v.length(), v.z)
 }
 
 fn sphere_over_wall(zeta: f64, mesh: bool) -> (World, f64) {
@@ -53,7 +37,7 @@ fn sphere_over_wall(zeta: f64, mesh: bool) -> (World, f64) {
 fn elastic_impact_on_a_plane_lasts_pi_sqrt_m_over_k_and_rebounds_at_full_speed() {
     for mesh in [false, true] {
         let (w, m) = sphere_over_wall(0.0, mesh);
-        let (dur, speed, vz) = bounce(w, 0, m, 0.5);
+        let (dur, speed, vz) = bounce_linear(w, 0, m, 0.5);
         let t_c = PI * (m / K).sqrt();
         assert!(
             (dur - t_c).abs() <= 2.0 * t_c / 2000.0,
@@ -69,7 +53,7 @@ fn damped_impact_on_a_wall_has_the_linear_dashpot_restitution() {
     for zeta in [0.05, 0.2, 0.5] {
         for mesh in [false, true] {
             let (w, m) = sphere_over_wall(zeta, mesh);
-            let (_, _, vz) = bounce(w, 0, m, 0.5);
+            let (_, _, vz) = bounce_linear(w, 0, m, 0.5);
             let e = (-zeta * PI / (1.0 - zeta * zeta).sqrt()).exp();
             // The O(Δt) error of evaluating the dashpot with the half-step velocity.
             assert!(
@@ -93,7 +77,7 @@ fn binary_sphere_impact_uses_the_reduced_mass() {
         let m_eff = 0.5 * m;
         // Sphere 1 falls on sphere 0 at 1 m/s; in the centre-of-mass frame each has 0.5.
         let t_c = PI * (m_eff / K).sqrt();
-        let (dur, _, _) = bounce(w, 1, m_eff, 1.0);
+        let (dur, _, _) = bounce_linear(w, 1, m_eff, 1.0);
         if zeta == 0.0 {
             assert!((dur - t_c).abs() <= 2.0 * t_c / 2000.0, "{dur} vs {t_c}");
         } else {
