@@ -1,5 +1,6 @@
 //! Hot paths on the Nanping geometry: the rain-surface ray casting on ~22 000 spheres
-//! and the sphere fill of the sliding body. Three samples of one run each, so divan's
+//! and the sphere fill of the sliding body; and the mesh check on a million facets,
+//! clean (a grid) and all copies of one triangle (the duplicate removal). Three samples of one run each, so divan's
 //! median, fastest and slowest are the median, min and max of three runs.
 //!
 //! `cargo bench -p terrain-import --bench hot_paths`
@@ -9,11 +10,13 @@ use std::sync::OnceLock;
 use divan::Bencher;
 use geometry::SplitMix64;
 use glam::DVec3;
+use terrain_import::mesh_check::check_and_repair;
 use terrain_import::nanping::{NanpingResolution, NanpingSlope};
 use terrain_import::rain_surface::{
     contact_count_surface, rain_catchment, ContactCountParams, RainParams,
 };
 use terrain_import::sphere_fill::{fill_body, FillParams};
+use terrain_import::TriMesh;
 
 fn main() {
     divan::main();
@@ -65,4 +68,40 @@ fn contact_count_heuristic_22k_spheres(b: Bencher) {
 fn fill_nanping_body(b: Bencher) {
     let s = slope();
     b.bench(|| fill_body(&s.bed, &s.ground, &FillParams::default()).unwrap());
+}
+
+/// A 708 × 708 grid of unit cells: 1 002 528 triangles, every one kept.
+fn grid_1m() -> TriMesh {
+    let n = 708;
+    let mut m = TriMesh::default();
+    for j in 0..=n {
+        for i in 0..=n {
+            m.vertices.push(DVec3::new(i as f64, j as f64, 0.0));
+        }
+    }
+    let v = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    for j in 0..n {
+        for i in 0..n {
+            m.triangles.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]);
+            m.triangles.push([v(i, j), v(i + 1, j + 1), v(i, j + 1)]);
+        }
+    }
+    m
+}
+
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn mesh_check_1m_facet_grid(b: Bencher) {
+    b.with_inputs(grid_1m)
+        .bench_values(|m| check_and_repair(m, std::path::Path::new("grid")).unwrap());
+}
+
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn mesh_check_one_triangle_1m_times(b: Bencher) {
+    let one = || TriMesh {
+        vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
+        triangles: vec![[0, 1, 2]; 1_000_000],
+        ..TriMesh::default()
+    };
+    b.with_inputs(one)
+        .bench_values(|m| check_and_repair(m, std::path::Path::new("repeated")).unwrap());
 }

@@ -163,16 +163,16 @@ pub fn check_and_repair(
         })
         .collect();
     keyed.sort_unstable();
+    // One pass over the sorted keys: `first` is where the current run of equal keys
+    // starts, its lowest record the one kept (linear in the triangles after the sort).
     let mut dup = vec![false; mesh.triangles.len()];
+    let mut first = 0;
     for w in 1..keyed.len() {
-        if keyed[w].0 == keyed[w - 1].0 {
-            // keyed[w-1] is either the kept original or a duplicate of it; find the first.
-            let mut first = w - 1;
-            while first > 0 && keyed[first - 1].0 == keyed[w].0 {
-                first -= 1;
-            }
+        if keyed[w].0 == keyed[first].0 {
             report.duplicates_removed.push((keyed[w].1, keyed[first].1));
             dup[keyed[w].1] = true;
+        } else {
+            first = w;
         }
     }
     report.duplicates_removed.sort_unstable();

@@ -152,3 +152,23 @@ mod properties {
         }
     }
 }
+
+#[test]
+fn a_triangle_repeated_a_hundred_thousand_times_leaves_one_and_names_the_rest() {
+    // Alternate orientations: a copy in either winding is the same triangle.
+    let n = 100_000;
+    let mut m = TriMesh::default();
+    m.vertices = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
+    for k in 0..n {
+        m.triangles
+            .push(if k % 2 == 0 { [0, 1, 2] } else { [0, 2, 1] });
+    }
+    let (fixed, report) = check_and_repair(m, Path::new("repeated")).unwrap();
+    assert_eq!(fixed.triangles.len(), 1);
+    assert_eq!(report.duplicates_removed.len(), n - 1);
+    assert!(report
+        .duplicates_removed
+        .iter()
+        .enumerate()
+        .all(|(k, &(removed, kept))| removed == k + 1 && kept == 0));
+}
