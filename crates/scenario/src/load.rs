@@ -61,6 +61,11 @@ pub fn load(path: &Path) -> Result<LoadedScenario, ScenarioError> {
     parse_str(&text, &file, &base)
 }
 
+/// The most coupling intervals a scenario may ask for (duration over interval): a
+/// week of rain at one-minute intervals is about 10⁴; beyond 10⁶ the request is a unit
+/// slip, and simulated time would stop advancing once t + Δt_c rounds to t.
+pub const MAX_INTERVALS: u64 = 1_000_000;
+
 fn positive(file: &str, field: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -329,6 +334,19 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
     }
     let n = &s.numerics;
     positive(f, "numerics.coupling_interval_s", n.coupling_interval_s)?;
+    let intervals = (s.duration_s / n.coupling_interval_s).ceil();
+    if intervals > MAX_INTERVALS as f64 {
+        return Err(ScenarioError::invalid(
+            f,
+            "duration_s",
+            s.duration_s,
+            format!(
+                "asks for {intervals:.3e} coupling intervals of numerics.coupling_interval_s = {} s; \
+                 at most {MAX_INTERVALS}: shorten duration_s or lengthen the interval",
+                n.coupling_interval_s
+            ),
+        ));
+    }
     positive(f, "numerics.equilibrium_ratio", n.equilibrium_ratio)?;
     if n.equilibrium_hold_steps == 0 {
         return Err(ScenarioError::invalid(

@@ -83,6 +83,16 @@ fn invalid_values_name_their_field() {
             "coupling_interval_s: 600.0, equilibrium_hold_steps: 0",
             "`numerics.equilibrium_hold_steps` = 0: must be > 0",
         ),
+        (
+            "duration_s: 3600.0",
+            "duration_s: 1e30",
+            "`duration_s` = 1000000000000000000000000000000: asks for 1.667e27 coupling intervals of numerics.coupling_interval_s = 600 s; at most 1000000: shorten duration_s or lengthen the interval",
+        ),
+        (
+            "duration_s: 3600.0",
+            "duration_s: 600000001.0",
+            "asks for 1.000e6 coupling intervals",
+        ),
     ];
     for (from, to, expect) in cases {
         let e = parse_str(&tiny_with(from, to), "tiny.ron", &dir).unwrap_err();
