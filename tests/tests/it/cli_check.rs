@@ -79,3 +79,19 @@ fn a_water_content_in_percent_exits_2_naming_the_field() {
     assert!(err.contains("initial_moisture.theta"), "{err}");
     assert!(err.contains("not %"), "{err}");
 }
+
+#[test]
+fn a_duration_of_more_intervals_than_a_run_can_take_exits_2_before_any_work() {
+    let dir = example("check-duration");
+    let file = dir.join("scenario.ron");
+    edit(&file, "    duration_s: 3600.0,", "    duration_s: 1e30,");
+    for cmd in ["check", "run"] {
+        let (_, err) = assert_code(&raindem([Path::new(cmd), &file]), 2);
+        assert!(
+            err.contains("`duration_s` = 1000000000000000000000000000000"),
+            "{err}"
+        );
+        assert!(err.contains("at most 1000000"), "{err}");
+        assert!(err.contains("shorten duration_s"), "{err}");
+    }
+}
