@@ -120,19 +120,18 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let rec = match result {
         Ok(rec) => rec,
         Err(e) => {
-            if let Err(f) = recorded {
-                eprintln!("error: {f}");
+            match recorded {
+                Ok(files) => outputs::write_manifest(&out, &files)?,
+                Err(f) => eprintln!("error: {f}"),
             }
             return Err(e.into());
         }
     };
-    let mut written = outputs::write_tables(&rec, &out)?;
-    written.extend(charts::write_charts(&rec, &out)?);
-    written.extend(recorded?);
     let comparison = observed.as_ref().map(|o| report::compare(&rec, o));
-    if let Some(c) = &comparison {
-        written.extend(outputs::write_comparison(&rec, c, &out)?);
-    }
+    let mut written = Vec::new();
+    let wrote = write_results(&rec, recorded, comparison.as_ref(), &out, &mut written);
+    outputs::write_manifest(&out, &written)?;
+    wrote?;
     print_summary(&rec, &written);
     if let Some(c) = &comparison {
         print_comparison(c);
@@ -209,6 +208,25 @@ fn print_comparison(c: &report::Comparison) {
 }
 
 /// Prints the outcome to stdout.
+/// Writes the tables and the charts into `out`, takes the finished recordings, then
+/// writes the comparison, adding the files to `written` as they land (so the manifest
+/// lists them even when a later step fails).
+fn write_results(
+    rec: &RunRecord,
+    recorded: Result<Vec<PathBuf>, Failure>,
+    comparison: Option<&report::Comparison>,
+    out: &Path,
+    written: &mut Vec<PathBuf>,
+) -> Result<(), Failure> {
+    written.extend(outputs::write_tables(rec, out)?);
+    written.extend(charts::write_charts(rec, out)?);
+    written.extend(recorded?);
+    if let Some(c) = comparison {
+        written.extend(outputs::write_comparison(rec, c, out)?);
+    }
+    Ok(())
+}
+
 fn print_summary(rec: &RunRecord, written: &[PathBuf]) {
     let last = rec.times_s.len().saturating_sub(1);
     println!(

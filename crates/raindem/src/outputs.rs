@@ -11,7 +11,8 @@
 //!   `comparison.md` (its tables) and `comparison.svg` (its chart).
 //!
 //! Each file is written whole to a temporary name and then renamed, so a reader (or a
-//! second Ctrl-C) never finds half a file.
+//! second Ctrl-C) never finds half a file. The folder's [`MANIFEST`] lists what the last
+//! run wrote there; the next run removes those files, and only those, before it starts.
 
 use crate::failure::Failure;
 use scenario::RunRecord;
@@ -98,10 +99,15 @@ pub const COMPARISON_MD: &str = "comparison.md";
 /// The comparison's chart, SVG.
 pub const COMPARISON_SVG: &str = "comparison.svg";
 
-/// Removes what an earlier run left in `dir` under the names a run writes (and the VTK
-/// frames of the same scenario), so no stale file — a `wall.csv` of a scenario that
-/// has since lost its gauge, frames past the new run's end — is taken for this run's.
-/// Other files are left alone.
+/// The file in a run's folder that lists, one name per line relative to the folder,
+/// the files the last run wrote there.
+pub const MANIFEST: &str = ".raindem-outputs";
+
+/// Removes what an earlier run wrote in `dir`: the files of [`RUN_FILES`] that its
+/// [`MANIFEST`] lists, and the VTK frames of the same scenario, so no stale file — a
+/// `wall.csv` of a scenario that has since lost its gauge, frames past the new run's
+/// end — is taken for this run's. A file of the same name that no run wrote (no
+/// manifest lists it) is the user's and is left alone, as are all other files.
 pub fn remove_previous(dir: &Path, vtk_stem: &str) -> Result<(), Failure> {
     let remove = |p: &Path| match std::fs::remove_file(p) {
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(Failure::bad(format!(
@@ -111,9 +117,14 @@ pub fn remove_previous(dir: &Path, vtk_stem: &str) -> Result<(), Failure> {
         ))),
         _ => Ok(()),
     };
+    let manifest = dir.join(MANIFEST);
+    let listed = std::fs::read_to_string(&manifest).unwrap_or_default();
     for f in RUN_FILES {
-        remove(&dir.join(f))?;
+        if listed.lines().any(|l| l == f) {
+            remove(&dir.join(f))?;
+        }
     }
+    remove(&manifest)?;
     let vtk = dir.join("vtk");
     if let Ok(entries) = std::fs::read_dir(&vtk) {
         let frame_prefix = format!("{vtk_stem}_");
@@ -127,6 +138,18 @@ pub fn remove_previous(dir: &Path, vtk_stem: &str) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// Writes the [`MANIFEST`] of `dir`: the names, relative to `dir`, of the files in
+/// `written` that lie in it.
+pub fn write_manifest(dir: &Path, written: &[PathBuf]) -> Result<(), Failure> {
+    let mut text = String::new();
+    for p in written {
+        if let Ok(rel) = p.strip_prefix(dir) {
+            let _ = writeln!(text, "{}", rel.display());
+        }
+    }
+    write_atomically(&dir.join(MANIFEST), &text)
 }
 
 /// Writes `summary.json`, `sensors.csv` and (with a gauge) `wall.csv` into `dir`,

@@ -78,6 +78,40 @@ fn run_writes_the_record_the_tables_the_charts_and_the_recordings() {
 }
 
 #[test]
+fn a_run_removes_only_the_files_a_run_wrote() {
+    let dir = example("run-own-files");
+    let scenario = dir.join("scenario.ron");
+    let out_dir = dir.join("results");
+    let run = || {
+        assert_code(
+            &raindem([Path::new("run"), &scenario, Path::new("--out"), &out_dir]),
+            0,
+        )
+    };
+    let gauge = "wall_gauge: Some((name: \"south wall\", group: 1)),";
+    let no_gauge = "wall_gauge: None,";
+    // The user's own wall.csv beside a scenario without a gauge: kept.
+    std::fs::create_dir_all(&out_dir).unwrap();
+    std::fs::write(out_dir.join("wall.csv"), "mine").unwrap();
+    edit(&scenario, gauge, no_gauge);
+    run();
+    assert_eq!(
+        std::fs::read_to_string(out_dir.join("wall.csv")).unwrap(),
+        "mine"
+    );
+    // A run with the gauge writes its own; a later run without the gauge removes that
+    // one, which no longer belongs to the results beside it.
+    edit(&scenario, no_gauge, gauge);
+    run();
+    let wall = std::fs::read_to_string(out_dir.join("wall.csv")).unwrap();
+    assert!(wall.starts_with("time_s,pressure_pa"), "{wall}");
+    edit(&scenario, gauge, no_gauge);
+    run();
+    assert!(!out_dir.join("wall.csv").exists());
+    assert!(out_dir.join("summary.json").is_file());
+}
+
+#[test]
 fn a_run_that_does_not_settle_exits_1_and_says_so_plainly() {
     let dir = example("run-no-equilibrium");
     let file = dir.join("scenario.ron");
