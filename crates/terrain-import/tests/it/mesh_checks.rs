@@ -157,8 +157,10 @@ mod properties {
 fn a_triangle_repeated_a_hundred_thousand_times_leaves_one_and_names_the_rest() {
     // Alternate orientations: a copy in either winding is the same triangle.
     let n = 100_000;
-    let mut m = TriMesh::default();
-    m.vertices = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
+    let mut m = TriMesh {
+        vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
+        ..TriMesh::default()
+    };
     for k in 0..n {
         m.triangles
             .push(if k % 2 == 0 { [0, 1, 2] } else { [0, 2, 1] });
