@@ -75,8 +75,10 @@ impl Hyetograph {
         })
     }
 
-    /// Parses the CSV form; `source_name` names the file in errors.
+    /// Parses the CSV form; `source_name` names the file in errors. A UTF-8 byte-order
+    /// mark before the header is skipped, as the lab-table reader skips it.
     pub fn from_csv_str(text: &str, source_name: &str) -> Result<Self, HydroError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut steps = Vec::new();
         let mut lines = Vec::new();
         let mut header_seen = false;
@@ -122,6 +124,15 @@ impl Hyetograph {
                 source_name: source_name.to_string(),
                 line: None,
                 reason: "empty file: expected the header `time_s,intensity_m_per_s` and at least one row".into(),
+            });
+        }
+        if steps.is_empty() {
+            return Err(HydroError::InvalidHyetograph {
+                source_name: source_name.to_string(),
+                line: None,
+                reason: "the header but no row: add at least one row `time_s,intensity_m_per_s` \
+                         (a dry record is `0,0`)"
+                    .into(),
             });
         }
         Self::build(&steps, source_name, Some(&lines))
@@ -199,6 +210,18 @@ mod tests {
     }
 
     #[test]
+    fn a_byte_order_mark_before_the_header_is_skipped() {
+        let plain = Hyetograph::from_csv_str("time_s,intensity_m_per_s\n0,1e-6\n3600,0\n", "r.csv")
+            .unwrap();
+        let bom = Hyetograph::from_csv_str(
+            "\u{feff}time_s,intensity_m_per_s\n0,1e-6\n3600,0\n",
+            "r.csv",
+        )
+        .unwrap();
+        assert_eq!(plain, bom);
+    }
+
+    #[test]
     fn bad_csv_names_file_and_line() {
         let e = Hyetograph::from_csv_str("time_s,intensity_m_per_s\n0,1e-6\n10,x\n", "r.csv")
             .unwrap_err();
@@ -216,6 +239,13 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "hyetograph r.csv line 3: start time 5 s must be after the previous one, 10 s"
+        );
+        let e =
+            Hyetograph::from_csv_str("time_s,intensity_m_per_s\n# none\n", "r.csv").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "hyetograph r.csv: the header but no row: add at least one row \
+             `time_s,intensity_m_per_s` (a dry record is `0,0`)"
         );
         let e = Hyetograph::from_steps(&[(0.0, -1.0)]).unwrap_err();
         assert_eq!(

@@ -33,6 +33,8 @@ impl LoadedScenario {
 
 /// Parses RON text; `file` names it in messages and `base_dir` resolves its paths.
 pub fn parse_str(text: &str, file: &str, base_dir: &Path) -> Result<LoadedScenario, ScenarioError> {
+    // A UTF-8 byte-order mark (some Windows editors write one) is not RON.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let scenario: Scenario = ron::from_str(text).map_err(|e| ScenarioError::Syntax {
         file: file.to_string(),
         line: e.span.start.line,

@@ -133,3 +133,14 @@ fn the_quick_scene_takes_its_own_bond_strength_and_keeps_the_full_one_otherwise(
     let b = with("");
     assert_eq!((b.tensile_strength_pa, b.shear_strength_pa), (4e5, 2e5));
 }
+
+#[test]
+fn a_byte_order_mark_before_the_scenario_is_skipped() {
+    let dir = fixture("tiny");
+    let text = std::fs::read_to_string(dir.join("tiny.ron")).unwrap();
+    let plain = parse_str(&text, "tiny.ron", &dir).unwrap().scenario;
+    let bom = parse_str(&format!("\u{feff}{text}"), "tiny.ron", &dir)
+        .unwrap()
+        .scenario;
+    assert_eq!(format!("{plain:?}"), format!("{bom:?}"));
+}
