@@ -205,14 +205,15 @@ fn a_state_out_of_equilibrium_is_refused() {
 fn the_same_state_gives_the_same_fs_on_one_and_two_threads() {
     // 48 × 48 = 2304 spheres: two chunks of the force loop (one per 1024 particles),
     // with radii jittered ±5 % at a spacing of 2r so that neighbours touch. The
-    // sliding condition μ/F = tan β puts FS near 1.37; a coarse tolerance keeps the
-    // trials to the two ends and two halvings, each compared across thread counts.
+    // sliding condition μ/F = tan β puts FS near 1.37, inside [1, 1.5]; a tolerance of
+    // the bracket's width keeps the search to its two ends, one trial that holds and
+    // one that fails, each compared across thread counts.
     let w = layer(48, 0.2, 0.1, 20.0, 0.5, 3e-4);
     assert!(w.contact_count() > 100, "{}", w.contact_count());
     let s = StrengthReductionSettings {
         f_min: 1.0,
-        f_max: 2.0,
-        tolerance: 0.25,
+        f_max: 1.5,
+        tolerance: 0.5,
         ..StrengthReductionSettings::default()
     };
     let run = |threads: usize| {
@@ -225,5 +226,6 @@ fn the_same_state_gives_the_same_fs_on_one_and_two_threads() {
     let a = run(1);
     let b = run(2);
     assert_eq!(a.bracket, Bracket::Held);
+    assert_eq!(a.trials.len(), 2, "{:?}", a.trials);
     assert_eq!(a, b);
 }
