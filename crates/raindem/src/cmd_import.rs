@@ -64,6 +64,27 @@ fn default_out(input: &Path) -> PathBuf {
     }
 }
 
+/// Refuses an `--out` that cannot be written as a file, before any work: a folder, or a
+/// file in a folder that does not exist (bad input, exit 2).
+fn check_out_file(out: &Path) -> Result<(), Failure> {
+    if out.is_dir() {
+        return Err(Failure::bad(format!(
+            "--out {}: is a folder; give the file to write, e.g. {}",
+            out.display(),
+            out.join("bed.stl").display()
+        )));
+    }
+    let parent = out.parent().filter(|p| !p.as_os_str().is_empty());
+    if let Some(p) = parent.filter(|p| !p.is_dir()) {
+        return Err(Failure::bad(format!(
+            "--out {}: the folder {} does not exist; create it or write elsewhere",
+            out.display(),
+            p.display()
+        )));
+    }
+    Ok(())
+}
+
 /// (min, max, area-weighted mean) gradient in degrees.
 fn gradient_range_deg(mesh: &TriMesh) -> (f64, f64, f64) {
     let (mut lo, mut hi, mut sum, mut area) = (f64::INFINITY, 0.0_f64, 0.0, 0.0);
@@ -85,6 +106,9 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
         up_axis: if a.y_up { UpAxis::Y } else { UpAxis::Z },
         stl_attribute_is_group: a.stl_groups,
     };
+    if let Some(out) = &a.out {
+        check_out_file(out)?;
+    }
     if !(a.unit_scale.is_finite() && a.unit_scale > 0.0) {
         return Err(Failure::bad(format!(
             "--unit-scale {}: metres per file unit must be finite and > 0 (1 for metres, 0.001 \

@@ -83,6 +83,27 @@ fn an_unreadable_mesh_exits_2_naming_the_file() {
 }
 
 #[test]
+fn an_out_that_is_a_folder_or_in_a_missing_folder_exits_2_before_reading() {
+    let dir = example("import-out");
+    let grid = dir.join("ground.asc");
+    let (_, err) = assert_code(
+        &raindem([Path::new("import"), &grid, Path::new("--out"), &dir]),
+        2,
+    );
+    assert!(err.contains("is a folder; give the file to write"), "{err}");
+    let missing = dir.join("no-such-folder/bed.stl");
+    let (_, err) = assert_code(
+        &raindem([Path::new("import"), &grid, Path::new("--out"), &missing]),
+        2,
+    );
+    assert!(
+        err.contains("no-such-folder does not exist; create it or write elsewhere"),
+        "{err}"
+    );
+    assert!(!missing.exists());
+}
+
+#[test]
 fn facet_groups_survive_the_round_trip_through_binary_stl() {
     let dir = example("import-groups");
     let (out, _) = assert_code(&raindem([Path::new("import"), &dir.join("bed.obj")]), 0);
