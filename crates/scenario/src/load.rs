@@ -312,6 +312,17 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
     positive(f, "duration_s", s.duration_s)?;
     for (k, sensor) in s.sensors.iter().enumerate() {
         let field = |x: &str| format!("sensors[{k}].{x}");
+        if let Some(j) = s.sensors[..k].iter().position(|o| o.name == sensor.name) {
+            return Err(ScenarioError::invalid(
+                f,
+                field("name"),
+                &sensor.name,
+                format!(
+                    "is sensors[{j}]'s name too; give each sensor its own (it names a column \
+                     of sensors.csv and a series of the report)"
+                ),
+            ));
+        }
         positive(f, &field("radius_m"), sensor.radius_m)?;
         check_theta(f, &field("initial_theta"), sensor.initial_theta, &soil)?;
         let (x, y, z) = sensor.position_m;

@@ -84,6 +84,11 @@ fn invalid_values_name_their_field() {
             "`numerics.equilibrium_hold_steps` = 0: must be > 0",
         ),
         (
+            "(name: \"b\"",
+            "(name: \"a\"",
+            "`sensors[1].name` = a: is sensors[0]'s name too; give each sensor its own",
+        ),
+        (
             "duration_s: 3600.0",
             "duration_s: 1e30",
             "`duration_s` = 1000000000000000000000000000000: asks for 1.667e27 coupling intervals of numerics.coupling_interval_s = 600 s; at most 1000000: shorten duration_s or lengthen the interval",
