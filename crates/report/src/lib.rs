@@ -25,18 +25,22 @@
 //! # Use from the xtask
 //!
 //! ```no_run
-//! # fn main() -> Result<(), report::ReportError> {
-//! # let (april, may): (scenario::RunRecord, Vec<scenario::RunRecord>) = todo!();
-//! let paper = report::PaperData::load(std::path::Path::new("data/nanping"))?;
-//! let summary = report::write_validation(
-//!     std::path::Path::new("target/nanping"),
-//!     &april, // the 27 April run, proposed model
-//!     &may,   // the 12 May runs, one per model
-//!     &paper,
-//!     123.4,  // wall seconds of the whole validation
-//! )?;
-//! print!("{}", report::terminal_tables(&summary));
-//! # Ok(()) }
+//! # fn main() {}
+//! fn validation(
+//!     april: &scenario::RunRecord,   // the 27 April run, proposed model
+//!     may: &[scenario::RunRecord],   // the 12 May runs, one per model
+//! ) -> Result<(), report::ReportError> {
+//!     let paper = report::PaperData::load(std::path::Path::new("data/nanping"))?;
+//!     let summary = report::write_validation(
+//!         std::path::Path::new("target/nanping"),
+//!         april,
+//!         may,
+//!         &paper,
+//!         123.4,  // wall seconds of the whole validation
+//!     )?;
+//!     print!("{}", report::terminal_tables(&summary));
+//!     Ok(())
+//! }
 //! ```
 //!
 //! [`write_validation`] writes, in `out_dir`: `summary.json` ([`Summary`]),
@@ -49,13 +53,14 @@
 //! Any run beside a user's readings:
 //!
 //! ```no_run
-//! # fn main() -> Result<(), report::ReportError> {
-//! # let rec: scenario::RunRecord = todo!();
-//! let observed = report::CsvObservations::load(std::path::Path::new("readings.csv"))?;
-//! let comparison = report::compare(&rec, &observed);
-//! report::charts::comparison_chart(std::path::Path::new("observed.svg"), &[(&rec, &comparison)])?;
-//! print!("{}", report::markdown::comparison_section(&[comparison], Some("observed.svg")));
-//! # Ok(()) }
+//! # fn main() {}
+//! fn beside_readings(rec: &scenario::RunRecord) -> Result<(), report::ReportError> {
+//!     let observed = report::CsvObservations::load(std::path::Path::new("readings.csv"))?;
+//!     let comparison = report::compare(rec, &observed);
+//!     report::charts::comparison_chart(std::path::Path::new("observed.svg"), &[(rec, &comparison)])?;
+//!     print!("{}", report::markdown::comparison_section(&[comparison], Some("observed.svg")));
+//!     Ok(())
+//! }
 //! ```
 //!
 //! Recordings are sinks passed to the run; finish them after it:
