@@ -12,6 +12,18 @@ fn fixture(name: &str) -> PathBuf {
 }
 
 /// The rows of a CSV the run wrote, as numbers, under its header.
+/// `raindem run` of the example in `dir` into `out_dir` beside the readings `observed`.
+fn run_observed(dir: &Path, out_dir: &Path, observed: &Path) -> std::process::Output {
+    raindem([
+        Path::new("run"),
+        &dir.join("scenario.ron"),
+        Path::new("--out"),
+        out_dir,
+        Path::new("--observed"),
+        observed,
+    ])
+}
+
 fn table(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines = text.lines();
@@ -45,17 +57,7 @@ fn run_with_observed_readings_writes_the_comparison() {
     let dir = example("observed-ok");
     let out_dir = dir.join("results");
     let observed = fixture("good.csv");
-    let (out, err) = assert_code(
-        &raindem([
-            Path::new("run"),
-            &dir.join("scenario.ron"),
-            Path::new("--out"),
-            &out_dir,
-            Path::new("--observed"),
-            &observed,
-        ]),
-        0,
-    );
+    let (out, err) = assert_code(&run_observed(&dir, &out_dir, &observed), 0);
     assert!(
         err.starts_with(&format!(
             "warning: {}: `c` (water content θ (fraction)) is not in the scenario (its \
@@ -186,17 +188,7 @@ fn a_bad_observed_file_exits_2_before_the_run() {
     let out_dir = dir.join("results");
     for (file, message) in cases {
         let path = fixture(file);
-        let (out, err) = assert_code(
-            &raindem([
-                Path::new("run"),
-                &dir.join("scenario.ron"),
-                Path::new("--out"),
-                &out_dir,
-                Path::new("--observed"),
-                &path,
-            ]),
-            2,
-        );
+        let (out, err) = assert_code(&run_observed(&dir, &out_dir, &path), 2);
         assert_eq!(
             err,
             format!("error: {}:{message}\n", path.display()),
