@@ -255,11 +255,18 @@ fn build_block(
     b
 }
 
+/// How many chunks the force loop of `particles` particles is cut into: one per
+/// 1 024 particles, between 1 and 32. It depends on the particle count only, so the
+/// cut (and every sum) is the same whatever the number of threads.
+pub(crate) fn chunks_for(particles: usize) -> usize {
+    (particles / 1024).clamp(1, 32)
+}
+
 /// Cuts particles into chunks of about equal work (pairs + wall candidates + one per
-/// particle). The number of chunks depends on the particle count only.
+/// particle), [`chunks_for`] of them.
 fn cut_chunks(start: &[u32], wall_start: &[u32]) -> (Vec<u32>, Vec<u16>) {
     let n = start.len() - 1;
-    let chunks = (n / 1024).clamp(1, 32);
+    let chunks = chunks_for(n);
     let work = |i: usize| (start[i] + wall_start[i]) as u64 + i as u64;
     let total = work(n).max(1);
     let mut bounds = vec![0u32];

@@ -43,6 +43,7 @@ use crate::contact_sphere_sphere::{pair_force, pair_moment, PairStep};
 use crate::contact_sphere_trimesh::{self, detect, Hit, WallContact, WallLaw};
 use crate::error::StepError;
 use crate::integrate::{integrate_block, BlockStats, IntegrateInput};
+use crate::neighbour_list::chunks_for;
 use crate::params::ElasticLaw;
 use crate::team::{with_team, Team};
 use crate::world::{StepStats, World};
@@ -105,12 +106,15 @@ impl World {
 
     /// Takes `n` steps, stopping at the first error. The steps run in one team
     /// session (`team.rs`): the pool's workers stay with this world until the call
-    /// returns, so prefer one call of `run(n)` to `n` calls of [`World::step`].
+    /// returns, so prefer one call of `run(n)` to `n` calls of [`World::step`]. The
+    /// team has no more members than the force loop has chunks (one per 1 024
+    /// particles): a world of fewer than 2 048 particles runs on the calling thread
+    /// alone and leaves the other cores to other work.
     pub fn run(&mut self, n: u64) -> Result<(), StepError> {
         if n == 0 {
             return Ok(());
         }
-        with_team(|team| {
+        with_team(chunks_for(self.len()), |team| {
             for _ in 0..n {
                 self.step_with(team)?;
             }

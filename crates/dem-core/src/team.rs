@@ -12,7 +12,8 @@
 //! regions of one run, then let them go"; rayon supplies the threads.
 //!
 //! **How.** [`with_team`] spawns `T − 1` helpers into the current rayon pool (T its
-//! thread count) and runs the caller's closure as the *leader*. For each stage the
+//! thread count, capped by the most members the caller's jobs can use) and runs the
+//! caller's closure as the *leader*. For each stage the
 //! leader posts a job (a closure over chunk indices) and opens a new epoch; every
 //! member claims indices by a compare-and-swap on each index's tag (the epoch in which
 //! it was last claimed), its own contiguous share first and then from the ends of the
@@ -172,9 +173,12 @@ pub(crate) struct Team<'a> {
     _not_sync: PhantomData<Cell<()>>,
 }
 
-/// Runs `f` as the leader of a team of the current rayon pool's threads.
-pub(crate) fn with_team<R: Send>(f: impl FnOnce(&Team<'_>) -> R + Send) -> R {
-    let threads = rayon::current_num_threads();
+/// Runs `f` as the leader of a team of the current rayon pool's threads, at most
+/// `max_members` of them: a job of fewer chunks than threads leaves the rest with
+/// nothing to claim, and a helper spinning beside a one-chunk job only takes a core
+/// from whatever else runs on the machine.
+pub(crate) fn with_team<R: Send>(max_members: usize, f: impl FnOnce(&Team<'_>) -> R + Send) -> R {
+    let threads = rayon::current_num_threads().min(max_members);
     if threads <= 1 {
         return f(&Team {
             shared: None,
@@ -310,7 +314,7 @@ mod tests {
         for threads in [1, 2, 3] {
             let mut items = vec![0u64; 37];
             pool(threads).install(|| {
-                with_team(|team| {
+                with_team(usize::MAX, |team| {
                     for stage in 0..2000u64 {
                         team.for_each_mut(&mut items, |c, x| *x += stage * c as u64 + 1);
                     }
@@ -324,10 +328,24 @@ mod tests {
     }
 
     #[test]
+    fn a_team_capped_at_one_member_runs_every_job_on_the_leader() {
+        let (leader, ran_on) = pool(2).install(|| {
+            with_team(1, |team| {
+                let mut items = vec![None; 64];
+                for _ in 0..50 {
+                    team.for_each_mut(&mut items, |_, x| *x = Some(std::thread::current().id()));
+                }
+                (std::thread::current().id(), items)
+            })
+        });
+        assert!(ran_on.iter().all(|&t| t == Some(leader)));
+    }
+
+    #[test]
     fn a_panicking_job_is_raised_on_the_leader_and_the_team_ends() {
         let r = std::panic::catch_unwind(|| {
             pool(2).install(|| {
-                with_team(|team| {
+                with_team(usize::MAX, |team| {
                     let mut items = vec![0u8; 64];
                     team.for_each_mut(&mut items, |c, _| assert!(c != 40, "job 40 fails"));
                 })
@@ -345,7 +363,7 @@ mod tests {
     #[test]
     fn a_caught_panic_does_not_poison_the_next_stages() {
         let visited = pool(2).install(|| {
-            with_team(|team| {
+            with_team(usize::MAX, |team| {
                 let mut items = vec![0u8; 16];
                 let r = std::panic::catch_unwind(AssertUnwindSafe(|| {
                     team.for_each_mut(&mut items, |c, _| assert!(c != 3, "job 3 fails"));
@@ -366,7 +384,7 @@ mod tests {
             (0..4u64)
                 .into_par_iter()
                 .map(|k| {
-                    with_team(|team| {
+                    with_team(usize::MAX, |team| {
                         let mut items = vec![k; 100];
                         for _ in 0..200 {
                             team.for_each_mut(&mut items, |c, x| *x = (*x + c as u64) % 1000);
