@@ -10,7 +10,8 @@
 //!    group and fit μ(w) by a polynomial of the given degree ([`calibrate`]).
 
 use crate::direct_shear::{
-    envelope_of, DirectShearError, DirectShearOracle, DirectShearResult, DirectShearSettings,
+    envelope_of, peak_strength_pa, DirectShearError, DirectShearOracle, DirectShearResult,
+    DirectShearSettings,
 };
 use crate::inversion::{
     calibrate, Calibration, CalibrationError, CalibrationSettings, InversionSettings,
@@ -127,6 +128,27 @@ impl ShearStrengthOracle for Reporting<'_> {
             });
         }
         Ok(tau)
+    }
+
+    fn peak_shear_strengths_pa(&mut self, points: &[(f64, f64)]) -> Vec<Result<f64, Self::Error>> {
+        let results = self.dem.run_many(points);
+        let mut taus = Vec::with_capacity(results.len());
+        for r in results {
+            taus.push(r.and_then(|result| {
+                let tau = peak_strength_pa(&result)?;
+                self.runs += 1;
+                (self.on_run)(&DemRun {
+                    index: self.runs,
+                    total: self.total,
+                    mu: result.particle_friction,
+                    normal_stress_pa: result.normal_stress_pa,
+                    result: &result,
+                    elapsed_s: self.started.elapsed().as_secs_f64(),
+                });
+                Ok(tau)
+            }));
+        }
+        taus
     }
 }
 

@@ -150,6 +150,7 @@ use dem_core::{
     ContactModel, DVec3, DemError, IntegrationParameters, ParticleSpec, StepError, TriMeshWall,
     WallId, WallMaterial, World,
 };
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -1168,9 +1169,73 @@ impl DirectShearOracle {
         Ok(self.runs.last().expect("just pushed"))
     }
 
+    /// Runs the tests at every (μ, σₙ in Pa) of `points` at once on the current rayon
+    /// pool: first the samples of stresses not prepared before (one per stress, in
+    /// parallel), then every shear on its own copy of its sample. Each test is the one
+    /// [`DirectShearOracle::run`] would give (a shear reads its sample and nothing
+    /// else); results come back, and are kept in [`DirectShearOracle::runs`], in the
+    /// order of `points`.
+    pub fn run_many(
+        &mut self,
+        points: &[(f64, f64)],
+    ) -> Vec<Result<DirectShearResult, DirectShearError>> {
+        let mut new_stresses: Vec<f64> = Vec::new();
+        for &(_, sigma) in points {
+            let known = self.samples.iter().any(|p| p.normal_stress_pa == sigma);
+            if !known && !new_stresses.contains(&sigma) && check_stress(sigma).is_ok() {
+                new_stresses.push(sigma);
+            }
+        }
+        let settings = &self.settings;
+        let prepared: Vec<(f64, Result<PreparedSample, DirectShearError>)> = new_stresses
+            .par_iter()
+            .map(|&sigma| (sigma, prepare_sample(settings, sigma)))
+            .collect();
+        let mut failed = Vec::new();
+        for (sigma, p) in prepared {
+            match p {
+                Ok(p) => self.samples.push(p),
+                Err(e) => failed.push((sigma, e)),
+            }
+        }
+        let samples = &self.samples;
+        let results: Vec<Result<DirectShearResult, DirectShearError>> = points
+            .par_iter()
+            .map(|&(mu, sigma)| {
+                check_friction(mu)?;
+                check_stress(sigma)?;
+                if let Some((_, e)) = failed.iter().find(|(s, _)| *s == sigma) {
+                    return Err(e.clone());
+                }
+                samples
+                    .iter()
+                    .find(|p| p.normal_stress_pa == sigma)
+                    .expect("every valid stress was prepared or failed above")
+                    .shear(mu)
+            })
+            .collect();
+        self.runs
+            .extend(results.iter().filter_map(|r| r.as_ref().ok()).cloned());
+        results
+    }
+
     /// Every test run so far, in order.
     pub fn runs(&self) -> &[DirectShearResult] {
         &self.runs
+    }
+}
+
+/// The peak of a finished test as a strength: an error when the curve was still
+/// rising at the largest displacement allowed.
+pub fn peak_strength_pa(r: &DirectShearResult) -> Result<f64, DirectShearError> {
+    match r.peak_status {
+        PeakStatus::Peaked => Ok(r.peak_shear_stress_pa),
+        PeakStatus::StillRising => Err(DirectShearError::NoPeak {
+            particle_friction: r.particle_friction,
+            normal_stress_pa: r.normal_stress_pa,
+            displacement_m: r.curve.last().map_or(0.0, |c| c.shear_displacement_m),
+            max_shear_stress_pa: r.peak_shear_stress_pa,
+        }),
     }
 }
 
@@ -1182,16 +1247,17 @@ impl ShearStrengthOracle for DirectShearOracle {
         particle_friction: f64,
         normal_stress_pa: f64,
     ) -> Result<f64, DirectShearError> {
-        let r = self.run(particle_friction, normal_stress_pa)?;
-        match r.peak_status {
-            PeakStatus::Peaked => Ok(r.peak_shear_stress_pa),
-            PeakStatus::StillRising => Err(DirectShearError::NoPeak {
-                particle_friction,
-                normal_stress_pa,
-                displacement_m: r.curve.last().map_or(0.0, |c| c.shear_displacement_m),
-                max_shear_stress_pa: r.peak_shear_stress_pa,
-            }),
-        }
+        peak_strength_pa(self.run(particle_friction, normal_stress_pa)?)
+    }
+
+    fn peak_shear_strengths_pa(
+        &mut self,
+        points: &[(f64, f64)],
+    ) -> Vec<Result<f64, DirectShearError>> {
+        self.run_many(points)
+            .iter()
+            .map(|r| r.as_ref().map_err(Clone::clone).and_then(peak_strength_pa))
+            .collect()
     }
 }
 

@@ -62,6 +62,17 @@ pub trait ShearStrengthOracle {
         particle_friction: f64,
         normal_stress_pa: f64,
     ) -> Result<f64, Self::Error>;
+
+    /// τ_f, Pa, at every (μ, σₙ in Pa) of `points`, in their order. This provided
+    /// method calls [`ShearStrengthOracle::peak_shear_strength_pa`] point by point; an
+    /// oracle whose runs are independent of each other (the DEM direct shear) runs
+    /// them at once on the available cores.
+    fn peak_shear_strengths_pa(&mut self, points: &[(f64, f64)]) -> Vec<Result<f64, Self::Error>> {
+        points
+            .iter()
+            .map(|&(mu, sigma)| self.peak_shear_strength_pa(mu, sigma))
+            .collect()
+    }
 }
 
 /// Settings of one inversion.

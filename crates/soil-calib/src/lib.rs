@@ -76,9 +76,9 @@ pub use dem_calibration::{
     DEFAULT_MU_GRID,
 };
 pub use direct_shear::{
-    envelope_of, prepare_sample, run_direct_shear, Consolidation, DirectShearError,
-    DirectShearOracle, DirectShearResult, DirectShearSettings, PeakStatus, PreparedSample,
-    ShearRecord,
+    envelope_of, peak_strength_pa, prepare_sample, run_direct_shear, Consolidation,
+    DirectShearError, DirectShearOracle, DirectShearResult, DirectShearSettings, PeakStatus,
+    PreparedSample, ShearRecord,
 };
 pub use fit_chart::{sample_law, FitChart};
 pub use friction_law::{

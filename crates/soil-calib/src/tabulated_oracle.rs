@@ -118,15 +118,16 @@ impl TabulatedOracle {
         check_grid(mu_grid)?;
         check_stresses(normal_stresses_pa)?;
         let mut tau_pa = Vec::with_capacity(normal_stresses_pa.len());
+        // One row (one σₙ, every μ) per batch: the oracle may run a row's points at
+        // once, and a failed row stops the sampling before the next.
         for &s in normal_stresses_pa {
+            let points: Vec<(f64, f64)> = mu_grid.iter().map(|&mu| (mu, s)).collect();
             let mut row = Vec::with_capacity(mu_grid.len());
-            for &mu in mu_grid {
-                let t = oracle.peak_shear_strength_pa(mu, s).map_err(|source| {
-                    TabulateError::Oracle {
-                        mu,
-                        normal_stress_pa: s,
-                        source,
-                    }
+            for (&mu, t) in mu_grid.iter().zip(oracle.peak_shear_strengths_pa(&points)) {
+                let t = t.map_err(|source| TabulateError::Oracle {
+                    mu,
+                    normal_stress_pa: s,
+                    source,
                 })?;
                 if !t.is_finite() {
                     return Err(TabulateError::NonFinite {

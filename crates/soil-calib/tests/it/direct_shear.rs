@@ -39,18 +39,22 @@ fn small() -> DirectShearSettings {
     }
 }
 
-/// μ = 0.2 and 0.6 at the three stresses, from one prepared sample per stress; shared
-/// by the tests below (computed once).
+/// μ = 0.2 and 0.6 at the three stresses, from one prepared sample per stress, run
+/// at once by the oracle; shared by the tests below (computed once).
 fn runs() -> &'static [DirectShearResult] {
     static RUNS: OnceLock<Vec<DirectShearResult>> = OnceLock::new();
     RUNS.get_or_init(|| {
-        let mut out = Vec::new();
-        for &s in &STRESSES_PA {
-            let sample = prepare_sample(&small(), s).unwrap();
-            for mu in [MU_LOW, MU_HIGH] {
-                out.push(sample.shear(mu).unwrap());
-            }
-        }
+        let points: Vec<(f64, f64)> = STRESSES_PA
+            .iter()
+            .flat_map(|&s| [(MU_LOW, s), (MU_HIGH, s)])
+            .collect();
+        let mut oracle = DirectShearOracle::new(small());
+        let out: Vec<DirectShearResult> = oracle
+            .run_many(&points)
+            .into_iter()
+            .map(Result::unwrap)
+            .collect();
+        assert_eq!(oracle.runs(), &out[..]);
         out
     })
 }
@@ -269,4 +273,35 @@ fn the_two_halves_carry_the_same_shear_force_so_the_test_is_quasi_static() {
         );
         assert!(rel.abs() <= 0.05, "{rel}");
     }
+}
+
+#[test]
+fn tests_run_at_once_are_the_tests_run_one_by_one() {
+    let s = DirectShearSettings {
+        particle_count: 120,
+        shear_displacement_fraction: 0.02,
+        max_shear_displacement_fraction: 0.02,
+        records: 20,
+        ..DirectShearSettings::default()
+    };
+    // Two stresses, two frictions, and a stress that is refused.
+    let points = [(0.3, 50e3), (0.5, 50e3), (0.3, 100e3), (0.5, -1.0)];
+    let mut at_once = DirectShearOracle::new(s);
+    let batch = at_once.run_many(&points);
+    let mut one_by_one = DirectShearOracle::new(s);
+    for (&(mu, sigma), b) in points.iter().zip(&batch) {
+        match (one_by_one.run(mu, sigma).cloned(), b) {
+            (Ok(mut r), Ok(b)) => {
+                // Equal but for the wall times.
+                r.seconds = b.seconds;
+                r.consolidation.seconds = b.consolidation.seconds;
+                assert_eq!(&r, b, "μ = {mu}, σ = {sigma}");
+            }
+            (Err(e), Err(f)) => assert_eq!(&e, f),
+            (r, b) => panic!("μ = {mu}, σ = {sigma}: {r:?} one by one, {b:?} at once"),
+        }
+    }
+    assert!(matches!(batch[3], Err(DirectShearError::Invalid { .. })));
+    assert_eq!(at_once.runs().len(), 3);
+    assert_eq!(one_by_one.runs().len(), 3);
 }
