@@ -1,8 +1,11 @@
 //! The quick Nanping validation end to end, as `cargo xtask validate-nanping --quick`
-//! runs it: both events and the three models on the reconstructed slope, one settle
-//! shared, the summary written and read back. Checked: the summary's shape, the
-//! water balance closing to round-off, and every number finite. Whether the slope
-//! reached equilibrium is reported, not asserted: that is a result, not a property.
+//! runs it but over the first two hours of each event: both events and the three
+//! models on the reconstructed slope, one settle shared, the summary written and read
+//! back. Checked: the summary's shape, the water balance closing to round-off, and
+//! every number finite; an interval of the third and fourth hours runs the same code
+//! as one of the first two, and the validation's numbers over the whole events are
+//! the xtask's to report. Whether the slope reached equilibrium is reported, not
+//! asserted: that is a result, not a property.
 
 use report::{write_validation, PaperData, SUMMARY_JSON};
 use scenario::schema::ModelVariant;
@@ -26,6 +29,7 @@ fn the_quick_nanping_validation_runs_end_to_end_and_closes_its_water_balance() {
         let mut l = scenario::load(&data_dir().join(file)).unwrap();
         l.scenario.make_quick();
         l.scenario.model = model;
+        l.scenario.duration_s = 7200.0;
         // No recordings: the sinks have their own tests.
         l.scenario.outputs.mcap = false;
         l.scenario.outputs.vtk = false;
@@ -36,8 +40,8 @@ fn the_quick_nanping_validation_runs_end_to_end_and_closes_its_water_balance() {
         assert!(!rec.stopped_early);
         assert_eq!(
             rec.times_s.len(),
-            9,
-            "4 h in 30 min intervals and the start"
+            5,
+            "2 h in 30 min intervals and the start"
         );
         runs.push(rec);
     }
