@@ -22,7 +22,10 @@
 //! ```
 //!
 //! Optional extra fields: `conductivity_mean` (`Arithmetic`, default, `Harmonic`,
-//! `Geometric`, `Upstream`), `max_dt_s` (largest implicit step, default 3600 s).
+//! `Geometric`, `Upstream`), `max_dt_s` (largest implicit step, default 3600 s),
+//! `specific_storage_per_m` (Ss, 1/m: the soil holds positive pressure, so water over
+//! an impermeable bottom builds a water table and the CSV's `h_m` is positive below it;
+//! without it, the paper's model, water beyond θs runs off and h ≤ 0).
 
 use std::io::Write;
 use std::path::Path;
@@ -109,6 +112,9 @@ pub struct ColumnConfig {
     /// Largest implicit step, s (optional, default 3600).
     #[serde(default)]
     pub max_dt_s: Option<f64>,
+    /// Specific storage Ss, 1/m (optional): the soil holds positive pore pressure.
+    #[serde(default)]
+    pub specific_storage_per_m: Option<f64>,
     /// Where the description came from (set by [`ColumnConfig::parse`]; named in errors).
     #[serde(skip)]
     pub source: String,
@@ -200,7 +206,12 @@ impl ColumnConfig {
     /// Builds the model (network, soil, initial state, boundaries, rain).
     pub fn build(&self) -> Result<HydroModel, HydroError> {
         let n = self.node_count()?;
-        let soil = self.soil.build()?;
+        let mut soil = self.soil.build()?;
+        if let Some(ss) = self.specific_storage_per_m {
+            soil = soil
+                .with_specific_storage(ss)
+                .map_err(|e| self.err(format!("specific_storage_per_m: {e}")))?;
+        }
         let dz = self.spacing_m;
         let net = OwnedNetwork::column(n, dz, 1.0);
         let theta0 = match self.initial {

@@ -55,7 +55,8 @@ pub enum HydroError {
     /// The explicit scheme would need more sub-steps than allowed to cover an interval.
     #[error(
         "explicit scheme needs more than {max_substeps} sub-steps to cover {interval_s} s (stability limit \
-         {limit_s:.3e} s at node {node}, usually a node near saturation where D(θ) is large): use the \
+         {limit_s:.3e} s at node {node}, usually a node near saturation where D(θ) is large, or a node \
+         under positive pressure, whose small specific storage makes the step tiny): use the \
          implicit scheme or raise `max_substeps`"
     )]
     TooManySubsteps {

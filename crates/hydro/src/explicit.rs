@@ -20,7 +20,10 @@
 //!
 //! Near saturation D(θ) grows without bound (capped by `se_max`), so Δt_stab collapses:
 //! this is where the explicit scheme fails, reported as
-//! [`HydroError::TooManySubsteps`]; use the implicit scheme there.
+//! [`HydroError::TooManySubsteps`]; use the implicit scheme there. Under positive
+//! pressure the limit is `Vᵢ·Ss/Σ K·G` (the storage is stiff: about a millisecond for a
+//! 5 cm node of sand); when the node setting it is pressed and the budget cannot cover
+//! the interval at that step, the error comes before the first step.
 
 use crate::error::HydroError;
 use crate::model::{AdvanceReport, HydroModel, Scheme, StepLimit};
@@ -101,7 +104,20 @@ impl HydroModel {
             let lim = self.evaluate_current();
             let auto = settings.safety * lim.stability_s.min(lim.rain_s).min(lim.accuracy_s);
             let (dt, landing) = self.cut_step(auto, t_end);
-            if rep.steps >= settings.max_substeps || dt.is_nan() || dt <= 0.0 {
+            // A node under positive pressure keeps its limit (V·Ss/ΣK·G) while it stays
+            // pressed: when that limit cannot cover the interval within the budget,
+            // say so now rather than after the budget's worth of steps.
+            let node = lim.stability_node;
+            let pressed = self
+                .theta
+                .get(node)
+                .is_some_and(|&t| t > self.geo.theta_s[node]);
+            let budget_left = settings.max_substeps.saturating_sub(rep.steps) as f64;
+            if rep.steps >= settings.max_substeps
+                || dt.is_nan()
+                || dt <= 0.0
+                || (pressed && (t_end - self.time_s) / auto > budget_left)
+            {
                 return Err(HydroError::TooManySubsteps {
                     interval_s,
                     max_substeps: settings.max_substeps,

@@ -21,8 +21,11 @@
 //! flat (C → 0), so the head increment would either overshoot or, for a small δh, round to
 //! no change at all. Iterates are clamped to [θr, θs].
 //!
-//! Active set at θs: a node on the saturated segment (Se ≥ se_max) whose residual asks for
-//! more water counts as converged (the excess becomes overflow when the step is applied)
+//! Positive pressure: at a node that holds it (specific storage, not open to the air)
+//! θ may pass θs, where C = Ss and the update is Ss·δh; no active set applies there.
+//!
+//! Active set at θs: a node that cannot hold positive pressure, on the saturated
+//! segment (Se ≥ se_max), whose residual asks for more water counts as converged (the excess becomes overflow when the step is applied)
 //! and is held at θs in the next linear solve, as a Dirichlet node at h = 0, so that it
 //! neither pulls its neighbours nor flips in and out of saturation between iterates; it is
 //! released as soon as its residual asks for less water. A node at θr asking for less
@@ -81,7 +84,9 @@ impl HydroModel {
                     - dt_s * self.scratch.sum[i].net;
                 let sat_band =
                     (1.0 - self.soil(i).se_max()) * (self.geo.theta_s[i] - self.geo.theta_r[i]);
-                pinned[i] = iterate[i] >= self.geo.theta_s[i] - sat_band && r < 0.0;
+                pinned[i] = self.theta_cap[i].is_finite()
+                    && iterate[i] >= self.geo.theta_s[i] - sat_band
+                    && r < 0.0;
                 if pinned[i] || (iterate[i] <= self.geo.theta_r[i] && r > 0.0) {
                     r = 0.0;
                 }
@@ -139,7 +144,7 @@ impl HydroModel {
                 };
                 let t = iterate[i] + relax * dtheta;
                 iterate[i] = if t.is_finite() {
-                    t.clamp(self.geo.theta_r[i], self.geo.theta_s[i])
+                    t.clamp(self.geo.theta_r[i], self.theta_cap[i])
                 } else {
                     iterate[i]
                 };

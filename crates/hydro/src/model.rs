@@ -21,8 +21,14 @@
 //! - **overflow**: water that would push a node above θs becomes runoff
 //!   ([`OverflowPolicy::Runoff`], the default) or passes to the lowest neighbour that is
 //!   lower than the node and has room, repeatedly, the rest becoming runoff
-//!   ([`OverflowPolicy::PassDownslope`]). The model has no positive pore pressure: a node at
-//!   θs has h = 0.
+//!   ([`OverflowPolicy::PassDownslope`]). Without specific storage
+//!   ([`crate::VanGenuchten::with_specific_storage`]) the model has no positive pore
+//!   pressure: a node at θs has h = 0. With it, a node holds water above θs at
+//!   h = (θ − θs)/Ss > 0 (a perched water table over the impermeable bed, hydrostatic
+//!   below its surface, flowing downslope along the bed), except a node open to the air
+//!   (a rain node): there the pressure is atmospheric, and water that reaches it from
+//!   below beyond θs leaves as runoff (a seepage face, exfiltration), as rain beyond what
+//!   the soil takes does (ponding runs off).
 //!
 //! Determinism: every per-node and per-edge value is computed independently and every sum
 //! runs in a fixed order (adjacency lists sorted by edge index; sequential loops for the
@@ -250,6 +256,11 @@ pub struct HydroModel {
     pub(crate) theta: Vec<f64>,
     pub(crate) links: Vec<BoundaryLink>,
     pub(crate) rain_node: Vec<u32>,
+    /// The most water each node holds per volume: θs at a node open to the air (a rain
+    /// node: its pressure is that of the atmosphere, so water beyond θs runs off, as
+    /// ponding or from a seepage face) and at a node of a soil without specific storage;
+    /// unbounded (positive pressure) at the other nodes.
+    pub(crate) theta_cap: Vec<f64>,
     pub(crate) rain_area_m2: Vec<f64>,
     pub(crate) hyetograph: Hyetograph,
     pub(crate) scratch: Scratch,
@@ -308,6 +319,17 @@ impl HydroModel {
                 reason: "give at least one soil".into(),
             });
         }
+        if !matches!(config.flux_law, FluxLaw::Richards { .. }) {
+            if let Some(ss) = soils.iter().find_map(VanGenuchten::specific_storage_per_m) {
+                return Err(HydroError::InvalidParameter {
+                    field: "specific_storage_per_m",
+                    value: ss,
+                    reason: "positive pore pressure needs the richards flux law (the diffusion \
+                             laws carry no pressure head); drop the specific storage or use richards"
+                        .into(),
+                });
+            }
+        }
         let geo = build_geometry(net, soils, soil_of_node)?;
         let n = geo.volume_m3.len();
         if theta0.len() != n {
@@ -318,12 +340,14 @@ impl HydroModel {
             });
         }
         for (i, &t) in theta0.iter().enumerate() {
-            if !(t >= geo.theta_r[i] && t <= geo.theta_s[i]) {
+            let cap = geo.soils[geo.soil_of_node[i] as usize].theta_cap();
+            if !(t >= geo.theta_r[i] && t <= cap) {
                 return Err(HydroError::InvalidParameter {
                     field: "theta0",
                     value: t,
                     reason: format!(
-                        "node {i}: initial water content must lie in [theta_r, theta_s] = [{}, {}]",
+                        "node {i}: initial water content must lie in [theta_r, theta_s] = [{}, {}] \
+                         (above theta_s only in a soil with specific storage)",
                         geo.theta_r[i], geo.theta_s[i]
                     ),
                 });
@@ -336,6 +360,7 @@ impl HydroModel {
             theta: theta0.to_vec(),
             links: Vec::new(),
             rain_node: Vec::new(),
+            theta_cap: Vec::new(),
             rain_area_m2: Vec::new(),
             hyetograph: Hyetograph::dry(),
             scratch: Scratch::default(),
@@ -358,6 +383,11 @@ impl HydroModel {
         s.edge.resize(self.geo.edge_i.len(), EdgeFlux::default());
         s.link_q.resize(self.links.len(), 0.0);
         s.rain_q.resize(self.rain_node.len(), 0.0);
+        let mut cap: Vec<f64> = (0..n).map(|i| self.soil(i).theta_cap()).collect();
+        for &i in &self.rain_node {
+            cap[i as usize] = self.geo.theta_s[i as usize];
+        }
+        self.theta_cap = cap;
     }
 
     /// Replaces the network (same node count, e.g. after the contacts changed), keeping θ,
@@ -457,8 +487,8 @@ impl HydroModel {
         &self.theta
     }
 
-    /// Overwrites the water contents (each clamped into [θr, θs]) and restarts the mass
-    /// balance from the new storage.
+    /// Overwrites the water contents (each clamped into [θr, θs], or above θs at a node
+    /// that holds positive pressure) and restarts the mass balance from the new storage.
     pub fn set_theta(&mut self, theta: &[f64]) -> Result<(), HydroError> {
         if theta.len() != self.theta.len() || theta.iter().any(|t| !t.is_finite()) {
             return Err(HydroError::InvalidParameter {
@@ -468,7 +498,7 @@ impl HydroModel {
             });
         }
         for i in 0..theta.len() {
-            self.theta[i] = theta[i].clamp(self.geo.theta_r[i], self.geo.theta_s[i]);
+            self.theta[i] = theta[i].clamp(self.geo.theta_r[i], self.theta_cap[i]);
         }
         self.reset_mass_balance();
         Ok(())
@@ -783,10 +813,10 @@ impl HydroModel {
         for &q in &sc.rain_q {
             self.balance.rain_in_m3 += dt_s * q;
         }
-        // Overflow above θs.
+        // Overflow above θs where the node cannot hold positive pressure.
         let mut runoff = 0.0;
         for i in 0..sc.theta_new.len() {
-            if sc.theta_new[i] > geo.theta_s[i] {
+            if sc.theta_new[i] > self.theta_cap[i] {
                 let excess = geo.volume_m3[i] * (sc.theta_new[i] - geo.theta_s[i]);
                 sc.theta_new[i] = geo.theta_s[i];
                 runoff += match self.config.overflow {

@@ -47,6 +47,20 @@
 //!   the matching saturation `se_min = Se(−suction_cap_m)` the head stays at −suction_cap_m
 //!   (so the head-driven flux between two such nodes vanishes) and derivatives are those at
 //!   `se_min`, an upper bound used for step limits.
+//!
+//! # Positive pressure (specific storage)
+//!
+//! A soil built with [`VanGenuchten::with_specific_storage`] (Ss > 0, 1/m) stores water
+//! above θs under positive pressure, the mixed form of the saturated–unsaturated
+//! equation (Freeze 1971; Celia et al. 1990 with a storage term):
+//!
+//! ```text
+//! θ(h) = θs + Ss·h,   h = (θ − θs)/Ss,   K = Ks,   dh/dθ = 1/Ss      (h > 0, θ > θs)
+//! ```
+//!
+//! (the elastic storage of the skeleton and the water lumped into one Ss; θ here is the
+//! stored water per volume, Se = 1). Without it (the default, and the paper's model) the
+//! soil holds no water above θs and h ≤ 0 everywhere.
 
 use crate::error::HydroError;
 
@@ -145,6 +159,8 @@ pub struct VanGenuchten {
     k_at_se_max_m_per_s: f64,
     /// m = 1 − 1/n holds (to round-off).
     mualem_constraint: bool,
+    /// Specific storage Ss, 1/m, above θs; 0 when the soil holds no positive pressure.
+    specific_storage_per_m: f64,
     /// 1/m, 1/n, 1/(θs − θr), 1/α (m) and 1/(α n m (θs − θr)) (m), precomputed.
     inv_m: f64,
     inv_n: f64,
@@ -157,7 +173,7 @@ pub struct VanGenuchten {
 /// from θ with shared powers.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Hydraulics {
-    /// Pressure head h, m (≤ 0).
+    /// Pressure head h, m (≤ 0; > 0 above θs with specific storage).
     pub h_m: f64,
     /// Conductivity K, m/s.
     pub k_m_per_s: f64,
@@ -271,6 +287,7 @@ impl VanGenuchten {
             seg_c_m: 0.0,
             k_at_se_max_m_per_s: 0.0,
             mualem_constraint: (m - (1.0 - 1.0 / p.n)).abs() <= 4.0 * f64::EPSILON,
+            specific_storage_per_m: 0.0,
             inv_m: 1.0 / m,
             inv_n: 1.0 / p.n,
             inv_dtheta: 1.0 / (p.theta_s - p.theta_r),
@@ -312,6 +329,36 @@ impl VanGenuchten {
             ));
         }
         Ok(self)
+    }
+
+    /// Lets the soil hold water above θs under positive pressure with specific storage
+    /// `ss_per_m` (1/m, finite and > 0; 1e-4 to 1e-3 for dense to loose soils, Freeze &
+    /// Cherry 1979): see the module doc.
+    pub fn with_specific_storage(mut self, ss_per_m: f64) -> Result<Self, HydroError> {
+        if !(ss_per_m > 0.0 && ss_per_m.is_finite()) {
+            return Err(invalid(
+                "specific_storage_per_m",
+                ss_per_m,
+                "specific storage must be a finite number > 0 in 1/m (typically 1e-4 to 1e-3);                  leave it out for a soil without positive pore pressure",
+            ));
+        }
+        self.specific_storage_per_m = ss_per_m;
+        Ok(self)
+    }
+
+    /// Specific storage Ss, 1/m, when the soil holds positive pressure.
+    pub fn specific_storage_per_m(&self) -> Option<f64> {
+        (self.specific_storage_per_m > 0.0).then_some(self.specific_storage_per_m)
+    }
+
+    /// The most water one m³ of this soil holds: θs without specific storage, unbounded
+    /// with it.
+    pub fn theta_cap(&self) -> f64 {
+        if self.specific_storage_per_m > 0.0 {
+            f64::INFINITY
+        } else {
+            self.theta_s
+        }
     }
 
     fn set_saturated_segment(&mut self) {
@@ -383,12 +430,12 @@ impl VanGenuchten {
         ((theta - self.theta_r) * self.inv_dtheta).clamp(0.0, 1.0)
     }
 
-    /// Water content θ(h) of eq. 9 (h in m; θs for h ≥ 0; suction beyond the cap counts as
-    /// the cap).
+    /// Water content θ(h) of eq. 9 (h in m; θs for h ≥ 0, or θs + Ss·h with specific
+    /// storage; suction beyond the cap counts as the cap).
     #[inline]
     pub fn theta_of_head(&self, h_m: f64) -> f64 {
         if h_m >= 0.0 {
-            return self.theta_s;
+            return self.theta_s + self.specific_storage_per_m * h_m;
         }
         if h_m > self.h_at_se_max_m {
             // Saturated segment: solve c·t² + h0'·t + (h0 − h) = 0 for t ∈ [0, 1 − se_max].
@@ -407,9 +454,12 @@ impl VanGenuchten {
     }
 
     /// Pressure head h(θ), m: the inverse of eq. 9, 0 at θs, −`suction_cap_m` at and below
-    /// θ(−cap).
+    /// θ(−cap); (θ − θs)/Ss above θs with specific storage.
     #[inline]
     pub fn head_m(&self, theta: f64) -> f64 {
+        if theta > self.theta_s && self.specific_storage_per_m > 0.0 {
+            return (theta - self.theta_s) / self.specific_storage_per_m;
+        }
         let se = self.effective_saturation(theta);
         if se <= self.se_min {
             return -self.suction_cap_m;
@@ -471,6 +521,14 @@ impl VanGenuchten {
     /// h, K, dh/dθ and dK/dθ at θ with shared powers (three `powf` and a `sqrt`).
     #[inline]
     pub fn hydraulics(&self, theta: f64) -> Hydraulics {
+        if theta > self.theta_s && self.specific_storage_per_m > 0.0 {
+            return Hydraulics {
+                h_m: (theta - self.theta_s) / self.specific_storage_per_m,
+                k_m_per_s: self.ks_m_per_s,
+                dh_dtheta_m: 1.0 / self.specific_storage_per_m,
+                dk_dtheta_m_per_s: 0.0,
+            };
+        }
         let dth = self.theta_s - self.theta_r;
         let se_raw = ((theta - self.theta_r) * self.inv_dtheta).clamp(0.0, 1.0);
         if se_raw >= self.se_max {
@@ -547,6 +605,27 @@ mod tests {
         }
         .build()
         .unwrap()
+    }
+
+    #[test]
+    fn above_theta_s_specific_storage_gives_a_linear_positive_head() {
+        let s = celia().with_specific_storage(1e-4).unwrap();
+        for &h in &[1e-3, 0.5, 3.0] {
+            let th = s.theta_of_head(h);
+            assert_eq!(th, 0.368 + 1e-4 * h);
+            assert!((s.head_m(th) - h).abs() <= 1e-9 * h, "{h}");
+            let hy = s.hydraulics(th);
+            assert_eq!(hy.h_m, s.head_m(th));
+            assert_eq!((hy.k_m_per_s, hy.dh_dtheta_m), (9.22e-5, 1e4));
+        }
+        // Below θs the soil is the same as without storage.
+        let plain = celia();
+        for &t in &[0.15, 0.3, 0.368] {
+            assert_eq!(s.hydraulics(t), plain.hydraulics(t));
+        }
+        assert_eq!(plain.theta_of_head(2.0), 0.368);
+        assert_eq!(plain.theta_cap(), 0.368);
+        assert_eq!(s.theta_cap(), f64::INFINITY);
     }
 
     #[test]

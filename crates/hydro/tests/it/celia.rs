@@ -128,6 +128,7 @@ fn network(spacing_m: f64) -> (Vec<(f64, f64)>, f64) {
         output_times_s: vec![T_END],
         conductivity_mean: ConductivityMean::Arithmetic,
         max_dt_s: Some(10.0),
+        specific_storage_per_m: None,
         source: "celia test".into(),
     };
     let out = cfg.run().unwrap();

@@ -8,5 +8,6 @@ mod conservation;
 mod coupling;
 mod determinism;
 mod diffusion_erfc;
+mod pressure;
 mod rain_runoff;
 mod stability;
