@@ -31,7 +31,10 @@
 //! released as soon as its residual asks for less water. A node at θr asking for less
 //! water is likewise converged (the outflow limiter catches the deficit). When the
 //! residual grows between iterates the update is under-relaxed by halves (down to 1/16) and
-//! relaxed back as it falls again. Convergence is `maxᵢ |Rᵢ|/Vᵢ ≤ tolerance_theta`.
+//! relaxed back as it falls again, but within a step never above a relaxation at which
+//! it grew: going back to it repeats the overshoot, a cycle of two iterates that no
+//! step length ends (seen at the onset of ponding on a fine soil, n = 1.1).
+//! Convergence is `maxᵢ |Rᵢ|/Vᵢ ≤ tolerance_theta`.
 //!
 //! Exact conservation: once converged, the step is *applied* in flux form with the fluxes
 //! evaluated at θ* (`θⁿ⁺¹ = θⁿ + Δt·net(θ*)/V`, the same conservative update as the explicit
@@ -76,6 +79,9 @@ impl HydroModel {
         let mut worst = f64::INFINITY;
         let mut previous = f64::INFINITY;
         let mut relax = 1.0f64;
+        // The largest relaxation allowed for the rest of the step: once the residual
+        // grew at some relaxation, going back to it only repeats the overshoot.
+        let mut relax_cap = 1.0f64;
         for it in 0..settings.max_iterations {
             self.evaluate(&iterate);
             worst = 0.0;
@@ -102,8 +108,9 @@ impl HydroModel {
             // switch between iterates): halve the update whenever the residual grows.
             if worst > previous {
                 relax = (0.5 * relax).max(1.0 / 16.0);
+                relax_cap = relax;
             } else if worst < 0.9 * previous {
-                relax = (2.0 * relax).min(1.0);
+                relax = (2.0 * relax).min(relax_cap);
             }
             previous = worst;
             let solve_started = std::time::Instant::now();

@@ -215,3 +215,32 @@ fn a_saturating_column_takes_large_implicit_steps_too() {
     // 6 h in fewer than 200 steps (600 s steps would be 36).
     assert!(rep.steps < 200, "{rep:?}");
 }
+
+#[test]
+fn the_implicit_scheme_converges_through_the_onset_of_ponding_on_a_fine_soil() {
+    // A 0.4 m column of the Table 1 soil made fine-textured (n = 1.1) under rain ten
+    // times its Ks: ponding starts at about 330 s, where the wetting front sits between
+    // the top node (almost saturated) and the one below it (h ≈ −0.9 m). There the
+    // frozen-conductivity Picard iteration overshoots at full step and converges at half
+    // of it; a relaxation that went back to the full step after every decrease cycled
+    // between the two until the step could not be halved any more (it stopped at
+    // t = 323 s).
+    let text = r#"(
+        soil: (theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n: 1.1, m: None, ks_m_per_s: 2.46e-6),
+        length_m: 0.4,
+        spacing_m: 0.02,
+        initial: Theta(0.2),
+        top: Flux([(0.0, 2.46e-5)]),
+        bottom: FreeDrainage,
+        output_times_s: [400.0],
+    )"#;
+    let out = hydro::column::ColumnConfig::parse(text, "fine.ron")
+        .unwrap()
+        .run()
+        .unwrap();
+    let mb = out.mass_balance;
+    let ponding = out.first_runoff_s.expect("the rain ponds");
+    assert!(ponding > 300.0 && ponding < 400.0, "{ponding}");
+    assert!(mb.runoff_m3 > 0.0);
+    assert!(mb.relative_residual().abs() < 1e-12, "{mb}");
+}
