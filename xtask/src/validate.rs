@@ -192,9 +192,21 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     if failed > 0 {
         anyhow::bail!("{failed} of 4 runs failed (mechanical instability); report.md says why");
     }
-    if !summary.equilibrium_reached {
-        anyhow::bail!(
-            "the slope did not reach equilibrium in every relaxation; report.md says where"
+    // A slope that does not come to rest under a model is what the model predicts, a
+    // result the report shows at its top; the command failed only if it could not run.
+    let unsettled: Vec<String> = std::iter::once(&april)
+        .chain(&runs)
+        .filter(|r| !r.equilibrium_reached)
+        .map(|r| format!("{}, {}", r.scenario, r.model.record_name()))
+        .collect();
+    if unsettled.is_empty() {
+        eprintln!("every run reached equilibrium in every relaxation");
+    } else {
+        eprintln!(
+            "result: {} of 4 runs did not reach equilibrium in every relaxation ({}): the \
+             slope moves under them; report.md says in which intervals",
+            unsettled.len(),
+            unsettled.join("; ")
         );
     }
     Ok(())
