@@ -109,6 +109,15 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
     if let Some(out) = &a.out {
         check_out_file(out)?;
     }
+    let format = MeshFormat::from_path(&a.mesh);
+    if a.stl_groups && !matches!(format, Some(MeshFormat::Stl) | None) {
+        return Err(Failure::bad(format!(
+            "--stl-groups: {} is not an STL file; the flag reads the facet groups a binary \
+             STL keeps in its attribute words, and other formats carry their own (OBJ groups) \
+             or none: drop the flag",
+            a.mesh.display()
+        )));
+    }
     if !(a.unit_scale.is_finite() && a.unit_scale > 0.0) {
         return Err(Failure::bad(format!(
             "--unit-scale {}: metres per file unit must be finite and > 0 (1 for metres, 0.001 \
@@ -119,7 +128,7 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
     let imported = import_mesh(&a.mesh, &opts).map_err(|e| Failure::bad(e.to_string()))?;
     let mesh = &imported.mesh;
     let report = &imported.report;
-    let format = match MeshFormat::from_path(&a.mesh) {
+    let format = match format {
         Some(MeshFormat::Stl) => "STL",
         Some(MeshFormat::Obj) => "OBJ",
         Some(MeshFormat::Ply) => "PLY",

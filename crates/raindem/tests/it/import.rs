@@ -125,3 +125,22 @@ fn facet_groups_survive_the_round_trip_through_binary_stl() {
     let (plain, _) = assert_code(&raindem([Path::new("import"), &stl]), 0);
     assert!(!plain.contains("facet groups"), "{plain}");
 }
+
+#[test]
+fn stl_groups_on_a_mesh_that_is_not_stl_exits_2_before_reading() {
+    let dir = example("import-stl-groups-on-obj");
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("import"),
+            &dir.join("bed.obj"),
+            Path::new("--stl-groups"),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains("--stl-groups") && err.contains("bed.obj"),
+        "{err}"
+    );
+    assert!(err.contains("is not an STL file"), "{err}");
+    assert!(!dir.join("bed.stl").exists(), "nothing written");
+}
