@@ -369,12 +369,14 @@ impl HydroModel {
             first_runoff_s: None,
             timers: StageTimers::default(),
         };
-        model.resize_scratch();
+        model.refresh_derived();
         model.reset_mass_balance();
         Ok(model)
     }
 
-    fn resize_scratch(&mut self) {
+    /// Sizes the scratch buffers to the network, the links and the rain, and derives
+    /// each node's cap on θ from its soil and whether it is a rain node.
+    fn refresh_derived(&mut self) {
         let n = self.geo.volume_m3.len();
         let s = &mut self.scratch;
         s.node.resize(n, NodeHyd::default());
@@ -405,7 +407,7 @@ impl HydroModel {
         }
         let geo = build_geometry(net, self.geo.soils.clone(), self.geo.soil_of_node.clone())?;
         self.geo = geo;
-        self.resize_scratch();
+        self.refresh_derived();
         Ok(())
     }
 
@@ -436,7 +438,7 @@ impl HydroModel {
         self.rain_node = surface.iter().map(|s| s.0 as u32).collect();
         self.rain_area_m2 = surface.iter().map(|s| s.1).collect();
         self.hyetograph = hyetograph;
-        self.resize_scratch();
+        self.refresh_derived();
         Ok(())
     }
 
@@ -478,7 +480,7 @@ impl HydroModel {
             }
         }
         self.links.push(link);
-        self.resize_scratch();
+        self.refresh_derived();
         Ok(())
     }
 

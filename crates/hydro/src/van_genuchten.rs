@@ -339,7 +339,8 @@ impl VanGenuchten {
             return Err(invalid(
                 "specific_storage_per_m",
                 ss_per_m,
-                "specific storage must be a finite number > 0 in 1/m (typically 1e-4 to 1e-3);                  leave it out for a soil without positive pore pressure",
+                "specific storage must be a finite number > 0 in 1/m (typically 1e-4 to 1e-3); \
+                 leave it out for a soil without positive pore pressure",
             ));
         }
         self.specific_storage_per_m = ss_per_m;
@@ -349,6 +350,14 @@ impl VanGenuchten {
     /// Specific storage Ss, 1/m, when the soil holds positive pressure.
     pub fn specific_storage_per_m(&self) -> Option<f64> {
         (self.specific_storage_per_m > 0.0).then_some(self.specific_storage_per_m)
+    }
+
+    /// The positive pressure head (θ − θs)/Ss, m, of water stored above θs; `None` at or
+    /// below θs and in a soil without specific storage.
+    #[inline]
+    fn pressure_head_m(&self, theta: f64) -> Option<f64> {
+        (theta > self.theta_s && self.specific_storage_per_m > 0.0)
+            .then(|| (theta - self.theta_s) / self.specific_storage_per_m)
     }
 
     /// The most water one m³ of this soil holds: θs without specific storage, unbounded
@@ -457,8 +466,8 @@ impl VanGenuchten {
     /// θ(−cap); (θ − θs)/Ss above θs with specific storage.
     #[inline]
     pub fn head_m(&self, theta: f64) -> f64 {
-        if theta > self.theta_s && self.specific_storage_per_m > 0.0 {
-            return (theta - self.theta_s) / self.specific_storage_per_m;
+        if let Some(h) = self.pressure_head_m(theta) {
+            return h;
         }
         let se = self.effective_saturation(theta);
         if se <= self.se_min {
@@ -521,9 +530,9 @@ impl VanGenuchten {
     /// h, K, dh/dθ and dK/dθ at θ with shared powers (three `powf` and a `sqrt`).
     #[inline]
     pub fn hydraulics(&self, theta: f64) -> Hydraulics {
-        if theta > self.theta_s && self.specific_storage_per_m > 0.0 {
+        if let Some(h_m) = self.pressure_head_m(theta) {
             return Hydraulics {
-                h_m: (theta - self.theta_s) / self.specific_storage_per_m,
+                h_m,
                 k_m_per_s: self.ks_m_per_s,
                 dh_dtheta_m: 1.0 / self.specific_storage_per_m,
                 dk_dtheta_m_per_s: 0.0,
