@@ -115,19 +115,9 @@ impl ShearStrengthOracle for Reporting<'_> {
     type Error = DirectShearError;
 
     fn peak_shear_strength_pa(&mut self, mu: f64, sigma_pa: f64) -> Result<f64, Self::Error> {
-        let tau = self.dem.peak_shear_strength_pa(mu, sigma_pa)?;
-        self.runs += 1;
-        if let Some(result) = self.dem.runs().last() {
-            (self.on_run)(&DemRun {
-                index: self.runs,
-                total: self.total,
-                mu,
-                normal_stress_pa: sigma_pa,
-                result,
-                elapsed_s: self.started.elapsed().as_secs_f64(),
-            });
-        }
-        Ok(tau)
+        self.peak_shear_strengths_pa(&[(mu, sigma_pa)])
+            .pop()
+            .expect("one result per point")
     }
 
     fn peak_shear_strengths_pa(&mut self, points: &[(f64, f64)]) -> Vec<Result<f64, Self::Error>> {

@@ -1163,10 +1163,10 @@ impl DirectShearOracle {
         particle_friction: f64,
         normal_stress_pa: f64,
     ) -> Result<&DirectShearResult, DirectShearError> {
-        check_friction(particle_friction)?;
-        let r = self.sample(normal_stress_pa)?.shear(particle_friction)?;
-        self.runs.push(r);
-        Ok(self.runs.last().expect("just pushed"))
+        self.run_many(&[(particle_friction, normal_stress_pa)])
+            .pop()
+            .expect("one result per point")?;
+        Ok(self.runs.last().expect("run_many kept it"))
     }
 
     /// Runs the tests at every (μ, σₙ in Pa) of `points` at once on the current rayon
@@ -1179,10 +1179,15 @@ impl DirectShearOracle {
         &mut self,
         points: &[(f64, f64)],
     ) -> Vec<Result<DirectShearResult, DirectShearError>> {
+        // Only a point that can run asks for a sample.
         let mut new_stresses: Vec<f64> = Vec::new();
-        for &(_, sigma) in points {
+        for &(mu, sigma) in points {
             let known = self.samples.iter().any(|p| p.normal_stress_pa == sigma);
-            if !known && !new_stresses.contains(&sigma) && check_stress(sigma).is_ok() {
+            if !known
+                && !new_stresses.contains(&sigma)
+                && check_stress(sigma).is_ok()
+                && check_friction(mu).is_ok()
+            {
                 new_stresses.push(sigma);
             }
         }
