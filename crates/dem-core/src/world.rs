@@ -1,6 +1,7 @@
 //! The world: particles, walls, parameters and the state the pipeline carries from
 //! step to step (neighbour lists with shear histories, wall contacts).
 
+use crate::contact_adhesion::pair_adhesion_n;
 use crate::contact_hertz_mindlin::HertzMindlinLaw;
 use crate::contact_law::{ContactLaw, LinearLaw, PairLaw};
 use crate::contact_sphere_trimesh::WallContact;
@@ -268,6 +269,21 @@ impl World {
         Ok(())
     }
 
+    /// Sets particle `i`'s adhesion Aᵢ, N (finite, ≥ 0): every touching contact of i
+    /// pulls its bodies together by Aᵢ from i's side (`contact_adhesion.rs`), a force
+    /// outside the Coulomb limit. It stays until changed.
+    pub fn set_adhesion(&mut self, i: usize, adhesion_n: f64) -> Result<(), DemError> {
+        self.check_index(i)?;
+        if !(adhesion_n.is_finite() && adhesion_n >= 0.0) {
+            return Err(DemError::InvalidAdhesion {
+                index: i,
+                value: adhesion_n,
+            });
+        }
+        self.particles.adhesion[i] = adhesion_n;
+        Ok(())
+    }
+
     /// External body forces, N: the hook for seepage forces. They stay until changed.
     pub fn external_forces_mut(&mut self) -> &mut [DVec3] {
         &mut self.particles.external_force
@@ -426,6 +442,11 @@ impl World {
                 let normal = d / dist;
                 let l_ic = ri - 0.5 * delta;
                 let (fn_el, kt) = law.elastic(delta, ri * rj / (ri + rj));
+                let pull = if delta > 0.0 {
+                    pair_adhesion_n(p.adhesion[i], p.adhesion[j], l_ic, rj - 0.5 * delta)
+                } else {
+                    0.0
+                };
                 Some(ContactInfo {
                     i,
                     j,
@@ -434,7 +455,7 @@ impl World {
                     overlap_m: delta,
                     l_ic_m: l_ic,
                     l_jc_m: rj - 0.5 * delta,
-                    force_on_i_n: kt * l.shear[e] - fn_el * normal,
+                    force_on_i_n: kt * l.shear[e] - (fn_el - pull) * normal,
                     shear_m: l.shear[e],
                     bonded,
                 })
