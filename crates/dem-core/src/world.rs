@@ -284,6 +284,46 @@ impl World {
         Ok(())
     }
 
+    /// Each particle's share of the packing's contact area for an isotropic stress,
+    /// wᵢ = 3 Vᵢ / Σ_c L_ic in m² (`contact_adhesion.rs`), with the equivalent volume
+    /// Vᵢ = V_s / (1 − `porosity`) and Σ over the particle's touching sphere and wall
+    /// contacts now (L_ic to the contact point); 0 for a particle without contacts.
+    /// Adhesions Aᵢ = σ wᵢ make the contacts carry the mean stress σ (Pa).
+    pub fn adhesion_areas_m2(&self, porosity: f64) -> Result<Vec<f64>, DemError> {
+        if !(porosity.is_finite() && (0.0..1.0).contains(&porosity)) {
+            return Err(DemError::InvalidContactParameter {
+                field: "porosity",
+                value: porosity,
+                expected: "a number in [0, 1)",
+            });
+        }
+        let p = &self.particles;
+        let mut lever_sum = vec![0.0; p.len()];
+        for c in self.contacts() {
+            if c.overlap_m > 0.0 {
+                lever_sum[c.i] += c.l_ic_m;
+                lever_sum[c.j] += c.l_jc_m;
+            }
+        }
+        for c in &self.wall_contacts {
+            if c.overlap > 0.0 {
+                let i = c.particle as usize;
+                lever_sum[i] += (c.point - p.position[i]).length();
+            }
+        }
+        Ok(lever_sum
+            .iter()
+            .enumerate()
+            .map(|(i, &l)| {
+                if l > 0.0 {
+                    3.0 * p.volume(i) / (1.0 - porosity) / l
+                } else {
+                    0.0
+                }
+            })
+            .collect())
+    }
+
     /// External body forces, N: the hook for seepage forces. They stay until changed.
     pub fn external_forces_mut(&mut self) -> &mut [DVec3] {
         &mut self.particles.external_force

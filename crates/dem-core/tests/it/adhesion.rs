@@ -138,6 +138,52 @@ fn adhesion_adds_mu_times_its_pull_to_the_strength_on_a_plane() {
     }
 }
 
+/// A stack of two spheres on a floor: wᵢ = 3 Vᵢ / Σ L_ic with the levers to the
+/// contact points, and Σ_c F_a l_c = 3 σ Σ Vᵢ for adhesions σ wᵢ (Love–Weber).
+#[test]
+fn adhesion_areas_make_the_contacts_carry_the_mean_stress() {
+    let p = IntegrationParameters {
+        gravity_m_per_s2: DVec3::ZERO,
+        ..IntegrationParameters::default()
+    };
+    let mut w = World::new(dem_core::ContactModel::linear(K, K), p).unwrap();
+    w.add_wall(floor(1.0, material(0.5, 0.0))).unwrap();
+    let (r, d_wall, d_pair) = (0.1, 2e-3, 4e-3);
+    let a = w
+        .add_particle(sphere(DVec3::new(0.0, 0.0, r - d_wall), r, 0.5))
+        .unwrap();
+    let b = w
+        .add_particle(sphere(
+            DVec3::new(0.0, 0.0, r - d_wall + 2.0 * r - d_pair),
+            r,
+            0.5,
+        ))
+        .unwrap();
+    w.set_time_step(w.recommended_time_step()).unwrap();
+    w.step().unwrap(); // finds the contacts
+    let porosity = 0.4;
+    let areas = w.adhesion_areas_m2(porosity).unwrap();
+    let v = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) / (1.0 - porosity);
+    // The levers where the step left the spheres.
+    let x = w.particles().positions();
+    let (l_pair, l_wall) = (0.5 * (x[b].z - x[a].z), x[a].z);
+    let expected = [3.0 * v / (l_wall + l_pair), 3.0 * v / l_pair];
+    for (i, e) in [a, b].into_iter().zip(expected) {
+        assert!(
+            (areas[i] - e).abs() <= 1e-9 * e,
+            "w[{i}] = {}, expected {e}",
+            areas[i]
+        );
+    }
+    // With Aᵢ = σ wᵢ the pulls' virial is 3 σ Σ Vᵢ.
+    let sigma = 5e3;
+    let pair = (sigma * areas[a] * l_pair + sigma * areas[b] * l_pair) / (2.0 * l_pair);
+    let virial = pair * 2.0 * l_pair + sigma * areas[a] * l_wall;
+    assert!((virial - 3.0 * sigma * 2.0 * v).abs() <= 1e-9 * virial);
+    assert!(w.adhesion_areas_m2(1.0).is_err());
+    assert!(w.adhesion_areas_m2(f64::NAN).is_err());
+}
+
 #[test]
 fn a_negative_or_non_finite_adhesion_is_refused() {
     let mut w = dynamic_world(0.0);
