@@ -13,6 +13,8 @@
 //!   [`implicit`] stepping;
 //! - [`hyetograph`], [`boundary`], [`mass_balance`]: rain, boundary faces, bookkeeping;
 //! - [`seepage`]: hydraulic gradient and seepage force (eqs. 7–8);
+//! - [`suction_stress`]: the suction stress σˢ = γ_w·Se·h and the push of positive pore
+//!   pressure, for a mechanics that carries effective stress;
 //! - [`column`](mod@column): the 1-D column tool behind `examples/column.rs`.
 //!
 //! A coupling loop builds a [`HydroModel`] on the frozen contact network, calls
@@ -25,11 +27,12 @@
 //!
 //! # Known limits
 //!
-//! - No positive pore pressure: θ ≤ θs and a saturated node has h = 0. Water that a
-//!   saturated node cannot take overflows ([`OverflowPolicy`]): at the surface that is
-//!   ponding runoff; in the interior (a saturated zone over an impermeable bed) it is also
-//!   booked as runoff or passed downslope, where a Richards solver with h > 0 would build
-//!   a perched water table.
+//! - Positive pore pressure only in soils with specific storage
+//!   ([`van_genuchten::VanGenuchten::with_specific_storage`]): there a saturated node
+//!   holds h > 0 and a perched water table builds over an impermeable bed. A soil
+//!   without it keeps θ ≤ θs with h = 0 when saturated, and water a saturated node
+//!   cannot take overflows ([`OverflowPolicy`]): ponding runoff at the surface, runoff
+//!   or a pass downslope in the interior.
 //! - The implicit scheme is a frozen-K Picard iteration with an active set at θs; it is
 //!   first order in time and converges linearly (no Newton Jacobian).
 //! - Both schemes are first order in time; the explicit automatic step adds an accuracy
@@ -48,6 +51,7 @@ pub mod mass_balance;
 pub mod model;
 pub mod network;
 pub mod seepage;
+pub mod suction_stress;
 pub mod van_genuchten;
 
 pub use boundary::{BoundaryKind, BoundaryLink};

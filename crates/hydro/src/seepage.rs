@@ -47,7 +47,7 @@ impl HydroModel {
     }
 
     /// Least-squares gradient of a per-node field (per m) by the fit of the module doc.
-    fn gradients_of(&self, head: &[f64]) -> Vec<DVec3> {
+    pub(crate) fn gradients_of(&self, head: &[f64]) -> Vec<DVec3> {
         let g = &self.geo;
         let n = head.len();
         let mut out = vec![DVec3::ZERO; n];
