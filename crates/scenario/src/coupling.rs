@@ -36,7 +36,7 @@ use crate::record::*;
 use crate::schema::*;
 use crate::stability::{Probe, StateWater};
 use crate::water_mechanics::{
-    dem_error, model_of, Interval, WaterBalance, WaterMechanics, WetParticles,
+    dem_error, model_of, set_suction_adhesion, Interval, WaterBalance, WaterMechanics, WetParticles,
 };
 use crate::world_build::{build, Built};
 use dem_core::{
@@ -62,6 +62,8 @@ pub enum RunPhase {
     Settling,
     /// Settling again on the bonds made, bonding off.
     SettlingOnBonds,
+    /// Settling again with the suction stress of the initial water at the contacts.
+    SettlingWithSuction,
     /// A coupling interval of the rain.
     Interval,
 }
@@ -72,13 +74,17 @@ impl RunPhase {
         match self {
             RunPhase::Settling => "settling",
             RunPhase::SettlingOnBonds => "settling, bonds made",
+            RunPhase::SettlingWithSuction => "settling, suction on",
             RunPhase::Interval => "interval",
         }
     }
 
     /// True while the world settles, before the rain.
     pub fn is_settling(self) -> bool {
-        matches!(self, RunPhase::Settling | RunPhase::SettlingOnBonds)
+        matches!(
+            self,
+            RunPhase::Settling | RunPhase::SettlingOnBonds | RunPhase::SettlingWithSuction
+        )
     }
 }
 
@@ -219,6 +225,7 @@ fn settle_key(l: &LoadedScenario) -> String {
         "initial_moisture": s.initial_moisture,
         "sensors": s.sensors,
         "weight_with_water": s.physics.weight_with_water,
+        "suction_stress": s.physics.suction_stress,
         "equilibrium_ratio": s.numerics.equilibrium_ratio,
         "max_settle_steps": s.numerics.max_settle_steps,
         "equilibrium_hold_steps": s.numerics.equilibrium_hold_steps,
@@ -406,6 +413,24 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             let left = nu.max_settle_steps.saturating_sub(first).max(1000);
             settle = self.relax_settle(RunPhase::SettlingOnBonds, first, left, progress)?;
         }
+        if s.physics.suction_stress {
+            // The body stands with the suction of its initial water: its adhesions on
+            // the settled contacts, relaxed on what is left of the budget.
+            set_suction_adhesion(
+                &mut self.built.world,
+                &self.theta,
+                &self.soil,
+                self.built.fill.porosity,
+                f,
+            )?;
+            self.assumptions.push(
+                "the body settled with the suction stress of its initial water at its contacts"
+                    .into(),
+            );
+            let first = settle.outcome.steps;
+            let left = nu.max_settle_steps.saturating_sub(first).max(1000);
+            settle = self.relax_settle(RunPhase::SettlingWithSuction, first, left, progress)?;
+        }
         Ok(settle)
     }
 
@@ -479,7 +504,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         hydro
             .set_rain(&surface, rain.clone())
             .map_err(|e| hydro_error(f, "rainfall", e))?;
-        let model = model_of::<L>(s, self.soil.theta_s(), rain_end_s(s, &rain));
+        let model = model_of::<L>(s, &self.soil, self.porosity(), rain_end_s(s, &rain));
         self.assumptions.extend(model.assumption());
         let rec = self.new_record(settle, settle_s, &sensors);
         let radii = self.built.world.particles().radii().to_vec();

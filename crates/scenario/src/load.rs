@@ -392,6 +392,16 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             ));
         }
     }
+    if s.physics.suction_stress && s.physics.seepage_form == SeepageForm::TotalHead {
+        return Err(ScenarioError::invalid(
+            f,
+            "physics.suction_stress",
+            true,
+            "suction stress carries the suction's effect at the contacts and needs \
+             `seepage_form: PorePressure`; eq. 7's total-head force would add the water's \
+             weight and the suction's gradient again",
+        ));
+    }
     crate::stability::validate_spec(f, &s.stability, n.equilibrium_ratio)?;
     if let Terrain::Files {
         bed,

@@ -431,6 +431,15 @@ pub struct Physics {
     /// Rain surface: `true` casts rays (raindem), `false` the paper's contact-count
     /// heuristic. Default true.
     pub rain_by_rays: bool,
+    /// Suction stress at the contacts (Lu & Likos 2006; hydro `suction_stress.rs`):
+    /// each interval, the suction stress σˢ = γ_w·Se·h (h < 0, Pa) of every particle's
+    /// water pre-compresses its contacts as an adhesion that carries the mean stress
+    /// −σˢ (dem-core `contact_adhesion.rs`), so drying strengthens and wetting weakens;
+    /// the pore-water force is then the push of positive pressure alone,
+    /// −γ_w ∇(h⁺)·V. Needs `seepage_form: PorePressure`. The body also settles with the
+    /// suction of its initial water. Default false: the paper's model, where water acts
+    /// through μ(θ), the weight and the seepage force only.
+    pub suction_stress: bool,
 }
 
 impl Default for Physics {
@@ -442,6 +451,7 @@ impl Default for Physics {
             weight_with_water: true,
             seepage_force: true,
             rain_by_rays: true,
+            suction_stress: false,
         }
     }
 }

@@ -12,8 +12,25 @@
 //!   counted when the scenario's `physics.weight_with_water` asks;
 //! - **external force**: the pore-water force of hydro, −γ_w ∇(Se·h) V, or eq. 7's
 //!   seepage force γ_w I V (eqs. 7–8), as `physics.seepage_form` says;
-//! - **cohesion**: a bond strength per particle from θ, for a model that has one
-//!   ([`WaterMechanics::set_cohesion`]; none of the three does).
+//! - **cohesion**: what holds the grains together beyond friction, from θ
+//!   ([`WaterMechanics::set_cohesion`]): none of the three models has any; over any of
+//!   them [`WithSuctionStress`] (`physics.suction_stress`) sets each particle's
+//!   adhesion from its suction stress.
+//!
+//! **Suction stress** ([`WithSuctionStress`], Lu & Likos 2006; hydro
+//! `suction_stress.rs`). Effective stress σ' = σ − σˢ with σˢ = γ_w·Se·h ≤ 0 in
+//! suction. Each interval every particle i gets the adhesion (dem-core
+//! `contact_adhesion.rs`)
+//!
+//! ```text
+//! Aᵢ = −σˢ(θᵢ) · 3 Vᵢ / Σ_c L_ic      (N; Vᵢ = V_s/(1 − n), Σ over its contacts now)
+//! ```
+//!
+//! so its contacts carry the mean effective stress −σˢ on top of what gravity puts
+//! there, and the Coulomb limit μ·F_n of each contact grows by μ times its pull: an
+//! apparent cohesion −σˢ·tan φ' that drying raises and wetting removes. The body force
+//! becomes the push of positive pore pressure alone, −γ_w ∇(h⁺)·V: the suction's
+//! gradient comes from the imbalance of the pulls and is not applied twice.
 //!
 //! | model (Table 3)           | θ over the rain               | μ, m from θ | external force |
 //! |---------------------------|-------------------------------|-------------|----------------|
@@ -28,7 +45,8 @@ use crate::error::ScenarioError;
 use crate::record::MassBalanceRecord;
 use crate::schema::{ModelVariant, Scenario, SeepageDirectionSpec, SeepageForm};
 use dem_core::{DVec3, World};
-use hydro::{HydroError, HydroModel, MassBalance, Scheme, SeepageDirection};
+use hydro::suction_stress::suction_stress_pa;
+use hydro::{HydroError, HydroModel, MassBalance, Scheme, SeepageDirection, VanGenuchten};
 use soil_calib::{ClampRecord, FrictionLaw};
 
 /// Density of water, kg/m³.
@@ -420,24 +438,149 @@ impl<L: FrictionLaw> WaterMechanics<L> for SeepageForceOnly {
     }
 }
 
-/// The model a scenario names (`model`), on soil of saturated water content `theta_s`
-/// under rain that ends at `rain_end_s`.
+/// Sets every particle's adhesion from the suction stress of its water content `theta`
+/// in `soil`, for a packing of `porosity`: Aᵢ = −σˢ(θᵢ)·3Vᵢ/Σ_c L_ic (module doc), on the
+/// contacts the world has now.
+pub fn set_suction_adhesion(
+    world: &mut World,
+    theta: &[f64],
+    soil: &VanGenuchten,
+    porosity: f64,
+    file: &str,
+) -> Result<(), ScenarioError> {
+    let areas = world
+        .adhesion_areas_m2(porosity)
+        .map_err(|source| dem_error(file, "particles.porosity", source))?;
+    for (i, (&th, &w)) in theta.iter().zip(&areas).enumerate() {
+        world
+            .set_adhesion(i, -suction_stress_pa(soil, th) * w)
+            .map_err(|source| dem_error(file, "physics.suction_stress", source))?;
+    }
+    Ok(())
+}
+
+/// Suction stress at the contacts over a model of Table 3 (module doc): the model's
+/// water, friction, weight and balance, with each particle's adhesion from its suction
+/// stress and the pore-water force reduced to the push of positive pressure.
+#[derive(Debug, Clone, Copy)]
+pub struct WithSuctionStress<M> {
+    /// The model of Table 3 underneath.
+    pub inner: M,
+    /// The soil whose retention curve gives Se and h of θ.
+    pub soil: VanGenuchten,
+    /// Porosity of the packing, for the equivalent volumes Vᵢ = V_s/(1 − n).
+    pub porosity: f64,
+}
+
+/// The record's note on the suction-stress model.
+pub const SUCTION_STRESS_ASSUMPTION: &str =
+    "suction stress (physics.suction_stress): each particle's suction stress σˢ = γw·Se·h \
+     (h < 0) pre-compresses its contacts as an adhesion carrying the mean stress −σˢ \
+     (Lu & Likos 2006, Bishop's χ = Se), set every interval and before the body settles; \
+     the pore-water force is the push of positive pressure alone, −γw∇(h⁺)V";
+
+impl<L: FrictionLaw, M: WaterMechanics<L>> WaterMechanics<L> for WithSuctionStress<M> {
+    fn variant(&self) -> ModelVariant {
+        self.inner.variant()
+    }
+
+    fn assumption(&self) -> Option<String> {
+        Some(match self.inner.assumption() {
+            Some(a) => format!("{a}; {SUCTION_STRESS_ASSUMPTION}"),
+            None => SUCTION_STRESS_ASSUMPTION.into(),
+        })
+    }
+
+    fn transfers_water(&self) -> bool {
+        self.inner.transfers_water()
+    }
+
+    fn advance_water(
+        &self,
+        hydro: &mut HydroModel,
+        interval: Interval,
+        theta0: &[f64],
+        theta: &mut [f64],
+    ) -> Result<(), HydroError> {
+        self.inner.advance_water(hydro, interval, theta0, theta)
+    }
+
+    /// The push of positive pore pressure where the model has a pore-water force.
+    fn external_forces_n(&self, hydro: &HydroModel) -> Option<Vec<DVec3>> {
+        self.inner
+            .external_forces_n(hydro)
+            .map(|_| hydro.positive_pore_pressure_forces_n())
+    }
+
+    fn set_strength_and_weight(
+        &self,
+        wet: &WetParticles<L>,
+        world: &mut World,
+        theta: &[f64],
+        clamp: &mut ClampRecord,
+        file: &str,
+    ) -> Result<(), ScenarioError> {
+        self.inner
+            .set_strength_and_weight(wet, world, theta, clamp, file)
+    }
+
+    fn set_cohesion(
+        &self,
+        world: &mut World,
+        theta: &[f64],
+        file: &str,
+    ) -> Result<(), ScenarioError> {
+        self.inner.set_cohesion(world, theta, file)?;
+        set_suction_adhesion(world, theta, &self.soil, self.porosity, file)
+    }
+
+    fn mass_balance(
+        &self,
+        balance: &WaterBalance,
+        wet: &WetParticles<L>,
+        theta0: &[f64],
+        theta: &[f64],
+    ) -> MassBalanceRecord {
+        self.inner.mass_balance(balance, wet, theta0, theta)
+    }
+}
+
+/// The model a scenario names (`model`), on `soil` packed at `porosity` under rain
+/// that ends at `rain_end_s`, with suction stress over it when `physics.suction_stress`
+/// asks.
 pub fn model_of<L: FrictionLaw>(
     s: &Scenario,
-    theta_s: f64,
+    soil: &VanGenuchten,
+    porosity: f64,
     rain_end_s: f64,
 ) -> Box<dyn WaterMechanics<L>> {
+    let suction = s.physics.suction_stress.then_some((*soil, porosity));
+    let seepage = Seepage::of(s);
     match s.model {
-        ModelVariant::Proposed => Box::new(Proposed {
-            seepage: Seepage::of(s),
+        ModelVariant::Proposed => boxed(Proposed { seepage }, suction),
+        ModelVariant::SaturatedWaterContent => boxed(
+            SaturatedWaterContent {
+                theta_s: soil.theta_s(),
+                rain_end_s,
+            },
+            suction,
+        ),
+        ModelVariant::SeepageForce => boxed(SeepageForceOnly { seepage }, suction),
+    }
+}
+
+/// `model`, with suction stress over it when `suction` gives the soil and porosity.
+fn boxed<L: FrictionLaw, M: WaterMechanics<L> + 'static>(
+    model: M,
+    suction: Option<(VanGenuchten, f64)>,
+) -> Box<dyn WaterMechanics<L>> {
+    match suction {
+        Some((soil, porosity)) => Box::new(WithSuctionStress {
+            inner: model,
+            soil,
+            porosity,
         }),
-        ModelVariant::SaturatedWaterContent => Box::new(SaturatedWaterContent {
-            theta_s,
-            rain_end_s,
-        }),
-        ModelVariant::SeepageForce => Box::new(SeepageForceOnly {
-            seepage: Seepage::of(s),
-        }),
+        None => Box::new(model),
     }
 }
 

@@ -98,6 +98,11 @@ fn invalid_values_name_their_field() {
             "duration_s: 600000001.0",
             "asks for 1.000e6 coupling intervals",
         ),
+        (
+            "physics: (seepage_force: true)",
+            "physics: (seepage_force: true, suction_stress: true, seepage_form: TotalHead)",
+            "`physics.suction_stress` = true: suction stress carries the suction's effect at the contacts and needs `seepage_form: PorePressure`",
+        ),
     ];
     for (from, to, expect) in cases {
         let e = parse_str(&tiny_with(from, to), "tiny.ron", &dir).unwrap_err();

@@ -126,3 +126,39 @@ fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
     b.points[1].wall_s = 0.0;
     assert_eq!(a.points, b.points);
 }
+
+/// The tiny basin with `physics.suction_stress`: it settles a third time with the
+/// suction of its initial water, runs its rain, and says so in its record.
+#[test]
+fn the_tiny_basin_runs_with_suction_stress_at_its_contacts() {
+    let text = std::fs::read_to_string(fixture("tiny/tiny.ron"))
+        .unwrap()
+        .replacen(
+            "physics: (seepage_force: true)",
+            "physics: (seepage_force: true, suction_stress: true)",
+            1,
+        );
+    let l = scenario::parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap();
+    let mut phases = Vec::new();
+    let rec = run(&l, &mut NoFrames, &mut |p| {
+        if phases.last() != Some(&p.phase) {
+            phases.push(p.phase);
+        }
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    assert!(
+        phases.contains(&RunPhase::SettlingWithSuction),
+        "{phases:?}"
+    );
+    assert!(rec.settle.reached, "{:?}", rec.settle);
+    assert_eq!(rec.failure, None);
+    assert_eq!(rec.times_s.len(), 7);
+    assert!(
+        rec.assumptions.iter().any(|a| a.contains("suction stress")),
+        "{:?}",
+        rec.assumptions
+    );
+    assert!(rec.mass_balance.closure_relative <= 1e-9);
+    assert_all_finite(&serde_json::to_value(&rec).unwrap(), "record");
+}

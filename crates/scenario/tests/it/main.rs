@@ -5,6 +5,7 @@ mod bad_input;
 mod contact_law;
 mod end_to_end;
 mod stability;
+mod suction_stress;
 mod terrain_source;
 
 /// A fixture file of this test binary.
