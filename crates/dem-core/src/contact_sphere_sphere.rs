@@ -60,11 +60,6 @@ pub(crate) struct PairForce {
     pub fn_mag: f64,
     /// Tangential stiffness k_t of the contact at this step, N/m.
     pub kt: f64,
-    /// Distances from the centres of i and j to the contact point, m.
-    pub lic: f64,
-    pub ljc: f64,
-    /// Whether the spheres overlap (a bonded pair may act while apart).
-    pub touching: bool,
 }
 
 /// Rotates a stored shear displacement onto the tangent plane of `n`, keeping its
@@ -171,9 +166,6 @@ pub(crate) fn pair_force<L: ContactLaw>(
         n,
         fn_mag,
         kt,
-        lic,
-        ljc,
-        touching,
     })
 }
 

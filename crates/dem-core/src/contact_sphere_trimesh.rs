@@ -290,7 +290,6 @@ pub(crate) fn wall_force<L: ContactLaw>(
     w: DVec3,
     mass: f64,
     mu_particle: f64,
-    adhesion_n: f64,
     wall: &TriMeshWall,
     contact_law: &L,
     law: &WallLaw,
@@ -332,9 +331,7 @@ pub(crate) fn wall_force<L: ContactLaw>(
         limit,
     );
     c.shear = u;
-    // The pull of `contact_adhesion.rs` toward the wall, outside the Coulomb limit.
-    let pull = if c.overlap > 0.0 { adhesion_n } else { 0.0 };
-    let f = (fn_mag - pull) * n - fs;
+    let f = fn_mag * n - fs;
     c.force = f;
     let mut t = lever.cross(f);
     if c.bonded {

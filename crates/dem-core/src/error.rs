@@ -33,14 +33,6 @@ pub enum DemError {
         /// The rejected value.
         value: f64,
     },
-    /// An adhesion that is negative or not finite.
-    #[error("particle {index}: adhesion {value} N is not a finite number >= 0")]
-    InvalidAdhesion {
-        /// Index of the particle.
-        index: usize,
-        /// The rejected value, N.
-        value: f64,
-    },
     /// A friction coefficient that is negative or not finite.
     #[error("{owner}: friction coefficient {value} is not a finite number >= 0")]
     InvalidFriction {

@@ -13,7 +13,6 @@
 //! [`strength_reduction`] finds a factor of safety from a saved state.
 
 pub mod closest_point_triangle;
-mod contact_adhesion;
 pub mod contact_hertz_mindlin;
 pub mod contact_law;
 mod contact_sphere_sphere;

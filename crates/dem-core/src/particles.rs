@@ -59,8 +59,6 @@ pub struct ParticleSet {
     pub(crate) mass: Vec<f64>,
     pub(crate) inertia: Vec<f64>,
     pub(crate) friction: Vec<f64>,
-    /// Adhesive pull of each touching contact, N (`contact_adhesion.rs`).
-    pub(crate) adhesion: Vec<f64>,
     pub(crate) external_force: Vec<DVec3>,
     pub(crate) fixity: Vec<Fixity>,
     /// Contact force accumulated in the current step, N.
@@ -110,7 +108,6 @@ impl ParticleSet {
         self.mass.push(mass);
         self.inertia.push(0.4 * mass * r * r);
         self.friction.push(spec.friction);
-        self.adhesion.push(0.0);
         self.external_force.push(DVec3::ZERO);
         self.fixity.push(Fixity::FREE);
         self.force.push(DVec3::ZERO);
@@ -145,11 +142,6 @@ impl ParticleSet {
     /// Friction coefficients μ.
     pub fn frictions(&self) -> &[f64] {
         &self.friction
-    }
-    /// Adhesions Aᵢ, N: the pull of each touching contact from particle i's side
-    /// (`contact_adhesion.rs`); zero unless set.
-    pub fn adhesions(&self) -> &[f64] {
-        &self.adhesion
     }
     /// External body forces (the seepage-force hook), N.
     pub fn external_forces(&self) -> &[DVec3] {

@@ -37,7 +37,6 @@
 //! order. Every sum is therefore taken in the same order whatever the number of
 //! threads: results are **bitwise identical on 1 and on N threads**.
 
-use crate::contact_adhesion::pair_adhesion_n;
 use crate::contact_hertz_mindlin::HertzMindlinLaw;
 use crate::contact_law::{LinearLaw, PairLaw};
 use crate::contact_sphere_sphere::{pair_force, pair_moment, PairStep};
@@ -314,14 +313,13 @@ impl World {
         };
         bond_flags.resize_with(bounds.len() - 1, || &mut []);
         let wcs = split_by(&mut self.wall_contacts, &wall_bounds);
-        let (pos, vel, ang, rad, mass, fric, adh) = (
+        let (pos, vel, ang, rad, mass, fric) = (
             &p.position,
             &p.velocity,
             &p.angular_velocity,
             &p.radius,
             &p.mass,
             &p.friction,
-            &p.adhesion,
         );
         let (start, jj, chunk_of) = (&list.start, &list.j, &list.chunk_of);
         let mut views: Vec<ForceChunk<'_>> = forces
@@ -373,7 +371,6 @@ impl World {
                     ang[i],
                     mass[i],
                     fric[i],
-                    adh[i],
                     &walls[contact.wall as usize],
                     &wall_laws[contact.wall as usize],
                     &wall_law,
@@ -397,7 +394,7 @@ impl World {
                     } else {
                         &mut no_bond
                     };
-                    let Some(mut pf) = pair_force(
+                    let Some(pf) = pair_force(
                         &contact_law,
                         &law,
                         xi,
@@ -418,9 +415,6 @@ impl World {
                         }
                         continue;
                     };
-                    if pf.touching && (adh[i] > 0.0 || adh[j] > 0.0) {
-                        pf.f_i += pf.n * pair_adhesion_n(adh[i], adh[j], pf.lic, pf.ljc);
-                    }
                     let (mut t_i, mut t_j) = (pf.t_i, pf.t_j);
                     if rolling {
                         let m = pair_moment(

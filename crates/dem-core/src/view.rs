@@ -26,8 +26,7 @@ pub struct ContactInfo {
     /// Distance from j's centre to the contact point, L_jc = rⱼ − δ/2, m.
     pub l_jc_m: f64,
     /// Force on i from j in the last step, N (the elastic part: the springs at the
-    /// current overlap and stored shear displacement, without the dashpots, and the
-    /// adhesive pull of `contact_adhesion.rs`).
+    /// current overlap and stored shear displacement, without the dashpots).
     pub force_on_i_n: DVec3,
     /// The stored shear displacement u_s, m.
     pub shear_m: DVec3,
@@ -50,7 +49,7 @@ pub struct WallContactInfo {
     pub normal: DVec3,
     /// Overlap, m.
     pub overlap_m: f64,
-    /// Force on the particle in the last step, N (with the adhesive pull).
+    /// Force on the particle in the last step, N.
     pub force_on_particle_n: DVec3,
     /// Whether the contact is bonded.
     pub bonded: bool,

@@ -1,7 +1,6 @@
 //! The world: particles, walls, parameters and the state the pipeline carries from
 //! step to step (neighbour lists with shear histories, wall contacts).
 
-use crate::contact_adhesion::pair_adhesion_n;
 use crate::contact_hertz_mindlin::HertzMindlinLaw;
 use crate::contact_law::{ContactLaw, LinearLaw, PairLaw};
 use crate::contact_sphere_trimesh::WallContact;
@@ -269,61 +268,6 @@ impl World {
         Ok(())
     }
 
-    /// Sets particle `i`'s adhesion Aᵢ, N (finite, ≥ 0): every touching contact of i
-    /// pulls its bodies together by Aᵢ from i's side (`contact_adhesion.rs`), a force
-    /// outside the Coulomb limit. It stays until changed.
-    pub fn set_adhesion(&mut self, i: usize, adhesion_n: f64) -> Result<(), DemError> {
-        self.check_index(i)?;
-        if !(adhesion_n.is_finite() && adhesion_n >= 0.0) {
-            return Err(DemError::InvalidAdhesion {
-                index: i,
-                value: adhesion_n,
-            });
-        }
-        self.particles.adhesion[i] = adhesion_n;
-        Ok(())
-    }
-
-    /// Each particle's share of the packing's contact area for an isotropic stress,
-    /// wᵢ = 3 Vᵢ / Σ_c L_ic in m² (`contact_adhesion.rs`), with the equivalent volume
-    /// Vᵢ = V_s / (1 − `porosity`) and Σ over the particle's touching sphere and wall
-    /// contacts now (L_ic to the contact point); 0 for a particle without contacts.
-    /// Adhesions Aᵢ = σ wᵢ make the contacts carry the mean stress σ (Pa).
-    pub fn adhesion_areas_m2(&self, porosity: f64) -> Result<Vec<f64>, DemError> {
-        if !(porosity.is_finite() && (0.0..1.0).contains(&porosity)) {
-            return Err(DemError::InvalidContactParameter {
-                field: "porosity",
-                value: porosity,
-                expected: "a number in [0, 1)",
-            });
-        }
-        let p = &self.particles;
-        let mut lever_sum = vec![0.0; p.len()];
-        for c in self.contacts() {
-            if c.overlap_m > 0.0 {
-                lever_sum[c.i] += c.l_ic_m;
-                lever_sum[c.j] += c.l_jc_m;
-            }
-        }
-        for c in &self.wall_contacts {
-            if c.overlap > 0.0 {
-                let i = c.particle as usize;
-                lever_sum[i] += (c.point - p.position[i]).length();
-            }
-        }
-        Ok(lever_sum
-            .iter()
-            .enumerate()
-            .map(|(i, &l)| {
-                if l > 0.0 {
-                    3.0 * p.volume(i) / (1.0 - porosity) / l
-                } else {
-                    0.0
-                }
-            })
-            .collect())
-    }
-
     /// External body forces, N: the hook for seepage forces. They stay until changed.
     pub fn external_forces_mut(&mut self) -> &mut [DVec3] {
         &mut self.particles.external_force
@@ -482,11 +426,6 @@ impl World {
                 let normal = d / dist;
                 let l_ic = ri - 0.5 * delta;
                 let (fn_el, kt) = law.elastic(delta, ri * rj / (ri + rj));
-                let pull = if delta > 0.0 {
-                    pair_adhesion_n(p.adhesion[i], p.adhesion[j], l_ic, rj - 0.5 * delta)
-                } else {
-                    0.0
-                };
                 Some(ContactInfo {
                     i,
                     j,
@@ -495,7 +434,7 @@ impl World {
                     overlap_m: delta,
                     l_ic_m: l_ic,
                     l_jc_m: rj - 0.5 * delta,
-                    force_on_i_n: kt * l.shear[e] - (fn_el - pull) * normal,
+                    force_on_i_n: kt * l.shear[e] - fn_el * normal,
                     shear_m: l.shear[e],
                     bonded,
                 })

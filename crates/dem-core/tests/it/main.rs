@@ -1,7 +1,6 @@
 //! dem-core's integration tests: physics against analytic results, properties against
 //! brute force, bad input against the exact error.
 
-mod adhesion;
 mod bad_input;
 mod bonds;
 mod common;
