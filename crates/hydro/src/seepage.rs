@@ -88,17 +88,11 @@ impl HydroModel {
     /// ([`HydroModel::seepage_forces_n`]) adds γw·I·V on top of the wet weight, which under
     /// gravity drainage (I ≈ 1) is a second copy of a saturated volume's water weight.
     pub fn pore_pressure_forces_n(&self) -> Vec<DVec3> {
-        let field: Vec<f64> = (0..self.theta.len())
-            .map(|i| {
-                let soil = self.soil(i);
-                let t = self.theta[i];
-                soil.effective_saturation(t) * soil.head_m(t)
-            })
-            .collect();
-        self.gradients_of(&field)
+        self.bishop_pressure_field()
+            .1
             .iter()
             .zip(&self.geo.volume_m3)
-            .map(|(g, &v)| -*g * (GAMMA_W_N_PER_M3 * v))
+            .map(|(g, &v)| -*g * v)
             .collect()
     }
 

@@ -10,20 +10,18 @@
 //!
 //! so suction adds −σˢ = γ_w·Se·|h| of effective confinement and with it −σˢ·tan φ' of
 //! apparent cohesion; wetting lowers it and saturation (h → 0) removes it. For h > 0
-//! (Se = 1) the same formula is Terzaghi's σ' = σ − u_w. A DEM carries the two parts in
-//! different places, and [`suction_stress_pa`] returns only the first:
+//! (Se = 1) the same formula is Terzaghi's σ' = σ − u_w.
 //!
-//! - **h < 0**, the suction stress [`suction_stress_pa`] = γ_w·Se·h: internal to the
-//!   soil, it pre-compresses the contacts (scenario's suction model puts it there, as
-//!   dem-core's adhesion); its gradient, the body-force part of −γ_w ∇(Se·h)·V, comes
-//!   with it from the contacts' imbalance and is not applied again;
-//! - **h > 0**, the pore pressure γ_w·h: the water's push on the grains is a body force,
-//!   [`HydroModel::positive_pore_pressure_forces_n`] = −γ_w ∇(h⁺)·V (buoyancy γ_w V
-//!   upward when hydrostatic, with its seepage part when the water moves).
+//! - [`suction_stress_pa`]: σˢ of one water content, the suction part (0 for h ≥ 0);
+//! - [`HydroModel::bishop_pressure_field`]: χ·u_w = γ_w·Se·h at every node, suction and
+//!   positive pressure alike, with its least-squares gradient (`seepage.rs`). A
+//!   mechanics whose contacts are the skeleton loads them with the body force
+//!   −∇(χ·u_w)·V inside ([`HydroModel::pore_pressure_forces_n`]) and with the traction
+//!   −χ·u_w on the free surface, where the total stress vanishes (scenario's
+//!   `water_mechanics.rs`); the gradient extrapolates the field from a surface node's
+//!   centre to the surface, so the traction and the body force are the same field.
 //!
-//! Together they are the pore-water force −γ_w ∇(Se·h)·V of `seepage.rs` plus what that
-//! body force leaves out: the confinement suction gives the contacts. The infinite-slope
-//! factor of safety with this σˢ is Lu & Godt's (2008).
+//! The infinite-slope factor of safety with this σˢ is Lu & Godt's (2008).
 //!
 //! γ_w = 9 800 N/m³ (the paper's). σˢ is finite for every θ: below the suction cap's
 //! Se the head stays at the cap (`van_genuchten.rs`), so Se·h → 0 as Se → 0; van
@@ -48,27 +46,19 @@ pub fn suction_stress_pa(soil: &VanGenuchten, theta: f64) -> f64 {
 }
 
 impl HydroModel {
-    /// σˢ of each node's θ, Pa ([`suction_stress_pa`]).
-    pub fn suction_stresses_pa(&self) -> Vec<f64> {
-        self.theta()
-            .iter()
-            .enumerate()
-            .map(|(i, &t)| suction_stress_pa(self.soil(i), t))
-            .collect()
-    }
-
-    /// The push of positive pore pressure on each node, N: −γ_w ∇(h⁺)·V, the
-    /// least-squares gradient of `seepage.rs` of max(h, 0). Zero wherever the node and
-    /// its neighbours are unsaturated.
-    pub fn positive_pore_pressure_forces_n(&self) -> Vec<DVec3> {
+    /// The Bishop pore pressure χ·u_w = γ_w·Se·h of each node, Pa (σˢ where h < 0, the
+    /// pore pressure where h > 0), and its least-squares gradient, Pa/m: the field
+    /// whose gradient times −V is [`HydroModel::pore_pressure_forces_n`].
+    pub fn bishop_pressure_field(&self) -> (Vec<f64>, Vec<DVec3>) {
         let field: Vec<f64> = (0..self.theta().len())
-            .map(|i| self.soil(i).head_m(self.theta()[i]).max(0.0))
+            .map(|i| {
+                let soil = self.soil(i);
+                let t = self.theta()[i];
+                GAMMA_W_N_PER_M3 * soil.effective_saturation(t) * soil.head_m(t)
+            })
             .collect();
-        self.gradients_of(&field)
-            .iter()
-            .zip(self.volume_m3())
-            .map(|(g, &v)| -*g * (GAMMA_W_N_PER_M3 * v))
-            .collect()
+        let grad = self.gradients_of(&field);
+        (field, grad)
     }
 }
 

@@ -82,20 +82,20 @@ fn a_column_over_an_impermeable_base_comes_to_rest_hydrostatic() {
             );
         }
     }
-    // The push of positive pressure alone is the same buoyancy below the table and
-    // nothing where a node and its neighbours are all above it; there the suction
-    // stress γw·Se·h is what the water leaves (negative, growing with height).
-    let f_plus = m.positive_pore_pressure_forces_n();
-    let sigma = m.suction_stresses_pa();
-    for k in 1..n - 1 {
-        if z[k] + 0.5 * dz < wt {
-            assert!((f_plus[k] - f[k]).length() <= 1e-9 * buoyancy, "node {k}");
-            assert_eq!(sigma[k], 0.0);
-        } else if z[k - 1] > wt {
-            assert_eq!(f_plus[k], glam::DVec3::ZERO, "node {k}");
-            let expected = hydro::GAMMA_W_N_PER_M3 * soil.effective_saturation(m.theta()[k]) * h[k];
-            assert!(sigma[k] < sigma[k - 1] && sigma[k] == expected, "node {k}");
+    // The Bishop pressure γw·Se·h is the pore pressure γw·h below the table and the
+    // suction stress above it; its gradient is the force over −V.
+    let (chi_u, grad) = m.bishop_pressure_field();
+    for k in 0..n {
+        let t = m.theta()[k];
+        let expected = hydro::GAMMA_W_N_PER_M3 * soil.effective_saturation(t) * h[k];
+        assert_eq!(chi_u[k], expected, "node {k}");
+        if h[k] < 0.0 {
+            assert_eq!(chi_u[k], hydro::suction_stress::suction_stress_pa(&soil, t));
         }
+        assert!(
+            (f[k] + grad[k] * dz).length() <= 1e-12 * buoyancy,
+            "node {k}"
+        );
     }
     let mb = m.mass_balance();
     assert_eq!(mb.runoff_m3, 0.0, "{mb}");
