@@ -225,6 +225,15 @@ pub struct DirectShearSettings {
     pub max_shear_displacement_fraction: f64,
     /// Averaging windows (records) over the shearing. Default 160.
     pub records: usize,
+    /// Suction stress of the sample's water, as its magnitude −σˢ (Pa, ≥ 0; hydro
+    /// `suction_stress.rs`). Bishop's effective stress with χ = Se: in the closed box
+    /// the water's uniform tension pulls on every wall by −σˢ and presses the skeleton
+    /// by as much, so the servo holds the particles' push on the platen at
+    /// σₙ − σˢ while σₙ (the total stress, what the records and results report) is
+    /// the test's. τ is the same for skeleton and total (the water carries no shear).
+    /// Default 0: a dry sample.
+    #[serde(default)]
+    pub suction_stress_pa: f64,
 }
 
 impl Default for DirectShearSettings {
@@ -254,6 +263,7 @@ impl Default for DirectShearSettings {
             shear_displacement_fraction: 0.05,
             max_shear_displacement_fraction: 0.15,
             records: 160,
+            suction_stress_pa: 0.0,
         }
     }
 }
@@ -429,7 +439,8 @@ pub struct DirectShearResult {
     pub residual_shear_stress_pa: f64,
     /// Whether the curve peaked.
     pub peak_status: PeakStatus,
-    /// Largest |σ_window − σ_target| / σ_target over the shearing phase.
+    /// Largest |σ_window − σ_target| / σ_target over the shearing phase (σ of the
+    /// skeleton, σₙ − σˢ, in the denominator: the stress the servo holds).
     pub normal_stress_error_max_rel: f64,
     /// Mean (σ_window − σ_target) / σ_target over the shearing phase.
     pub normal_stress_error_mean_rel: f64,
@@ -520,6 +531,13 @@ impl DirectShearSettings {
                 "DirectShearSettings.height_to_length",
                 self.height_to_length,
                 "must be in [0.1, 2]",
+            ));
+        }
+        if !(self.suction_stress_pa.is_finite() && self.suction_stress_pa >= 0.0) {
+            return Err(invalid(
+                "DirectShearSettings.suction_stress_pa",
+                self.suction_stress_pa,
+                "must be a finite stress ≥ 0 (Pa): the magnitude −σˢ of the suction stress",
             ));
         }
         if !(self.rolling_resistance.is_finite() && self.rolling_resistance >= 0.0) {
@@ -820,8 +838,9 @@ pub fn prepare_sample(
     }
     let dt = s.time_step_fraction * prep.critical_time_step();
     prep.set_time_step(dt)?;
+    let skeleton_pa = normal_stress_pa + s.suction_stress_pa;
     let mut servo = Servo {
-        target_pa: normal_stress_pa,
+        target_pa: skeleton_pa,
         area_m2: l * w,
         relaxation: s.servo_relaxation,
         kn: s.kn_n_per_m,
@@ -843,16 +862,15 @@ pub fn prepare_sample(
             let mean = window / ((steps - 1) % check_every + 1) as f64;
             window = 0.0;
             let ratio = prep.unbalanced_force().mean_ratio;
-            let ok = (mean - normal_stress_pa).abs()
-                <= s.consolidation_tolerance_rel * normal_stress_pa
+            let ok = (mean - skeleton_pa).abs() <= s.consolidation_tolerance_rel * skeleton_pa
                 && ratio <= s.consolidation_ratio;
             if ok {
-                break (mean, ratio);
+                break (mean - s.suction_stress_pa, ratio);
             }
             if steps >= s.consolidation_max_steps {
                 return Err(DirectShearError::NotConsolidated {
                     target_pa: normal_stress_pa,
-                    stress_pa: mean,
+                    stress_pa: mean - s.suction_stress_pa,
                     ratio,
                     ratio_target: s.consolidation_ratio,
                     steps,
@@ -951,12 +969,15 @@ impl PreparedSample {
         check_friction(particle_friction)?;
         let s = &self.settings;
         let sigma_t = self.normal_stress_pa;
+        // The skeleton's stress: what the servo holds and what sets the rate.
+        let suction = s.suction_stress_pa;
+        let skeleton_pa = sigma_t + suction;
         let g = self.geometry;
         let rate = match s.shear_rate_m_per_s {
             Some(v) => v,
-            None => s.rate_for_inertial_number(s.inertial_number, sigma_t),
+            None => s.rate_for_inertial_number(s.inertial_number, skeleton_pa),
         };
-        let inertial = s.inertial_number_of(rate, sigma_t);
+        let inertial = s.inertial_number_of(rate, skeleton_pa);
         if inertial > MAX_QUASI_STATIC_INERTIAL_NUMBER {
             return Err(DirectShearError::NotQuasiStatic {
                 rate_m_per_s: rate,
@@ -964,7 +985,7 @@ impl PreparedSample {
                 inertial_number: inertial,
                 max: MAX_QUASI_STATIC_INERTIAL_NUMBER,
                 max_rate_m_per_s: s
-                    .rate_for_inertial_number(MAX_QUASI_STATIC_INERTIAL_NUMBER, sigma_t),
+                    .rate_for_inertial_number(MAX_QUASI_STATIC_INERTIAL_NUMBER, skeleton_pa),
             });
         }
         let t0 = Instant::now();
@@ -973,7 +994,7 @@ impl PreparedSample {
         let dt = world.time_step();
         let area = g.length_m * g.width_m;
         let mut servo = Servo {
-            target_pa: sigma_t,
+            target_pa: skeleton_pa,
             area_m2: area,
             relaxation: s.servo_relaxation,
             kn: s.kn_n_per_m,
@@ -1005,7 +1026,7 @@ impl PreparedSample {
                         shear_stress_pa: sum_up / n as f64,
                         lower_half_shear_stress_pa: sum_lo / n as f64,
                         upper_half_shear_stress_pa: sum_up / n as f64,
-                        normal_stress_pa: sum_sigma / n as f64,
+                        normal_stress_pa: sum_sigma / n as f64 - suction,
                         dilation_m: world.wall(self.platen).offset().z,
                     });
                     (sum_lo, sum_up, sum_sigma, n) = (0.0, 0.0, 0.0, 0);
@@ -1021,7 +1042,7 @@ impl PreparedSample {
         let steps = k;
         let errs: Vec<f64> = curve
             .iter()
-            .map(|r| (r.normal_stress_pa - sigma_t) / sigma_t)
+            .map(|r| (r.normal_stress_pa - sigma_t) / skeleton_pa)
             .collect();
         Ok(DirectShearResult {
             particle_friction,

@@ -14,7 +14,11 @@
 //!   within the grid spacing h: if τ_f rises with μ between the grid points around
 //!   μ_true (checked: no decreasing segment), the piecewise-linear table is monotone on
 //!   that cell and takes the value τ_f(μ_true) inside it, so |μ_inv − μ_true| ≤ h —
-//!   a bound from monotonicity alone, not from a fitted tolerance.
+//!   a bound from monotonicity alone, not from a fitted tolerance;
+//! - a wet sample follows effective stress: with the suction stress σˢ of θ = 0.20 of
+//!   Table 1's reading B, the sample at σₙ = 50 kPa shears as the dry one at
+//!   σₙ − σˢ, to the bit (a uniform suction in the closed box loads the skeleton
+//!   only), and its records report the total σₙ.
 
 use soil_calib::{
     envelope_of, invert_friction, prepare_sample, DirectShearError, DirectShearOracle,
@@ -304,4 +308,60 @@ fn tests_run_at_once_are_the_tests_run_one_by_one() {
     assert!(matches!(batch[3], Err(DirectShearError::Invalid { .. })));
     assert_eq!(at_once.runs().len(), 3);
     assert_eq!(one_by_one.runs().len(), 3);
+}
+
+#[test]
+fn a_wet_sample_shears_as_the_dry_one_at_its_effective_stress() {
+    use rayon::prelude::*;
+    let soil = hydro::VanGenuchtenParams::table1(hydro::Table1Reading::B)
+        .build()
+        .unwrap();
+    // θ = 0.20 of reading B: a suction stress of about −31 kPa.
+    let suction = -hydro::suction_stress::suction_stress_pa(&soil, 0.20);
+    let sigma_n = STRESSES_PA[0];
+    let runs: Vec<DirectShearResult> = [(suction, sigma_n), (0.0, sigma_n + suction)]
+        .par_iter()
+        .map(|&(suction_stress_pa, sn)| {
+            let mut oracle = DirectShearOracle::new(DirectShearSettings {
+                suction_stress_pa,
+                ..small()
+            });
+            oracle.run(MU_HIGH, sn).unwrap().clone()
+        })
+        .collect();
+    let (wet, dry) = (&runs[0], &runs[1]);
+    eprintln!(
+        "−σˢ = {:.2} kPa: wet τ = {:.3} kPa at σₙ = {:.1} kPa, dry τ = {:.3} kPa at {:.2} kPa",
+        suction / 1e3,
+        wet.peak_shear_stress_pa / 1e3,
+        wet.normal_stress_pa / 1e3,
+        dry.peak_shear_stress_pa / 1e3,
+        dry.normal_stress_pa / 1e3
+    );
+    assert!(suction > 25e3 && suction < 40e3, "{suction}");
+    // The same skeleton: the same strength, to the bit.
+    assert_eq!(wet.peak_shear_stress_pa, dry.peak_shear_stress_pa);
+    assert_eq!(
+        wet.consolidation.solid_fraction,
+        dry.consolidation.solid_fraction
+    );
+    // Reported as the total stress σₙ, the servo's error relative to the skeleton's.
+    assert_eq!(wet.normal_stress_pa, sigma_n);
+    assert!((wet.consolidation.stress_pa - (dry.consolidation.stress_pa - suction)).abs() < 1e-6);
+    for (w, d) in wet.curve.iter().zip(&dry.curve) {
+        assert!((w.normal_stress_pa - (d.normal_stress_pa - suction)).abs() < 1e-6);
+        assert_eq!(w.shear_stress_pa, d.shear_stress_pa);
+    }
+    assert!((wet.normal_stress_error_max_rel - dry.normal_stress_error_max_rel).abs() < 1e-12);
+}
+
+#[test]
+fn a_negative_suction_stress_is_refused_naming_the_field() {
+    let e = DirectShearSettings {
+        suction_stress_pa: -1.0,
+        ..small()
+    }
+    .validate()
+    .unwrap_err();
+    assert!(e.to_string().contains("suction_stress_pa"), "{e}");
 }
