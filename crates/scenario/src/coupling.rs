@@ -36,7 +36,8 @@ use crate::record::*;
 use crate::schema::*;
 use crate::stability::{Probe, StateWater};
 use crate::water_mechanics::{
-    dem_error, model_of, set_suction_adhesion, Interval, WaterBalance, WaterMechanics, WetParticles,
+    dem_error, free_surface_m2, model_of, surface_traction_n, Interval, SurfaceParticle,
+    WaterBalance, WaterMechanics, WetParticles,
 };
 use crate::world_build::{build, Built};
 use dem_core::{
@@ -414,17 +415,23 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             settle = self.relax_settle(RunPhase::SettlingOnBonds, first, left, progress)?;
         }
         if s.physics.suction_stress {
-            // The body stands with the suction of its initial water: its adhesions on
-            // the settled contacts, relaxed on what is left of the budget.
-            set_suction_adhesion(
-                &mut self.built.world,
-                &self.theta,
-                &self.soil,
-                self.built.fill.porosity,
-                f,
-            )?;
+            // The body stands with the suction of its initial water: its traction on the
+            // settled free surface, relaxed on what is left of the budget.
+            let notes = self.assumptions.len();
+            let surface = self.free_surface()?;
+            self.assumptions.truncate(notes);
+            let field: Vec<f64> = self
+                .theta
+                .iter()
+                .map(|&t| hydro::suction_stress::suction_stress_pa(&self.soil, t))
+                .collect();
+            let traction = surface_traction_n(&surface, &field, None);
+            self.built
+                .world
+                .external_forces_mut()
+                .copy_from_slice(&traction);
             self.assumptions.push(
-                "the body settled with the suction stress of its initial water at its contacts"
+                "the body settled with the suction stress of its initial water on its free surface"
                     .into(),
             );
             let first = settle.outcome.steps;
@@ -504,7 +511,8 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         hydro
             .set_rain(&surface, rain.clone())
             .map_err(|e| hydro_error(f, "rainfall", e))?;
-        let model = model_of::<L>(s, &self.soil, self.porosity(), rain_end_s(s, &rain));
+        let free = self.free_surface_of(&surface);
+        let model = model_of::<L>(s, &self.soil, &free, rain_end_s(s, &rain));
         self.assumptions.extend(model.assumption());
         let rec = self.new_record(settle, settle_s, &sensors);
         let radii = self.built.world.particles().radii().to_vec();
@@ -605,6 +613,24 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             );
             Ok(surface)
         }
+    }
+
+    /// The free surface now: the rain's catchment particles with their free-surface
+    /// vectors on the ground mesh (`water_mechanics::free_surface_m2`).
+    fn free_surface(&mut self) -> Result<Vec<SurfaceParticle>, ScenarioError> {
+        let catchment = self.rain_surface()?;
+        Ok(self.free_surface_of(&catchment))
+    }
+
+    fn free_surface_of(&self, catchment: &[(usize, f64)]) -> Vec<SurfaceParticle> {
+        let p = self.built.world.particles();
+        free_surface_m2(
+            catchment,
+            p.positions(),
+            p.radii(),
+            &self.built.terrain.ground,
+            2.0 * self.l.scenario.particles.radius_max_m,
+        )
     }
 
     /// The record at the start of the rain: the settle, empty series.
@@ -865,7 +891,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
         self.model
             .advance_water(&mut self.hydro, interval, &run.theta0, &mut run.theta)
             .map_err(|e| hydro_error(run.l.file.as_str(), "numerics.hydro_scheme", e))?;
-        if let Some(forces) = self.model.external_forces_n(&self.hydro) {
+        if let Some(forces) = self.model.external_forces_n(&self.hydro, &run.theta) {
             self.seepage = forces;
         }
         self.hydro_s += th.elapsed().as_secs_f64();

@@ -12,25 +12,34 @@
 //!   counted when the scenario's `physics.weight_with_water` asks;
 //! - **external force**: the pore-water force of hydro, −γ_w ∇(Se·h) V, or eq. 7's
 //!   seepage force γ_w I V (eqs. 7–8), as `physics.seepage_form` says;
-//! - **cohesion**: what holds the grains together beyond friction, from θ
-//!   ([`WaterMechanics::set_cohesion`]): none of the three models has any; over any of
-//!   them [`WithSuctionStress`] (`physics.suction_stress`) sets each particle's
-//!   adhesion from its suction stress.
+//! - **cohesion**: a bond strength per particle from θ, for a model that has one
+//!   ([`WaterMechanics::set_cohesion`]; none of the three does);
+//! - **suction stress** ([`WithSuctionStress`], `physics.suction_stress`, over any of
+//!   the three): Bishop's effective stress, below.
 //!
-//! **Suction stress** ([`WithSuctionStress`], Lu & Likos 2006; hydro
-//! `suction_stress.rs`). Effective stress σ' = σ − σˢ with σˢ = γ_w·Se·h ≤ 0 in
-//! suction. Each interval every particle i gets the adhesion (dem-core
-//! `contact_adhesion.rs`)
+//! **Suction stress** (Lu & Likos 2006; hydro `suction_stress.rs`). The skeleton carries
+//! the effective stress σ' = σ − σˢ, σˢ = γ_w·Se·h (≤ 0 in suction, γ_w·h under the water
+//! table: Bishop's χ = Se). The DEM's contacts are the skeleton, so the water must load
+//! them as σˢ loads σ': inside the soil by the body force −∇σˢ·V = −γ_w ∇(Se·h)·V (the
+//! pore-water force of hydro, buoyancy and seepage under the water table), and where the
+//! soil meets the air by the traction −σˢ that presses the free surface in
+//! (σ'·n = −σˢ n where σ·n = 0). Each particle i of the free surface (the rain's
+//! catchment: plan area A_i, ground gradient ∇z there) takes
 //!
 //! ```text
-//! Aᵢ = −σˢ(θᵢ) · 3 Vᵢ / Σ_c L_ic      (N; Vᵢ = V_s/(1 − n), Σ over its contacts now)
+//! F_i = −σˢ(θᵢ) · A_i · (∂z/∂x, ∂z/∂y, −1)      (N: −σˢ over its surface area, inward)
 //! ```
 //!
-//! so its contacts carry the mean effective stress −σˢ on top of what gravity puts
-//! there, and the Coulomb limit μ·F_n of each contact grows by μ times its pull: an
-//! apparent cohesion −σˢ·tan φ' that drying raises and wetting removes. The body force
-//! becomes the push of positive pore pressure alone, −γ_w ∇(h⁺)·V: the suction's
-//! gradient comes from the imbalance of the pulls and is not applied twice.
+//! Over the bed and walls nothing is added: their contacts carry σ' by themselves. So
+//! drying confines the skeleton and raises every contact's Coulomb limit, wetting takes
+//! it back and saturation removes it, and a layer on a plane holds by Lu & Godt's (2008)
+//! infinite-slope FS. A uniform suction in a closed box is the same skeleton at σₙ − σˢ
+//! (soil-calib's direct shear with `suction_stress_pa`).
+//!
+//! An adhesion at each contact carrying the same mean stress (a capillary-bridge
+//! picture) was measured and left: in the direct shear its pulls follow the contacts
+//! into the compression direction as the sample shears, and the sample kept 0.74 of
+//! the strength −σˢ·tan φ' the effective stress promises (50 kPa σₙ, 108 kPa suction).
 //!
 //! | model (Table 3)           | θ over the rain               | μ, m from θ | external force |
 //! |---------------------------|-------------------------------|-------------|----------------|
@@ -261,9 +270,10 @@ pub trait WaterMechanics<L: FrictionLaw> {
         Ok(())
     }
 
-    /// The external force on each particle for this interval, N; `None` keeps the
-    /// forces as they were (zero when the model never sets them).
-    fn external_forces_n(&self, hydro: &HydroModel) -> Option<Vec<DVec3>>;
+    /// The external force on each particle for this interval, N, from the hydro state
+    /// and the water content `theta` at the interval's end; `None` keeps the forces as
+    /// they were (zero when the model never sets them).
+    fn external_forces_n(&self, hydro: &HydroModel, theta: &[f64]) -> Option<Vec<DVec3>>;
 
     /// Sets each particle's friction coefficient and mass from `theta` (the water at
     /// the interval's end), or leaves them. Default: μ(θ) and the wet weight
@@ -319,7 +329,7 @@ impl<L: FrictionLaw> WaterMechanics<L> for Proposed {
         None
     }
 
-    fn external_forces_n(&self, hydro: &HydroModel) -> Option<Vec<DVec3>> {
+    fn external_forces_n(&self, hydro: &HydroModel, _theta: &[f64]) -> Option<Vec<DVec3>> {
         self.seepage.map(|s| s.forces_n(hydro))
     }
 }
@@ -372,7 +382,7 @@ impl<L: FrictionLaw> WaterMechanics<L> for SaturatedWaterContent {
         Ok(())
     }
 
-    fn external_forces_n(&self, _hydro: &HydroModel) -> Option<Vec<DVec3>> {
+    fn external_forces_n(&self, _hydro: &HydroModel, _theta: &[f64]) -> Option<Vec<DVec3>> {
         None
     }
 
@@ -422,7 +432,7 @@ impl<L: FrictionLaw> WaterMechanics<L> for SeepageForceOnly {
         )
     }
 
-    fn external_forces_n(&self, hydro: &HydroModel) -> Option<Vec<DVec3>> {
+    fn external_forces_n(&self, hydro: &HydroModel, _theta: &[f64]) -> Option<Vec<DVec3>> {
         self.seepage.map(|s| s.forces_n(hydro))
     }
 
@@ -438,46 +448,92 @@ impl<L: FrictionLaw> WaterMechanics<L> for SeepageForceOnly {
     }
 }
 
-/// Sets every particle's adhesion from the suction stress of its water content `theta`
-/// in `soil`, for a packing of `porosity`: Aᵢ = −σˢ(θᵢ)·3Vᵢ/Σ_c L_ic (module doc), on the
-/// contacts the world has now.
-pub fn set_suction_adhesion(
-    world: &mut World,
-    theta: &[f64],
-    soil: &VanGenuchten,
-    porosity: f64,
-    file: &str,
-) -> Result<(), ScenarioError> {
-    let areas = world
-        .adhesion_areas_m2(porosity)
-        .map_err(|source| dem_error(file, "particles.porosity", source))?;
-    for (i, (&th, &w)) in theta.iter().zip(&areas).enumerate() {
-        world
-            .set_adhesion(i, -suction_stress_pa(soil, th) * w)
-            .map_err(|source| dem_error(file, "physics.suction_stress", source))?;
-    }
-    Ok(())
+/// One particle of the free surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceParticle {
+    /// The particle.
+    pub index: usize,
+    /// Its free-surface vector A·(∂z/∂x, ∂z/∂y, −1), m²: its plan area A on the ground's
+    /// gradient, pointing into the soil; its length is the surface area it stands for.
+    pub vector_m2: DVec3,
+    /// Its radius, m: the surface lies this far out from its centre.
+    pub radius_m: f64,
 }
 
-/// Suction stress at the contacts over a model of Table 3 (module doc): the model's
-/// water, friction, weight and balance, with each particle's adhesion from its suction
-/// stress and the pore-water force reduced to the push of positive pressure.
-#[derive(Debug, Clone, Copy)]
+impl SurfaceParticle {
+    /// The unit outward normal of the surface there.
+    pub fn outward_normal(&self) -> DVec3 {
+        -self.vector_m2.normalize_or_zero()
+    }
+}
+
+/// The free surface of the particles the rain reaches: for each (i, plan area A_i in
+/// m²) of `catchment`, its vector on the gradient of the top facet of `ground` over
+/// particle i's centre (flat where no facet covers it).
+pub fn free_surface_m2(
+    catchment: &[(usize, f64)],
+    positions: &[DVec3],
+    radii: &[f64],
+    ground: &terrain_import::TriMesh,
+    index_cell_m: f64,
+) -> Vec<SurfaceParticle> {
+    let index = terrain_import::height_field::PlanIndex::new(ground, index_cell_m);
+    catchment
+        .iter()
+        .map(|&(i, area)| {
+            let x = positions[i];
+            let grad = index
+                .top_surface(x.x, x.y)
+                .map(|(_, t)| ground.area_normal(t))
+                .filter(|n| n.z.abs() > 1e-12 * n.length())
+                .map_or(DVec3::ZERO, |n| DVec3::new(-n.x / n.z, -n.y / n.z, 0.0));
+            SurfaceParticle {
+                index: i,
+                vector_m2: area * (grad - DVec3::Z),
+                radius_m: radii[i],
+            }
+        })
+        .collect()
+}
+
+/// The traction of the water on the free surface, N per particle (zero elsewhere):
+/// −χu_w·S, with χu_w = γ_w·Se·h at the surface taken from `field` (Pa, per particle)
+/// and, when given, its gradient `grad` (Pa/m) carried from the centre out to the
+/// surface (one radius along the outward normal).
+pub fn surface_traction_n(
+    surface: &[SurfaceParticle],
+    field: &[f64],
+    grad: Option<&[DVec3]>,
+) -> Vec<DVec3> {
+    let mut f = vec![DVec3::ZERO; field.len()];
+    for p in surface {
+        let i = p.index;
+        let out = grad.map_or(0.0, |g| g[i].dot(p.outward_normal()) * p.radius_m);
+        f[i] += -(field[i] + out) * p.vector_m2;
+    }
+    f
+}
+
+/// Suction stress over a model of Table 3 (module doc): the model's water, friction,
+/// weight and balance; as external force the pore-water force −γ_w ∇(Se·h)·V of its
+/// moving water (none when it moves none) plus the suction's traction on the free
+/// surface.
+#[derive(Debug, Clone)]
 pub struct WithSuctionStress<M> {
     /// The model of Table 3 underneath.
     pub inner: M,
     /// The soil whose retention curve gives Se and h of θ.
     pub soil: VanGenuchten,
-    /// Porosity of the packing, for the equivalent volumes Vᵢ = V_s/(1 − n).
-    pub porosity: f64,
+    /// The free surface ([`free_surface_m2`]).
+    pub surface: Vec<SurfaceParticle>,
 }
 
 /// The record's note on the suction-stress model.
 pub const SUCTION_STRESS_ASSUMPTION: &str =
-    "suction stress (physics.suction_stress): each particle's suction stress σˢ = γw·Se·h \
-     (h < 0) pre-compresses its contacts as an adhesion carrying the mean stress −σˢ \
-     (Lu & Likos 2006, Bishop's χ = Se), set every interval and before the body settles; \
-     the pore-water force is the push of positive pressure alone, −γw∇(h⁺)V";
+    "suction stress (physics.suction_stress): Bishop's effective stress with χ = Se \
+     (Lu & Likos 2006): the pore-water force −γw∇(Se·h)V inside and the traction −σˢ = \
+     −γw·Se·h on the free surface (the rain's catchment particles, on the ground mesh's \
+     gradient), set every interval and before the body settles";
 
 impl<L: FrictionLaw, M: WaterMechanics<L>> WaterMechanics<L> for WithSuctionStress<M> {
     fn variant(&self) -> ModelVariant {
@@ -505,11 +561,24 @@ impl<L: FrictionLaw, M: WaterMechanics<L>> WaterMechanics<L> for WithSuctionStre
         self.inner.advance_water(hydro, interval, theta0, theta)
     }
 
-    /// The push of positive pore pressure where the model has a pore-water force.
-    fn external_forces_n(&self, hydro: &HydroModel) -> Option<Vec<DVec3>> {
-        self.inner
-            .external_forces_n(hydro)
-            .map(|_| hydro.positive_pore_pressure_forces_n())
+    /// The pore-water force of the moving water and the free surface's traction, of
+    /// one field: hydro's χu_w and its gradient when the water moves, else the
+    /// suction stress of `theta` (the saturated model's ramp, uniform: no gradient).
+    fn external_forces_n(&self, hydro: &HydroModel, theta: &[f64]) -> Option<Vec<DVec3>> {
+        if self.inner.transfers_water() {
+            let (field, grad) = hydro.bishop_pressure_field();
+            let mut f = surface_traction_n(&self.surface, &field, Some(&grad));
+            for ((a, g), &v) in f.iter_mut().zip(&grad).zip(hydro.volume_m3()) {
+                *a -= *g * v;
+            }
+            Some(f)
+        } else {
+            let field: Vec<f64> = theta
+                .iter()
+                .map(|&t| suction_stress_pa(&self.soil, t))
+                .collect();
+            Some(surface_traction_n(&self.surface, &field, None))
+        }
     }
 
     fn set_strength_and_weight(
@@ -530,8 +599,7 @@ impl<L: FrictionLaw, M: WaterMechanics<L>> WaterMechanics<L> for WithSuctionStre
         theta: &[f64],
         file: &str,
     ) -> Result<(), ScenarioError> {
-        self.inner.set_cohesion(world, theta, file)?;
-        set_suction_adhesion(world, theta, &self.soil, self.porosity, file)
+        self.inner.set_cohesion(world, theta, file)
     }
 
     fn mass_balance(
@@ -545,16 +613,16 @@ impl<L: FrictionLaw, M: WaterMechanics<L>> WaterMechanics<L> for WithSuctionStre
     }
 }
 
-/// The model a scenario names (`model`), on `soil` packed at `porosity` under rain
-/// that ends at `rain_end_s`, with suction stress over it when `physics.suction_stress`
-/// asks.
+/// The model a scenario names (`model`), on `soil` under rain that ends at
+/// `rain_end_s`, with suction stress over it on the free `surface` when
+/// `physics.suction_stress` asks.
 pub fn model_of<L: FrictionLaw>(
     s: &Scenario,
     soil: &VanGenuchten,
-    porosity: f64,
+    surface: &[SurfaceParticle],
     rain_end_s: f64,
 ) -> Box<dyn WaterMechanics<L>> {
-    let suction = s.physics.suction_stress.then_some((*soil, porosity));
+    let suction = s.physics.suction_stress.then(|| (*soil, surface.to_vec()));
     let seepage = Seepage::of(s);
     match s.model {
         ModelVariant::Proposed => boxed(Proposed { seepage }, suction),
@@ -569,16 +637,16 @@ pub fn model_of<L: FrictionLaw>(
     }
 }
 
-/// `model`, with suction stress over it when `suction` gives the soil and porosity.
+/// `model`, with suction stress over it when `suction` gives the soil and surface.
 fn boxed<L: FrictionLaw, M: WaterMechanics<L> + 'static>(
     model: M,
-    suction: Option<(VanGenuchten, f64)>,
+    suction: Option<(VanGenuchten, Vec<SurfaceParticle>)>,
 ) -> Box<dyn WaterMechanics<L>> {
     match suction {
-        Some((soil, porosity)) => Box::new(WithSuctionStress {
+        Some((soil, surface)) => Box::new(WithSuctionStress {
             inner: model,
             soil,
-            porosity,
+            surface,
         }),
         None => Box::new(model),
     }
@@ -657,6 +725,51 @@ mod tests {
         let r = b.record();
         assert_eq!(r.storage_change_m3, 1.0);
         assert!((r.closure_relative - 0.125).abs() < 1e-15);
+    }
+
+    /// A plane z = 0.5 x (rising toward +x), in two triangles over [0, 4]².
+    fn incline() -> terrain_import::TriMesh {
+        let z = |x: f64| 0.5 * x;
+        terrain_import::TriMesh {
+            vertices: vec![
+                DVec3::new(0.0, 0.0, z(0.0)),
+                DVec3::new(4.0, 0.0, z(4.0)),
+                DVec3::new(4.0, 4.0, z(4.0)),
+                DVec3::new(0.0, 4.0, z(0.0)),
+            ],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            groups: None,
+        }
+    }
+
+    #[test]
+    fn the_free_surface_pushes_in_along_the_ground_normal_over_its_true_area() {
+        let positions = [DVec3::new(1.0, 1.0, 0.4), DVec3::new(9.0, 9.0, 0.0)];
+        let s = free_surface_m2(
+            &[(0, 0.2), (1, 0.3)],
+            &positions,
+            &[0.1, 0.1],
+            &incline(),
+            1.0,
+        );
+        // On the incline: 0.2·(0.5, 0, −1), |S| = plan area / cos β; off the mesh: flat.
+        assert!(
+            (s[0].vector_m2 - DVec3::new(0.1, 0.0, -0.2)).length() < 1e-12,
+            "{s:?}"
+        );
+        let beta = 0.5f64.atan();
+        assert!((s[0].vector_m2.length() - 0.2 / beta.cos()).abs() < 1e-12);
+        assert_eq!(s[1].vector_m2, DVec3::new(0.0, 0.0, -0.3));
+        // −χu_w = 1 kPa of suction presses each particle in, carried out by its gradient
+        // to the surface: the outward normal of the flat one is +z, one radius out.
+        let field = [-1000.0, -1000.0];
+        let grad = [DVec3::ZERO, DVec3::new(0.0, 0.0, -2000.0)];
+        let f = surface_traction_n(&s, &field, Some(&grad));
+        assert!((f[0] - s[0].vector_m2 * 1000.0).length() < 1e-9, "{f:?}");
+        assert!(
+            (f[1] - DVec3::new(0.0, 0.0, -0.3 * 1200.0)).length() < 1e-9,
+            "{f:?}"
+        );
     }
 
     #[test]

@@ -4,10 +4,11 @@
 //! A layer of equal spheres in a simple cubic lattice (rotation locked, so the lattice
 //! is a block and slips at the bed) rests on a flat bed of friction tan φ' under gravity
 //! tilted by β (a plane of angle β); frictionless side walls close it across the slope,
-//! its ends are free. The water's suction stress σˢ = γ_w·Se·h of its water content acts
-//! at every contact through the model of `physics.suction_stress` (adhesions
-//! Aᵢ = −σˢ·3Vᵢ/Σ_c L_ic, `water_mechanics.rs`), a water table through hydro's push of
-//! positive pore pressure −γ_w∇(h⁺)V. The bed has no cohesion (c' = 0).
+//! its ends are free. The water acts through the model of `physics.suction_stress`
+//! (`water_mechanics.rs`): the pore-water force −γ_w∇(Se·h)V of hydro on the lattice's
+//! contact network, and the suction stress σˢ = γ_w·Se·h pressing the top layer (the
+//! free surface, each particle a lattice cell of plan area) into the layer. The bed has
+//! no cohesion (c' = 0).
 //!
 //! **References, written here.** Lu & Godt (2008), slip at depth z (vertical) below
 //! the ground, bulk unit weight γ:
@@ -24,11 +25,11 @@
 //! FS = tan φ'/tan β + (c' − ψ γ_w tan φ')/(γ z sin β cos β)
 //! ```
 //!
-//! **Tolerance.** The issue's 5 %: strength reduction brackets FS within its bisection
+//! **Tolerance.** Within 5 %: strength reduction brackets FS within its bisection
 //! tolerance and the ratio bound of dem-core's `strength_reduction.rs` test (under
-//! 0.5 % here); the free ends are the rest — a particle at either end misses a
-//! neighbour, so its Σ L_ic is 5/6 of an interior one's and its pull on the bed 6/5
-//! (2 of 12 columns: +3 % on the suction term, +1 % or less on FS).
+//! 0.5 % here). The body force is hydro's least-squares gradient of χu_w and the
+//! traction takes χu_w carried by that gradient from the top layer's centres to the
+//! surface, so the discrete forces sum to the bed's pore pressure as the continuum's do.
 
 use dem_core::{
     factor_of_safety, Bracket, ContactModel, DVec3, Fixity, IntegrationParameters, ParticleSpec,
@@ -38,7 +39,9 @@ use hydro::suction_stress::suction_stress_pa;
 use hydro::{HydroConfig, HydroModel, VanGenuchten, VanGenuchtenParams, GAMMA_W_N_PER_M3};
 use scenario::network::ContactNetwork;
 use scenario::schema::SeepageForm;
-use scenario::water_mechanics::{Proposed, Seepage, WaterMechanics, WithSuctionStress};
+use scenario::water_mechanics::{
+    Proposed, Seepage, SurfaceParticle, WaterMechanics, WithSuctionStress,
+};
 use soil_calib::AnyFrictionLaw;
 
 const G: f64 = 9.81;
@@ -141,11 +144,20 @@ fn unit_weight(w: &World) -> f64 {
     w.particles().masses()[0] * G / SPACING.powi(3)
 }
 
-/// The state's water as a suction-stress model puts it on the lattice: adhesions from
-/// `theta` and, with `hydro`, the push of its positive pressure; relaxed, then the
-/// adhesions set again on the contacts the relaxation left, and relaxed again.
-fn wet_lattice(theta: &[f64], with_table: bool) -> World {
+/// The state's water as the suction-stress model puts it on the lattice: the pore-water
+/// force of `theta` on the contact network and the suction's traction on the top layer;
+/// relaxed.
+fn wet_lattice(theta: &[f64]) -> World {
     let soil = sand();
+    let mut w = lattice();
+    w.step().unwrap(); // finds the contacts
+    let top: Vec<SurfaceParticle> = (NX * NY * (NZ - 1)..w.len())
+        .map(|i| SurfaceParticle {
+            index: i,
+            vector_m2: -DVec3::Z * SPACING * SPACING,
+            radius_m: R,
+        })
+        .collect();
     let model = WithSuctionStress {
         inner: Proposed {
             seepage: Some(Seepage {
@@ -154,21 +166,15 @@ fn wet_lattice(theta: &[f64], with_table: bool) -> World {
             }),
         },
         soil,
-        porosity: POROSITY,
+        surface: top,
     };
-    let mut w = lattice();
-    w.step().unwrap(); // finds the contacts
-    if with_table {
-        let net = ContactNetwork::new(&w, POROSITY);
-        let hydro = HydroModel::new(&net, soil, theta, HydroConfig::default()).unwrap();
-        let forces = WaterMechanics::<AnyFrictionLaw>::external_forces_n(&model, &hydro).unwrap();
-        w.external_forces_mut().copy_from_slice(&forces);
-    }
-    for _ in 0..2 {
-        WaterMechanics::<AnyFrictionLaw>::set_cohesion(&model, &mut w, theta, "test").unwrap();
-        let out = w.relax_to_equilibrium(1e-6, 100_000, 100).unwrap();
-        assert!(out.reached(), "the lattice did not settle: {out:?}");
-    }
+    let net = ContactNetwork::new(&w, POROSITY);
+    let hydro = HydroModel::new(&net, soil, theta, HydroConfig::default()).unwrap();
+    let forces =
+        WaterMechanics::<AnyFrictionLaw>::external_forces_n(&model, &hydro, theta).unwrap();
+    w.external_forces_mut().copy_from_slice(&forces);
+    let out = w.relax_to_equilibrium(1e-6, 100_000, 100).unwrap();
+    assert!(out.reached(), "the lattice did not settle: {out:?}");
     w
 }
 
@@ -199,7 +205,7 @@ fn a_layer_with_suction_stress_holds_as_lu_and_godt_say_from_dry_to_saturated() 
     for se in [0.05, 0.5, 1.0] {
         let theta = theta_r + se * (theta_s - theta_r);
         let sigma_s = suction_stress_pa(&soil, theta);
-        let w = wet_lattice(&vec![theta; n], false);
+        let w = wet_lattice(&vec![theta; n]);
         let gamma = unit_weight(&w);
         let z = z_vertical();
         let reference =
@@ -232,7 +238,7 @@ fn a_water_table_over_the_bed_weakens_the_layer_as_trigrs_says() {
         .iter()
         .map(|x| soil.theta_of_head((d - x.z) * b.cos()))
         .collect();
-    let w = wet_lattice(&theta, true);
+    let w = wet_lattice(&theta);
     let gamma = unit_weight(&w);
     let z = z_vertical();
     let psi = d * b.cos();
