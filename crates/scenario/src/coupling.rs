@@ -63,7 +63,7 @@ pub enum RunPhase {
     Settling,
     /// Settling again on the bonds made, bonding off.
     SettlingOnBonds,
-    /// Settling again with the suction stress of the initial water at the contacts.
+    /// Settling again with the suction stress of the initial water on the free surface.
     SettlingWithSuction,
     /// A coupling interval of the rain.
     Interval,

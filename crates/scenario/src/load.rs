@@ -392,14 +392,16 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             ));
         }
     }
-    if s.physics.suction_stress && s.physics.seepage_form == SeepageForm::TotalHead {
+    if s.physics.suction_stress
+        && (s.physics.seepage_form == SeepageForm::TotalHead || !s.physics.seepage_force)
+    {
         return Err(ScenarioError::invalid(
             f,
             "physics.suction_stress",
             true,
-            "suction stress carries the suction's effect at the contacts and needs \
-             `seepage_form: PorePressure`; eq. 7's total-head force would add the water's \
-             weight and the suction's gradient again",
+            "suction stress is the pore-water force inside and a traction on the free surface \
+             of one field: it needs `seepage_force: true` and `seepage_form: PorePressure` \
+             (eq. 7's total-head force would add the water's weight a second time)",
         ));
     }
     crate::stability::validate_spec(f, &s.stability, n.equilibrium_ratio)?;

@@ -431,14 +431,16 @@ pub struct Physics {
     /// Rain surface: `true` casts rays (raindem), `false` the paper's contact-count
     /// heuristic. Default true.
     pub rain_by_rays: bool,
-    /// Suction stress at the contacts (Lu & Likos 2006; hydro `suction_stress.rs`):
-    /// each interval, the suction stress σˢ = γ_w·Se·h (h < 0, Pa) of every particle's
-    /// water pre-compresses its contacts as an adhesion that carries the mean stress
-    /// −σˢ (dem-core `contact_adhesion.rs`), so drying strengthens and wetting weakens;
-    /// the pore-water force is then the push of positive pressure alone,
-    /// −γ_w ∇(h⁺)·V. Needs `seepage_form: PorePressure`. The body also settles with the
-    /// suction of its initial water. Default false: the paper's model, where water acts
-    /// through μ(θ), the weight and the seepage force only.
+    /// Suction stress: Bishop's effective stress with χ = Se (Lu & Likos 2006; hydro
+    /// `suction_stress.rs`, scenario `water_mechanics.rs`). Each interval the water
+    /// loads the particles as χu_w = γ_w·Se·h loads the skeleton: the pore-water force
+    /// −γ_w∇(Se·h)·V inside and the traction −χu_w pressing the free surface (the rain's
+    /// catchment particles) in, so drying confines the skeleton and strengthens it,
+    /// wetting weakens it, and a water table lifts it. The body settles with the
+    /// suction of its initial water too. Needs `seepage_force: true` and
+    /// `seepage_form: PorePressure` (the pore-water force is half of it). Default
+    /// false: the paper's model, where water acts through μ(θ), the weight and the
+    /// seepage force only.
     pub suction_stress: bool,
 }
 

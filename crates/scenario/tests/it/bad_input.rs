@@ -101,7 +101,12 @@ fn invalid_values_name_their_field() {
         (
             "physics: (seepage_force: true)",
             "physics: (seepage_force: true, suction_stress: true, seepage_form: TotalHead)",
-            "`physics.suction_stress` = true: suction stress carries the suction's effect at the contacts and needs `seepage_form: PorePressure`",
+            "`physics.suction_stress` = true: suction stress is the pore-water force inside and a traction on the free surface of one field: it needs `seepage_force: true` and `seepage_form: PorePressure`",
+        ),
+        (
+            "physics: (seepage_force: true)",
+            "physics: (seepage_force: false, suction_stress: true)",
+            "`physics.suction_stress` = true: suction stress is the pore-water force",
         ),
     ];
     for (from, to, expect) in cases {

@@ -127,10 +127,10 @@ fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
     assert_eq!(a.points, b.points);
 }
 
-/// The tiny basin with `physics.suction_stress`: it settles a third time with the
-/// suction of its initial water, runs its rain, and says so in its record.
+/// The tiny basin with `physics.suction_stress`: it settles again with the suction of
+/// its initial water on its free surface, runs its rain, and says so in its record.
 #[test]
-fn the_tiny_basin_runs_with_suction_stress_at_its_contacts() {
+fn the_tiny_basin_runs_with_suction_stress() {
     let text = std::fs::read_to_string(fixture("tiny/tiny.ron"))
         .unwrap()
         .replacen(
