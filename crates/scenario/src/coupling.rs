@@ -29,7 +29,7 @@
 
 use crate::body::{body_state, BodyState};
 use crate::error::ScenarioError;
-use crate::load::{hyetograph, soil_params, LoadedScenario};
+use crate::load::{hyetograph, soil_of, LoadedScenario};
 use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_positions, PlacedSensor};
 use crate::network::ContactNetwork;
 use crate::record::*;
@@ -317,13 +317,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             Some(c) => c.theta0.clone(),
             None => initial_theta(&s.initial_moisture, &s.sensors, &sensor_pos, &centers),
         };
-        let soil = soil_params(s)
-            .build()
-            .map_err(|source| ScenarioError::Hydro {
-                file: f.into(),
-                field: "soil".into(),
-                source,
-            })?;
+        let soil = soil_of(s, f)?;
         let wet = WetParticles::new(
             law,
             &built.world,

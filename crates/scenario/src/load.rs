@@ -105,6 +105,23 @@ pub fn soil_params(s: &Scenario) -> hydro::VanGenuchtenParams {
     }
 }
 
+/// The scenario's soil: its van Genuchten–Mualem law with the specific storage of
+/// `physics.specific_storage_per_m` when it gives one; the error names the field.
+pub fn soil_of(s: &Scenario, file: &str) -> Result<hydro::VanGenuchten, ScenarioError> {
+    let hydro_error = |field: &str, source| ScenarioError::Hydro {
+        file: file.to_string(),
+        field: field.into(),
+        source,
+    };
+    let soil = soil_params(s).build().map_err(|e| hydro_error("soil", e))?;
+    match s.physics.specific_storage_per_m {
+        Some(ss) => soil
+            .with_specific_storage(ss)
+            .map_err(|e| hydro_error("physics.specific_storage_per_m", e)),
+        None => Ok(soil),
+    }
+}
+
 /// The hyetograph the scenario names.
 pub fn hyetograph(l: &LoadedScenario) -> Result<hydro::Hyetograph, ScenarioError> {
     let hydro_err = |source| ScenarioError::Hydro {
@@ -276,13 +293,19 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             "must lie in (0, 1]: a step above the critical step is unstable",
         ));
     }
-    let soil = soil_params(s)
-        .build()
-        .map_err(|source| ScenarioError::Hydro {
-            file: f.to_string(),
-            field: "soil".into(),
-            source,
-        })?;
+    let soil = soil_of(s, f)?;
+    if s.physics.specific_storage_per_m.is_some()
+        && (s.physics.flux_law != FluxLawSpec::Richards
+            || s.numerics.hydro_scheme != HydroScheme::Implicit)
+    {
+        return Err(ScenarioError::invalid(
+            f,
+            "physics.specific_storage_per_m",
+            s.physics.specific_storage_per_m.unwrap_or_default(),
+            "positive pore pressure needs `flux_law: Richards` and `hydro_scheme: Implicit` \
+             (the explicit step under saturated storage is too small to run)",
+        ));
+    }
     s.friction_law.validate().map_err(|e| {
         ScenarioError::invalid(f, format!("friction_law.{}", e.field), "", e.to_string())
     })?;

@@ -442,6 +442,15 @@ pub struct Physics {
     /// false: the paper's model, where water acts through μ(θ), the weight and the
     /// seepage force only.
     pub suction_stress: bool,
+    /// Specific storage Ss of the soil, 1/m (> 0; hydro's
+    /// `VanGenuchten::with_specific_storage`): a saturated particle holds water above
+    /// θs under positive pressure h = (θ − θs)/Ss, so water reaching the impermeable
+    /// bed builds a perched water table that flows downslope along it and leaves where
+    /// it reaches the ground (rain particles are open to the air: a seepage face). A
+    /// typical value for soil is 1e-4 to 1e-3. Needs the Richards flux law and the
+    /// implicit scheme (saturated storage is stiff). Default `None`: θ ≤ θs, and water
+    /// a saturated particle cannot take runs off (the paper's).
+    pub specific_storage_per_m: Option<f64>,
 }
 
 impl Default for Physics {
@@ -454,6 +463,7 @@ impl Default for Physics {
             seepage_force: true,
             rain_by_rays: true,
             suction_stress: false,
+            specific_storage_per_m: None,
         }
     }
 }

@@ -105,6 +105,11 @@ fn invalid_values_name_their_field() {
         ),
         (
             "physics: (seepage_force: true)",
+            "physics: (seepage_force: true, specific_storage_per_m: Some(0.0))",
+            "tiny.ron: physics.specific_storage_per_m: ",
+        ),
+        (
+            "physics: (seepage_force: true)",
             "physics: (seepage_force: false, suction_stress: true)",
             "`physics.suction_stress` = true: suction stress is the pore-water force",
         ),
@@ -115,6 +120,25 @@ fn invalid_values_name_their_field() {
         assert!(msg.starts_with("tiny.ron: "), "{msg}");
         assert!(msg.contains(expect), "expected `{expect}` in: {msg}");
     }
+}
+
+#[test]
+fn positive_pore_pressure_on_the_explicit_scheme_is_refused_with_what_to_set() {
+    let text = tiny_with(
+        "physics: (seepage_force: true)",
+        "physics: (seepage_force: true, specific_storage_per_m: Some(1e-4))",
+    )
+    .replacen(
+        "coupling_interval_s: 600.0",
+        "coupling_interval_s: 600.0, hydro_scheme: Explicit",
+        1,
+    );
+    let e = parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("`physics.specific_storage_per_m` = 0.0001: positive pore pressure needs `flux_law: Richards` and `hydro_scheme: Implicit`"),
+        "{msg}"
+    );
 }
 
 #[test]
