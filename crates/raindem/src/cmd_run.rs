@@ -32,8 +32,11 @@ Outputs:
   sensors.csv   time_s,rain_depth_m,theta_<sensor>,… (θ volumetric, 0..1)
   wall.csv      time_s,pressure_pa,force_x_n,force_y_n,force_z_n (with a wall_gauge)
   water_content.svg, wall_pressure.svg   charts of the same
-  recording.mcap                         particles for Foxglove (outputs: (mcap: true))
-  vtk/<name>.pvd, vtk/<name>_NNNNN.vtp   particles for ParaView (outputs: (vtk: true))
+  recording.mcap                         particles (/particles: θ, h, suction stress,
+                                         displacement) and the bed and wall (/scene)
+                                         for Foxglove (outputs: (mcap: true))
+  vtk/<name>.pvd, vtk/<name>_NNNNN.vtp   particles for ParaView (outputs: (vtk: true)),
+  vtk/<name>_bed.vtp                     with the bed and wall mesh beside them
   comparison.json, comparison.md, comparison.svg
                 with --observed: each reading beside the run's value at its time
                 (linear between records, none outside the run), the relative error

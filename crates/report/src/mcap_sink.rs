@@ -1,11 +1,15 @@
 //! A [`FrameSink`] writing the run as an MCAP file that Foxglove opens: one message per
 //! frame on topic [`TOPIC`] (`/particles`), schema `foxglove.PointCloud` (Foxglove's
-//! published schema, schema encoding `jsonschema`, message encoding `json`).
+//! published schema, schema encoding `jsonschema`, message encoding `json`), and the
+//! fixed meshes of the scene (the bed with its wall and road) once, at time 0, on topic
+//! [`SCENE_TOPIC`] (`/scene`) as a `foxglove.SceneUpdate`: one entity per mesh, one
+//! triangle list per facet group ([`group_colour`]), so the particles are seen against
+//! the slope in the 3D panel.
 //!
 //! Each message is a point cloud in frame [`FRAME_ID`] with an identity pose; its
 //! `timestamp` and the MCAP log time are the frame's time from the start of the rain
 //! (so playback starts at the Unix epoch). Each point is packed little-endian, stride
-//! [`POINT_STRIDE`] = 28 bytes:
+//! [`POINT_STRIDE`] = 40 bytes:
 //!
 //! | field | offset | type | meaning |
 //! |---|---|---|---|
@@ -13,7 +17,10 @@
 //! | `theta` | 12 | FLOAT32 | volumetric water content θ |
 //! | `radius` | 16 | FLOAT32 | radius, m |
 //! | `friction` | 20 | FLOAT32 | friction coefficient μ |
-//! | `red`, `green`, `blue`, `alpha` | 24–27 | UINT8 (1) | colour by θ |
+//! | `pressure_head` | 24 | FLOAT32 | pressure head h, m (negative in suction) |
+//! | `suction_stress` | 28 | FLOAT32 | suction stress σˢ, Pa (≤ 0) |
+//! | `displacement` | 32 | FLOAT32 | displacement since the rain began, m (its length) |
+//! | `red`, `green`, `blue`, `alpha` | 36–39 | UINT8 (1) | colour by θ |
 //!
 //! The colour runs linearly from dry sand (194, 154, 108) at θ = 0 to blue
 //! (33, 102, 172) at θ = `theta_colour_max` (default 0.4, θs of Table 1), clamped; in
@@ -29,7 +36,7 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-use scenario::record::{Frame, FrameSink};
+use scenario::record::{Frame, FrameSink, SceneMesh};
 use serde_json::json;
 
 use crate::error::ReportError;
@@ -41,7 +48,11 @@ pub const SCHEMA_NAME: &str = "foxglove.PointCloud";
 /// The coordinate frame of the points.
 pub const FRAME_ID: &str = "slope";
 /// Bytes per point in `data`.
-pub const POINT_STRIDE: usize = 28;
+pub const POINT_STRIDE: usize = 40;
+/// The topic the scene's fixed meshes are written on.
+pub const SCENE_TOPIC: &str = "/scene";
+/// The scene's schema name (Foxglove's well-known scene update).
+pub const SCENE_SCHEMA_NAME: &str = "foxglove.SceneUpdate";
 
 /// foxglove.NumericType codes used here.
 const UINT8: u32 = 1;
@@ -120,6 +131,148 @@ pub fn point_cloud_schema() -> serde_json::Value {
     })
 }
 
+/// The part of the foxglove.SceneUpdate JSON schema (foxglove-sdk,
+/// `schemas/jsonschema/SceneUpdate.json`) that the scene message uses: the entity
+/// fields and the triangle-list primitive, with their names and types; the other
+/// primitive lists are arrays, written empty.
+pub fn scene_update_schema() -> serde_json::Value {
+    let number = || json!({"type": "number"});
+    let xyz =
+        || json!({"type": "object", "properties": {"x": number(), "y": number(), "z": number()}});
+    let time = || {
+        json!({"type": "object", "properties": {
+            "sec": {"type": "integer", "minimum": 0},
+            "nsec": {"type": "integer", "minimum": 0, "maximum": 999_999_999}
+        }})
+    };
+    let color = || {
+        json!({"title": "foxglove.Color", "type": "object", "properties": {
+            "r": number(), "g": number(), "b": number(), "a": number()
+        }})
+    };
+    let array = || json!({"type": "array"});
+    let pose = json!({"title": "foxglove.Pose", "type": "object", "properties": {
+        "position": xyz(),
+        "orientation": {"type": "object", "properties": {
+            "x": number(), "y": number(), "z": number(), "w": number()
+        }}
+    }});
+    let triangle_list = json!({
+        "title": "foxglove.TriangleListPrimitive",
+        "type": "object",
+        "properties": {
+            "pose": pose,
+            "points": {"type": "array", "items": xyz()},
+            "color": color(),
+            "colors": {"type": "array", "items": color()},
+            "indices": {"type": "array", "items": {"type": "integer", "minimum": 0}}
+        }
+    });
+    let mut properties = serde_json::Map::new();
+    properties.insert("timestamp".into(), time());
+    properties.insert("frame_id".into(), json!({"type": "string"}));
+    properties.insert("id".into(), json!({"type": "string"}));
+    properties.insert("lifetime".into(), time());
+    properties.insert("frame_locked".into(), json!({"type": "boolean"}));
+    for list in [
+        "metadata",
+        "arrows",
+        "cubes",
+        "spheres",
+        "cylinders",
+        "lines",
+        "texts",
+        "models",
+    ] {
+        properties.insert(list.into(), array());
+    }
+    properties.insert(
+        "triangles".into(),
+        json!({"type": "array", "items": triangle_list}),
+    );
+    let entity = json!({
+        "title": "foxglove.SceneEntity",
+        "type": "object",
+        "properties": properties
+    });
+    json!({
+        "title": "foxglove.SceneUpdate",
+        "description": "An update to the entities displayed in a 3D scene",
+        "type": "object",
+        "properties": {
+            "deletions": array(),
+            "entities": {"type": "array", "items": entity}
+        }
+    })
+}
+
+/// The colour of a facet group, RGBA in [0, 1]: bare bed (0) brown-grey, the retaining
+/// wall (1) concrete grey, any other group (the road) dark grey.
+pub fn group_colour(group: u32) -> [f64; 4] {
+    match group {
+        0 => [0.55, 0.50, 0.45, 0.6],
+        1 => [0.75, 0.75, 0.72, 1.0],
+        _ => [0.35, 0.35, 0.38, 1.0],
+    }
+}
+
+/// The scene message: one entity per mesh, a triangle list per facet group. A mesh
+/// with a triangle on a vertex it does not have is refused, naming it.
+pub fn scene_message(meshes: &[SceneMesh<'_>]) -> std::io::Result<serde_json::Value> {
+    let mut entities = Vec::new();
+    for mesh in meshes {
+        let nv = mesh.vertices_m.len();
+        let mut by_group: BTreeMap<u32, Vec<serde_json::Value>> = BTreeMap::new();
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            let group = mesh.groups.and_then(|g| g.get(t).copied()).unwrap_or(0);
+            for &k in tri {
+                let v = mesh.vertices_m.get(k as usize).filter(|v| v.is_finite());
+                let Some(v) = v else {
+                    return Err(std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        format!(
+                            "MCAP scene: mesh `{}` triangle {t} names vertex {k} (of {nv}) that is missing or not finite",
+                            mesh.name
+                        ),
+                    ));
+                };
+                by_group
+                    .entry(group)
+                    .or_default()
+                    .push(json!({"x": v.x, "y": v.y, "z": v.z}));
+            }
+        }
+        let triangles: Vec<serde_json::Value> = by_group
+            .into_iter()
+            .map(|(group, points)| {
+                let [r, g, b, a] = group_colour(group);
+                json!({
+                    "pose": {
+                        "position": {"x": 0.0, "y": 0.0, "z": 0.0},
+                        "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
+                    },
+                    "points": points,
+                    "color": {"r": r, "g": g, "b": b, "a": a},
+                    "colors": [],
+                    "indices": []
+                })
+            })
+            .collect();
+        entities.push(json!({
+            "timestamp": {"sec": 0, "nsec": 0},
+            "frame_id": FRAME_ID,
+            "id": mesh.name,
+            "lifetime": {"sec": 0, "nsec": 0},
+            "frame_locked": false,
+            "metadata": [],
+            "arrows": [], "cubes": [], "spheres": [], "cylinders": [], "lines": [],
+            "triangles": triangles,
+            "texts": [], "models": []
+        }));
+    }
+    Ok(json!({"deletions": [], "entities": entities}))
+}
+
 /// Standard base64 (RFC 4648, with `=` padding).
 pub fn base64_encode(bytes: &[u8]) -> String {
     const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -166,6 +319,8 @@ pub struct McapSink {
     writer: mcap::Writer<BufWriter<File>>,
     channel: u16,
     sequence: u32,
+    /// The scene channel, once the scene was written.
+    scene_channel: Option<u16>,
     theta_colour_max: f64,
 }
 
@@ -209,6 +364,7 @@ impl McapSink {
             writer,
             channel,
             sequence: 0,
+            scene_channel: None,
             theta_colour_max: 0.4,
         })
     }
@@ -240,6 +396,9 @@ impl McapSink {
             ("radii_m", frame.radii_m.len()),
             ("theta", frame.theta.len()),
             ("friction", frame.friction.len()),
+            ("pressure_head_m", frame.pressure_head_m.len()),
+            ("suction_stress_pa", frame.suction_stress_pa.len()),
+            ("displacement_m", frame.displacement_m.len()),
         ];
         if let Some((name, len)) = lens.iter().find(|(_, l)| *l != n) {
             return Err(std::io::Error::new(
@@ -257,6 +416,9 @@ impl McapSink {
                 frame.theta[i],
                 frame.radii_m[i],
                 frame.friction[i],
+                frame.pressure_head_m[i],
+                frame.suction_stress_pa[i],
+                frame.displacement_m[i].length(),
             ] {
                 data.extend_from_slice(&(v as f32).to_le_bytes());
             }
@@ -279,10 +441,13 @@ impl McapSink {
                 field("theta", 12, FLOAT32),
                 field("radius", 16, FLOAT32),
                 field("friction", 20, FLOAT32),
-                field("red", 24, UINT8),
-                field("green", 25, UINT8),
-                field("blue", 26, UINT8),
-                field("alpha", 27, UINT8),
+                field("pressure_head", 24, FLOAT32),
+                field("suction_stress", 28, FLOAT32),
+                field("displacement", 32, FLOAT32),
+                field("red", 36, UINT8),
+                field("green", 37, UINT8),
+                field("blue", 38, UINT8),
+                field("alpha", 39, UINT8),
             ],
             "data": base64_encode(&data),
         });
@@ -304,6 +469,40 @@ fn split_time(time_s: f64) -> std::io::Result<(u64, u32)> {
 }
 
 impl FrameSink for McapSink {
+    /// Writes the meshes as one `foxglove.SceneUpdate` at time 0 on [`SCENE_TOPIC`].
+    fn scene(&mut self, meshes: &[SceneMesh<'_>]) -> std::io::Result<()> {
+        let msg = serde_json::to_vec(&scene_message(meshes)?).map_err(std::io::Error::other)?;
+        let channel = match self.scene_channel {
+            Some(c) => c,
+            None => {
+                let schema =
+                    serde_json::to_vec(&scene_update_schema()).map_err(std::io::Error::other)?;
+                let id = self
+                    .writer
+                    .add_schema(SCENE_SCHEMA_NAME, "jsonschema", &schema)
+                    .map_err(std::io::Error::other)?;
+                let c = self
+                    .writer
+                    .add_channel(id, SCENE_TOPIC, "json", &BTreeMap::new())
+                    .map_err(std::io::Error::other)?;
+                self.scene_channel = Some(c);
+                c
+            }
+        };
+        self.writer
+            .write_to_known_channel(
+                &mcap::records::MessageHeader {
+                    channel_id: channel,
+                    sequence: 0,
+                    log_time: 0,
+                    publish_time: 0,
+                },
+                &msg,
+            )
+            .map_err(std::io::Error::other)?;
+        Ok(())
+    }
+
     fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()> {
         let data = self.message(frame)?;
         let (sec, nsec) = split_time(frame.time_s)?;

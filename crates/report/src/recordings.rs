@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use scenario::record::SceneMesh;
 use scenario::{Frame, FrameSink};
 
 use crate::error::ReportError;
@@ -60,6 +61,16 @@ impl Recordings {
 }
 
 impl FrameSink for Recordings {
+    fn scene(&mut self, meshes: &[SceneMesh<'_>]) -> std::io::Result<()> {
+        if let Some((m, _)) = &mut self.mcap {
+            m.scene(meshes)?;
+        }
+        if let Some(v) = &mut self.vtk {
+            v.scene(meshes)?;
+        }
+        Ok(())
+    }
+
     fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()> {
         if let Some((m, _)) = &mut self.mcap {
             m.frame(frame)?;

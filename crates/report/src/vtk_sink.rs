@@ -12,6 +12,14 @@
 //! | `friction` | 1 | friction coefficient μ (–) |
 //! | `seepage_force` | 3 | N |
 //! | `velocity` | 3 | m/s |
+//! | `pressure_head` | 1 | m (negative in suction, positive under a water table) |
+//! | `suction_stress` | 1 | Pa (σˢ = γ_w·Se·h where h < 0, ≤ 0) |
+//! | `displacement` | 3 | m, since the start of the rain |
+//!
+//! The fixed meshes of the scene ([`FrameSink::scene`]: the bed with its retaining wall
+//! and road) go once into `<stem>_<name>.vtp` beside the series, as polygons with a cell
+//! array `group` (the facet group: 0 bare bed, then wall and road), so the particles
+//! are seen against the slope: open both in ParaView.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting, so a file read back
 //! gives the same f64. A frame whose arrays differ in length, or that holds a
@@ -26,7 +34,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
-use scenario::record::{Frame, FrameSink};
+use scenario::record::{Frame, FrameSink, SceneMesh};
 
 use crate::error::ReportError;
 
@@ -165,6 +173,9 @@ fn vtp_text(frame: &Frame<'_>) -> String {
     scalar_array(&mut s, "friction", frame.friction);
     vector_array(&mut s, Some("seepage_force"), frame.seepage_force_n);
     vector_array(&mut s, Some("velocity"), frame.velocity_m_per_s);
+    scalar_array(&mut s, "pressure_head", frame.pressure_head_m);
+    scalar_array(&mut s, "suction_stress", frame.suction_stress_pa);
+    vector_array(&mut s, Some("displacement"), frame.displacement_m);
     s.push_str("      </PointData>\n      <Points>\n");
     vector_array(&mut s, None, frame.positions_m);
     s.push_str("      </Points>\n      <Verts>\n");
@@ -188,7 +199,93 @@ fn vtp_text(frame: &Frame<'_>) -> String {
     s
 }
 
+/// The `.vtp` text of a fixed mesh: its vertices as points, its triangles as polygons,
+/// the cell array `group` (0 without groups).
+fn mesh_vtp_text(mesh: &SceneMesh<'_>) -> String {
+    let (nv, nt) = (mesh.vertices_m.len(), mesh.triangles.len());
+    let mut s = String::with_capacity((nv + nt) * 64 + 1024);
+    let _ = write!(
+        s,
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <PolyData>\n    <Piece NumberOfPoints=\"{nv}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"{nt}\">\n"
+    );
+    s.push_str("      <CellData Scalars=\"group\">\n");
+    s.push_str("        <DataArray type=\"Int64\" Name=\"group\" format=\"ascii\">\n          ");
+    for t in 0..nt {
+        if t > 0 {
+            s.push(' ');
+        }
+        let _ = write!(s, "{}", mesh.groups.map_or(0, |g| g[t]));
+    }
+    s.push_str("\n        </DataArray>\n      </CellData>\n      <Points>\n");
+    vector_array(&mut s, None, mesh.vertices_m);
+    s.push_str("      </Points>\n      <Polys>\n");
+    s.push_str(
+        "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n          ",
+    );
+    for (k, t) in mesh.triangles.iter().enumerate() {
+        if k > 0 {
+            s.push(' ');
+        }
+        let _ = write!(s, "{} {} {}", t[0], t[1], t[2]);
+    }
+    s.push_str("\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n          ");
+    for k in 0..nt {
+        if k > 0 {
+            s.push(' ');
+        }
+        let _ = write!(s, "{}", 3 * (k + 1));
+    }
+    s.push_str("\n        </DataArray>\n      </Polys>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
+    s
+}
+
+/// A mesh that can be written: finite vertices, triangles on them, a group per triangle.
+fn check_mesh(mesh: &SceneMesh<'_>) -> std::io::Result<()> {
+    let name = mesh.name;
+    if name.is_empty() || name.contains(['/', '\\']) {
+        return Err(invalid(format!(
+            "VTK scene: mesh name `{name}` must be a non-empty file name part"
+        )));
+    }
+    if let Some(v) = mesh.vertices_m.iter().position(|v| !v.is_finite()) {
+        return Err(invalid(format!(
+            "VTK scene: mesh `{name}` vertex {v} is {}",
+            mesh.vertices_m[v]
+        )));
+    }
+    let nv = mesh.vertices_m.len();
+    if let Some(t) = mesh
+        .triangles
+        .iter()
+        .position(|t| t.iter().any(|&k| k as usize >= nv))
+    {
+        return Err(invalid(format!(
+            "VTK scene: mesh `{name}` triangle {t} names a vertex past its {nv}"
+        )));
+    }
+    if let Some(g) = mesh.groups {
+        if g.len() != mesh.triangles.len() {
+            return Err(invalid(format!(
+                "VTK scene: mesh `{name}` has {} groups for {} triangles",
+                g.len(),
+                mesh.triangles.len()
+            )));
+        }
+    }
+    Ok(())
+}
+
 impl FrameSink for VtkSink {
+    /// Writes each mesh once, as `<stem>_<name>.vtp`.
+    fn scene(&mut self, meshes: &[SceneMesh<'_>]) -> std::io::Result<()> {
+        for mesh in meshes {
+            check_mesh(mesh)?;
+            let path = self.dir.join(format!("{}_{}.vtp", self.stem, mesh.name));
+            std::fs::write(path, mesh_vtp_text(mesh))?;
+        }
+        Ok(())
+    }
+
     fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()> {
         let n = frame.positions_m.len();
         if !frame.time_s.is_finite() {
@@ -200,6 +297,9 @@ impl FrameSink for VtkSink {
         check_scalars("friction", frame.friction, n)?;
         check_vectors("seepage_force", frame.seepage_force_n, n)?;
         check_vectors("velocity", frame.velocity_m_per_s, n)?;
+        check_scalars("pressure_head", frame.pressure_head_m, n)?;
+        check_scalars("suction_stress", frame.suction_stress_pa, n)?;
+        check_vectors("displacement", frame.displacement_m, n)?;
         let file = format!("{}_{:05}.vtp", self.stem, self.frames.len());
         let path = self.dir.join(&file);
         let mut w = std::io::BufWriter::new(std::fs::File::create(&path)?);

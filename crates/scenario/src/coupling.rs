@@ -536,7 +536,16 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             hydro_s: 0.0,
             mech_s: 0.0,
             balance,
+            settled_m: Vec::new(),
         };
+        rain.settled_m = rain.run.built.world.particles().positions().to_vec();
+        let bed = &rain.run.built.terrain.bed;
+        sink.scene(&[SceneMesh {
+            name: "bed",
+            vertices_m: &bed.vertices,
+            triangles: &bed.triangles,
+            groups: bed.groups.as_deref(),
+        }])?;
         rain.record_state(sink)?;
         let l = rain.run.l;
         let probe = Probe::new(l, &rain.run.built.terrain, rain.run.porosity(), &radii)?;
@@ -781,6 +790,8 @@ struct Rain<'a, L> {
     /// The water balance as of the last recorded state: a run that fails mid-interval
     /// reports the balance its series end at, not that of the interval it lost.
     balance: WaterBalance,
+    /// The settled positions the displacements are measured from, m.
+    settled_m: Vec<DVec3>,
 }
 
 impl<L: FrictionLaw> Rain<'_, L> {
@@ -941,6 +952,18 @@ impl<L: FrictionLaw> Rain<'_, L> {
             rec.bonds.push(world.bond_count() + world.wall_bond_count());
         }
         let p = world.particles();
+        let soil = &run.soil;
+        let head: Vec<f64> = theta.iter().map(|&t| soil.head_m(t)).collect();
+        let suction: Vec<f64> = theta
+            .iter()
+            .map(|&t| hydro::suction_stress::suction_stress_pa(soil, t))
+            .collect();
+        let displacement: Vec<DVec3> = p
+            .positions()
+            .iter()
+            .zip(&self.settled_m)
+            .map(|(x, x0)| *x - *x0)
+            .collect();
         sink.frame(&Frame {
             time_s: t,
             positions_m: p.positions(),
@@ -949,6 +972,9 @@ impl<L: FrictionLaw> Rain<'_, L> {
             friction: p.frictions(),
             seepage_force_n: &self.seepage,
             velocity_m_per_s: p.velocities(),
+            pressure_head_m: &head,
+            suction_stress_pa: &suction,
+            displacement_m: &displacement,
         })?;
         Ok(())
     }

@@ -262,10 +262,36 @@ pub struct Frame<'a> {
     pub seepage_force_n: &'a [DVec3],
     /// Velocity, m/s.
     pub velocity_m_per_s: &'a [DVec3],
+    /// Pressure head h(θ), m: negative in suction, positive under a water table.
+    pub pressure_head_m: &'a [f64],
+    /// Suction stress σˢ = γ_w·Se·h where h < 0, Pa (≤ 0; hydro `suction_stress.rs`).
+    pub suction_stress_pa: &'a [f64],
+    /// Displacement since the start of the rain (the settled state), m.
+    pub displacement_m: &'a [DVec3],
+}
+
+/// A fixed triangle mesh of the scene (the bed with its wall and road groups), m.
+#[derive(Debug, Clone, Copy)]
+pub struct SceneMesh<'a> {
+    /// What it is (`bed`).
+    pub name: &'a str,
+    /// Vertices, m.
+    pub vertices_m: &'a [DVec3],
+    /// Triangles as indices into `vertices_m`.
+    pub triangles: &'a [[u32; 3]],
+    /// Facet group per triangle (0 bare bed, then the wall and road groups), when the
+    /// mesh has groups.
+    pub groups: Option<&'a [u32]>,
 }
 
 /// Receives frames as the run makes them (a recording writer, or nothing).
 pub trait FrameSink {
+    /// Called once, before the first frame, with the fixed meshes the particles move
+    /// against. Default: nothing.
+    fn scene(&mut self, _meshes: &[SceneMesh<'_>]) -> std::io::Result<()> {
+        Ok(())
+    }
+
     /// Called once per record time.
     fn frame(&mut self, frame: &Frame<'_>) -> std::io::Result<()>;
 }

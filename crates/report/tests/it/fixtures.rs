@@ -118,6 +118,9 @@ pub struct Particles {
     pub friction: Vec<f64>,
     pub seepage_force_n: Vec<glam::DVec3>,
     pub velocity_m_per_s: Vec<glam::DVec3>,
+    pub pressure_head_m: Vec<f64>,
+    pub suction_stress_pa: Vec<f64>,
+    pub displacement_m: Vec<glam::DVec3>,
 }
 
 /// Three particles; particle 1 is at (24.5, 45.25, 30.125) m with θ = 0.3.
@@ -134,6 +137,9 @@ pub fn particles() -> Particles {
         friction: vec![0.5, 0.45, 0.4],
         seepage_force_n: vec![DVec3::ZERO, DVec3::new(0.1, -2.5, 3.0), DVec3::X],
         velocity_m_per_s: vec![DVec3::Z, DVec3::new(1e-3, 0.0, -1e-3), DVec3::ZERO],
+        pressure_head_m: vec![-12.5, -0.75, 0.25],
+        suction_stress_pa: vec![-1250.0, -3000.5, 0.0],
+        displacement_m: vec![DVec3::ZERO, DVec3::new(0.5, 0.0, -0.25), DVec3::X],
     }
 }
 
@@ -148,6 +154,9 @@ impl Particles {
             friction: &self.friction,
             seepage_force_n: &self.seepage_force_n,
             velocity_m_per_s: &self.velocity_m_per_s,
+            pressure_head_m: &self.pressure_head_m,
+            suction_stress_pa: &self.suction_stress_pa,
+            displacement_m: &self.displacement_m,
         }
     }
 }

@@ -1,8 +1,11 @@
 //! MCAP recording read back with the mcap crate's reader.
 
-use report::mcap_sink::{base64_encode, theta_colour, POINT_STRIDE, SCHEMA_NAME, TOPIC};
+use report::mcap_sink::{
+    base64_encode, group_colour, theta_colour, POINT_STRIDE, SCENE_SCHEMA_NAME, SCENE_TOPIC,
+    SCHEMA_NAME, TOPIC,
+};
 use report::McapSink;
-use scenario::record::FrameSink;
+use scenario::record::{FrameSink, SceneMesh};
 
 use crate::fixtures::{out_dir, particles};
 
@@ -93,19 +96,33 @@ fn mcap_reads_back_with_the_mcap_reader() {
     assert_eq!(msg["timestamp"]["nsec"], 250_000_000);
     assert_eq!(msg["frame_id"], "slope");
     assert_eq!(msg["pose"]["orientation"]["w"], 1.0);
-    assert_eq!(msg["point_stride"], 28);
+    assert_eq!(msg["point_stride"], 40);
     let fields = msg["fields"].as_array().unwrap();
     let names: Vec<&str> = fields.iter().map(|f| f["name"].as_str().unwrap()).collect();
     assert_eq!(
         names,
-        ["x", "y", "z", "theta", "radius", "friction", "red", "green", "blue", "alpha"]
+        [
+            "x",
+            "y",
+            "z",
+            "theta",
+            "radius",
+            "friction",
+            "pressure_head",
+            "suction_stress",
+            "displacement",
+            "red",
+            "green",
+            "blue",
+            "alpha"
+        ]
     );
     let offset_of = |name: &str| {
         let f = fields.iter().find(|f| f["name"] == name).unwrap();
         f["offset"].as_u64().unwrap() as usize
     };
     assert_eq!(fields[0]["type"], 7); // FLOAT32
-    assert_eq!(fields[6]["type"], 1); // UINT8
+    assert_eq!(fields[9]["type"], 1); // UINT8
     let data = decode_base64(msg["data"].as_str().unwrap());
     assert_eq!(data.len(), 3 * POINT_STRIDE);
     // Particle 1: (24.5, 45.25, 30.125) m, θ = 0.3, r = 0.3 m.
@@ -119,6 +136,10 @@ fn mcap_reads_back_with_the_mcap_reader() {
     assert_eq!(f32_at(1, "theta"), 0.3f32);
     assert_eq!(f32_at(1, "radius"), 0.3f32);
     assert_eq!(f32_at(2, "friction"), 0.4f32);
+    assert_eq!(f32_at(0, "pressure_head"), -12.5);
+    assert_eq!(f32_at(1, "suction_stress"), -3000.5);
+    // |(0.5, 0, −0.25)| m.
+    assert_eq!(f32_at(1, "displacement"), (0.3125f64).sqrt() as f32);
     // Particle 2 is at θ = 0.4 = θs: full blue.
     let o = 2 * POINT_STRIDE + offset_of("red");
     assert_eq!(&data[o..o + 4], &[33, 102, 172, 255]);
@@ -132,4 +153,85 @@ fn a_negative_time_is_refused() {
     let e = sink.frame(&p.frame(-1.0)).unwrap_err();
     assert_eq!(e.to_string(), "MCAP frame: time -1 s is not a time ≥ 0 s");
     sink.finish().unwrap();
+}
+
+/// A bed of two triangles in group 0 and one in group 1 (a wall), on five vertices.
+fn bed_mesh() -> (Vec<glam::DVec3>, Vec<[u32; 3]>, Vec<u32>) {
+    use glam::DVec3;
+    (
+        vec![
+            DVec3::ZERO,
+            DVec3::new(4.0, 0.0, 0.0),
+            DVec3::new(4.0, 3.0, 1.0),
+            DVec3::new(0.0, 3.0, 1.0),
+            DVec3::new(4.0, 0.0, 2.5),
+        ],
+        vec![[0, 1, 2], [0, 2, 3], [1, 4, 2]],
+        vec![0, 0, 1],
+    )
+}
+
+#[test]
+fn the_bed_goes_into_the_mcap_as_a_scene_update_of_triangle_lists() {
+    let dir = out_dir("mcap_scene");
+    let path = dir.join("run.mcap");
+    let (v, t, g) = bed_mesh();
+    let mut sink = McapSink::create(&path).unwrap();
+    let mesh = SceneMesh {
+        name: "bed",
+        vertices_m: &v,
+        triangles: &t,
+        groups: Some(&g),
+    };
+    sink.scene(&[mesh]).unwrap();
+    sink.frame(&particles().frame(0.0)).unwrap();
+    sink.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let messages: Vec<_> = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap();
+    let scene: Vec<_> = messages
+        .iter()
+        .filter(|m| m.channel.topic == SCENE_TOPIC)
+        .collect();
+    assert_eq!(scene.len(), 1);
+    let m = scene[0];
+    assert_eq!(m.log_time, 0);
+    assert_eq!(m.channel.schema.as_ref().unwrap().name, SCENE_SCHEMA_NAME);
+    let msg: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+    let entities = msg["entities"].as_array().unwrap();
+    assert_eq!(entities.len(), 1);
+    assert_eq!(entities[0]["id"], "bed");
+    assert_eq!(entities[0]["frame_id"], "slope");
+    let lists = entities[0]["triangles"].as_array().unwrap();
+    assert_eq!(lists.len(), 2, "one list per facet group");
+    let points = |k: usize| lists[k]["points"].as_array().unwrap().clone();
+    assert_eq!(points(0).len(), 6);
+    assert_eq!(points(1).len(), 3);
+    // The wall's triangle 1-4-2, in order, and its colour.
+    assert_eq!(points(1)[1]["z"], 2.5);
+    assert_eq!(points(1)[2]["y"], 3.0);
+    assert_eq!(lists[1]["color"]["r"], group_colour(1)[0]);
+    // The particles are on their own topic still.
+    assert_eq!(
+        messages.iter().filter(|m| m.channel.topic == TOPIC).count(),
+        1
+    );
+    // A triangle on a vertex the mesh does not have is refused, naming it.
+    let bad = [[0u32, 1, 9]];
+    let e = McapSink::create(&dir.join("bad.mcap"))
+        .unwrap()
+        .scene(&[SceneMesh {
+            name: "bed",
+            vertices_m: &v,
+            triangles: &bad,
+            groups: None,
+        }])
+        .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("mesh `bed` triangle 0 names vertex 9"),
+        "{e}"
+    );
 }

@@ -1,7 +1,7 @@
 //! VTK recording: the `.vtp` files and the `.pvd` read back by a small parser.
 
 use report::VtkSink;
-use scenario::record::FrameSink;
+use scenario::record::{FrameSink, SceneMesh};
 
 use crate::fixtures::{out_dir, particles};
 
@@ -50,7 +50,16 @@ fn vtp_files_and_pvd_read_back() {
     let piece = &piece[..piece.find('>').unwrap()];
     assert_eq!(attr(piece, "NumberOfPoints"), "3");
     assert_eq!(attr(piece, "NumberOfVerts"), "3");
-    for name in ["radius", "theta", "friction", "seepage_force", "velocity"] {
+    for name in [
+        "radius",
+        "theta",
+        "friction",
+        "seepage_force",
+        "velocity",
+        "pressure_head",
+        "suction_stress",
+        "displacement",
+    ] {
         let (tag, values) = array(&vtp, name);
         let comps: usize = attr(tag, "NumberOfComponents").parse().unwrap();
         assert_eq!(values.len(), 3 * comps, "{name}");
@@ -60,6 +69,9 @@ fn vtp_files_and_pvd_read_back() {
     // Particle 1's seepage force (0.1, −2.5, 3.0) N.
     assert_eq!(&array(&vtp, "seepage_force").1[3..6], &[0.1, -2.5, 3.0]);
     assert_eq!(array(&vtp, "velocity").1[5], -1e-3);
+    assert_eq!(array(&vtp, "pressure_head").1, vec![-12.5, -0.75, 0.25]);
+    assert_eq!(array(&vtp, "suction_stress").1[1], -3000.5);
+    assert_eq!(&array(&vtp, "displacement").1[3..6], &[0.5, 0.0, -0.25]);
     // Points: the unnamed array inside <Points>.
     let pts = &vtp[vtp.find("<Points>").unwrap()..vtp.find("</Points>").unwrap()];
     let open_end = pts.find("format=\"ascii\">").unwrap() + "format=\"ascii\">".len();
@@ -90,4 +102,58 @@ fn a_bad_frame_is_refused_with_the_array_and_particle() {
     );
     assert_eq!(sink.frames(), 0);
     assert!(VtkSink::create(&dir, "a/b").is_err());
+}
+
+#[test]
+fn the_bed_goes_beside_the_series_as_polygons_with_their_groups() {
+    use glam::DVec3;
+    let dir = out_dir("vtk_scene");
+    let v = vec![
+        DVec3::ZERO,
+        DVec3::new(4.0, 0.0, 0.0),
+        DVec3::new(4.0, 3.0, 1.0),
+        DVec3::new(0.0, 3.0, 1.0),
+    ];
+    let t = vec![[0u32, 1, 2], [0, 2, 3]];
+    let g = vec![0u32, 1];
+    let mut sink = VtkSink::create(&dir, "may").unwrap();
+    let mesh = SceneMesh {
+        name: "bed",
+        vertices_m: &v,
+        triangles: &t,
+        groups: Some(&g),
+    };
+    sink.scene(&[mesh]).unwrap();
+    let vtp = std::fs::read_to_string(dir.join("may_bed.vtp")).unwrap();
+    let piece = &vtp[vtp.find("<Piece").unwrap()..];
+    let piece = &piece[..piece.find('>').unwrap()];
+    assert_eq!(attr(piece, "NumberOfPoints"), "4");
+    assert_eq!(attr(piece, "NumberOfPolys"), "2");
+    assert_eq!(array(&vtp, "group").1, vec![0.0, 1.0]);
+    assert_eq!(
+        array(&vtp, "connectivity").1,
+        vec![0.0, 1.0, 2.0, 0.0, 2.0, 3.0]
+    );
+    assert_eq!(array(&vtp, "offsets").1, vec![3.0, 6.0]);
+    // A triangle past the vertices, or groups that do not match, are refused.
+    let bad = [[0u32, 1, 4]];
+    let e = sink
+        .scene(&[SceneMesh {
+            triangles: &bad,
+            groups: None,
+            ..mesh
+        }])
+        .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("triangle 0 names a vertex past its 4"),
+        "{e}"
+    );
+    let e = sink
+        .scene(&[SceneMesh {
+            groups: Some(&g[..1]),
+            ..mesh
+        }])
+        .unwrap_err();
+    assert!(e.to_string().contains("1 groups for 2 triangles"), "{e}");
 }
