@@ -317,11 +317,13 @@ fn judge(l: &LoadedScenario, rec: &RunRecord, out: &Path) -> Result<(), Failure>
     } else if let Some((k, r)) = rec.relaxations.iter().enumerate().find(|(_, r)| !r.reached) {
         format!(
             "the relaxation after the interval ending at t = {} s stopped after {} steps at a \
-             mean unbalanced-force ratio of {:.2e} (target numerics.equilibrium_ratio = {:.0e}, \
-             budget numerics.max_relax_steps = {}); {failed} of {} intervals did not settle",
+             mean unbalanced-force ratio of {:.2e} with {} particles still moving (target \
+             numerics.equilibrium_ratio = {:.0e}, budget numerics.max_relax_steps = {}); \
+             {failed} of {} intervals did not settle",
             rec.times_s.get(k + 1).copied().unwrap_or(f64::NAN),
             r.steps,
             r.mean_ratio,
+            r.moving_particles,
             nu.equilibrium_ratio,
             nu.max_relax_steps,
             rec.relaxations.len()

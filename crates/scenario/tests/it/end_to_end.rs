@@ -127,17 +127,18 @@ fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
     assert_eq!(a.points, b.points);
 }
 
-/// The tiny basin with `physics.suction_stress`: it settles again with the suction of
-/// its initial water on its free surface, runs its rain, and says so in its record.
+/// The tiny basin with `physics.suction_stress` and a specific storage: it settles
+/// again with the suction of its initial water on its free surface, runs its rain,
+/// closes its water balance and says so in its record.
 #[test]
-fn the_tiny_basin_runs_with_suction_stress() {
+fn the_tiny_basin_runs_with_suction_stress_and_positive_pressure() {
     let text = std::fs::read_to_string(fixture("tiny/tiny.ron"))
         .unwrap()
         .replacen(
-            "physics: (seepage_force: true)",
-            "physics: (seepage_force: true, suction_stress: true)",
-            1,
-        );
+        "physics: (seepage_force: true)",
+        "physics: (seepage_force: true, suction_stress: true, specific_storage_per_m: Some(1e-4))",
+        1,
+    );
     let l = scenario::parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap();
     let mut phases = Vec::new();
     let rec = run(&l, &mut NoFrames, &mut |p| {
