@@ -155,6 +155,19 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
         nu.max_relax_steps
     );
     println!("model: {}", s.model.record_name());
+    let p = &s.physics;
+    println!(
+        "water on the soil: {}; {}",
+        if p.suction_stress {
+            "suction stress (Bishop's effective stress, χ = Se)"
+        } else {
+            "no suction stress (the paper's: μ(θ), weight and seepage force)"
+        },
+        match p.specific_storage_per_m {
+            Some(ss) => format!("positive pore pressure with specific storage {ss:e} /m"),
+            None => "no positive pore pressure (θ ≤ θs, the excess runs off)".to_string(),
+        }
+    );
     let o = s.outputs;
     let recordings: Vec<&str> = [(o.mcap, "MCAP recording"), (o.vtk, "VTK series")]
         .into_iter()

@@ -95,3 +95,19 @@ fn a_duration_of_more_intervals_than_a_run_can_take_exits_2_before_any_work() {
         assert!(err.contains("shorten duration_s"), "{err}");
     }
 }
+
+/// The storm scenario the README points to (`data/storm/`) is valid as committed, with
+/// its suction stress and positive pressure, and `check` says what it builds.
+#[test]
+fn check_passes_on_the_committed_storm_scenario() {
+    let file = repo_root().join("data/storm/storm.ron");
+    let (out, _) = assert_code(&raindem([Path::new("check"), &file]), 0);
+    for needle in [
+        "is valid",
+        "sensor    upper",
+        "coupling: 72 intervals of 3600 s",
+        "water on the soil: suction stress (Bishop's effective stress, χ = Se); positive pore pressure with specific storage 1e-4 /m",
+    ] {
+        assert!(out.contains(needle), "`{needle}` not in\n{out}");
+    }
+}
