@@ -85,7 +85,8 @@ fn wall(name: &str, corner: DVec3, e1: DVec3, e2: DVec3, friction: f64) -> TriMe
     TriMeshWall::quad(name, corner, e1, e2, mat).unwrap()
 }
 
-/// The lattice on its bed between its side walls, rotation locked, not yet relaxed.
+/// The lattice on its bed between its side walls, rotation locked, as built (before any
+/// relaxation).
 fn lattice() -> World {
     let b = BETA_DEG.to_radians();
     let params = IntegrationParameters {

@@ -16,7 +16,7 @@
 //!   that cell and takes the value τ_f(μ_true) inside it, so |μ_inv − μ_true| ≤ h —
 //!   a bound from monotonicity alone, not from a fitted tolerance;
 //! - a wet sample follows effective stress: with the suction stress σˢ of θ = 0.20 of
-//!   Table 1's reading B, the sample at σₙ = 50 kPa shears as the dry one at
+//!   Table 1's reading B (Lu & Likos's closed form), the sample at σₙ = 50 kPa shears as the dry one at
 //!   σₙ − σˢ, to the bit (a uniform suction in the closed box loads the skeleton
 //!   only), and its records report the total σₙ.
 
@@ -313,11 +313,13 @@ fn tests_run_at_once_are_the_tests_run_one_by_one() {
 #[test]
 fn a_wet_sample_shears_as_the_dry_one_at_its_effective_stress() {
     use rayon::prelude::*;
-    let soil = hydro::VanGenuchtenParams::table1(hydro::Table1Reading::B)
-        .build()
-        .unwrap();
-    // θ = 0.20 of reading B: a suction stress of about −31 kPa.
-    let suction = -hydro::suction_stress::suction_stress_pa(&soil, 0.20);
+    // θ = 0.20 of Table 1's reading B (θr 0.008, θs 0.4, α 1.76 /m, m 0.22,
+    // n = 1/(1 − m)), Lu & Likos's closed form for a van Genuchten soil:
+    // −σˢ = (γ_w Se/α)(Se^{−1/m} − 1)^{1/n}, about 33 kPa.
+    let (m, alpha) = (0.22f64, 1.76);
+    let n = 1.0 / (1.0 - m);
+    let se: f64 = (0.20 - 0.008) / (0.4 - 0.008);
+    let suction = 9800.0 * se / alpha * (se.powf(-1.0 / m) - 1.0).powf(1.0 / n);
     let sigma_n = STRESSES_PA[0];
     let runs: Vec<DirectShearResult> = [(suction, sigma_n), (0.0, sigma_n + suction)]
         .par_iter()
