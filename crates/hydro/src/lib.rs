@@ -13,8 +13,8 @@
 //!   [`implicit`] stepping;
 //! - [`hyetograph`], [`boundary`], [`mass_balance`]: rain, boundary faces, bookkeeping;
 //! - [`seepage`]: hydraulic gradient and seepage force (eqs. 7–8);
-//! - [`suction_stress`]: the suction stress σˢ = γ_w·Se·h and the push of positive pore
-//!   pressure, for a mechanics that carries effective stress;
+//! - [`suction_stress`]: the suction stress σˢ = γ_w·Se·h and the Bishop pressure field
+//!   with its gradient, for a mechanics that carries effective stress;
 //! - [`column`](mod@column): the 1-D column tool behind `examples/column.rs`.
 //!
 //! A coupling loop builds a [`HydroModel`] on the frozen contact network, calls

@@ -24,11 +24,17 @@
 //! pore-water force of hydro, buoyancy and seepage under the water table), and where the
 //! soil meets the air by the traction −σˢ that presses the free surface in
 //! (σ'·n = −σˢ n where σ·n = 0). Each particle i of the free surface (the rain's
-//! catchment: plan area A_i, ground gradient ∇z there) takes
+//! catchment: plan area A_i, ground gradient ∇z there, radius rᵢ, outward normal n̂)
+//! takes
 //!
 //! ```text
-//! F_i = −σˢ(θᵢ) · A_i · (∂z/∂x, ∂z/∂y, −1)      (N: −σˢ over its surface area, inward)
+//! F_i = −χu_w,s · A_i · (∂z/∂x, ∂z/∂y, −1)      (N: over its surface area, inward)
+//! χu_w,s = χu_w(θᵢ) + rᵢ n̂·∇(χu_w)ᵢ             (carried from the centre to the surface)
 //! ```
+//!
+//! with χu_w = γ_w·Se·h and its gradient those of the body force, so the traction and
+//! the body force are one discrete field (hydro's `bishop_pressure_field`; the
+//! saturated model, whose θ does not move, uses the suction stress of its θ alone).
 //!
 //! Over the bed and walls nothing is added: their contacts carry σ' by themselves. So
 //! drying confines the skeleton and raises every contact's Coulomb limit, wetting takes
@@ -36,10 +42,10 @@
 //! infinite-slope FS. A uniform suction in a closed box is the same skeleton at σₙ − σˢ
 //! (soil-calib's direct shear with `suction_stress_pa`).
 //!
-//! An adhesion at each contact carrying the same mean stress (a capillary-bridge
-//! picture) was measured and left: in the direct shear its pulls follow the contacts
-//! into the compression direction as the sample shears, and the sample kept 0.74 of
-//! the strength −σˢ·tan φ' the effective stress promises (50 kPa σₙ, 108 kPa suction).
+//! Why not an adhesion at each contact carrying the same mean stress (a capillary-bridge
+//! picture): in the direct shear its pulls follow the contacts into the compression
+//! direction as the sample shears, and a sample at σₙ = 50 kPa with 108 kPa of suction
+//! peaked at 0.74 of the strength the effective stress predicts (103 against 139 kPa).
 //!
 //! | model (Table 3)           | θ over the rain               | μ, m from θ | external force |
 //! |---------------------------|-------------------------------|-------------|----------------|
