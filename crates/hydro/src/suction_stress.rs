@@ -13,6 +13,7 @@
 //! (Se = 1) the same formula is Terzaghi's σ' = σ − u_w.
 //!
 //! - [`suction_stress_pa`]: σˢ of one water content, the suction part (0 for h ≥ 0);
+//!   [`suction_stresses_pa`] of many;
 //! - [`HydroModel::bishop_pressure_field`]: χ·u_w = γ_w·Se·h at every node, suction and
 //!   positive pressure alike, with its least-squares gradient (`seepage.rs`). A
 //!   mechanics whose contacts are the skeleton loads them with the body force
@@ -43,6 +44,11 @@ pub fn suction_stress_pa(soil: &VanGenuchten, theta: f64) -> f64 {
     } else {
         0.0
     }
+}
+
+/// σˢ of each water content of `theta` in `soil`, Pa ([`suction_stress_pa`]).
+pub fn suction_stresses_pa(soil: &VanGenuchten, theta: &[f64]) -> Vec<f64> {
+    theta.iter().map(|&t| suction_stress_pa(soil, t)).collect()
 }
 
 impl HydroModel {

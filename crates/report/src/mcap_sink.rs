@@ -247,10 +247,7 @@ pub fn scene_message(meshes: &[SceneMesh<'_>]) -> std::io::Result<serde_json::Va
             .map(|(group, points)| {
                 let [r, g, b, a] = group_colour(group);
                 json!({
-                    "pose": {
-                        "position": {"x": 0.0, "y": 0.0, "z": 0.0},
-                        "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
-                    },
+                    "pose": identity_pose(),
                     "points": points,
                     "color": {"r": r, "g": g, "b": b, "a": a},
                     "colors": [],
@@ -271,6 +268,14 @@ pub fn scene_message(meshes: &[SceneMesh<'_>]) -> std::io::Result<serde_json::Va
         }));
     }
     Ok(json!({"deletions": [], "entities": entities}))
+}
+
+/// The identity pose at the origin, as Foxglove's `foxglove.Pose` JSON.
+fn identity_pose() -> serde_json::Value {
+    json!({
+        "position": {"x": 0.0, "y": 0.0, "z": 0.0},
+        "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
+    })
 }
 
 /// Standard base64 (RFC 4648, with `=` padding).
@@ -429,10 +434,7 @@ impl McapSink {
         let msg = json!({
             "timestamp": {"sec": sec, "nsec": nsec},
             "frame_id": FRAME_ID,
-            "pose": {
-                "position": {"x": 0.0, "y": 0.0, "z": 0.0},
-                "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
-            },
+            "pose": identity_pose(),
             "point_stride": POINT_STRIDE,
             "fields": [
                 field("x", 0, FLOAT32),

@@ -43,6 +43,7 @@ use crate::world_build::{build, Built};
 use dem_core::{
     DVec3, EquilibriumJudge, MeanRatio, RelaxOutcome, RelaxPlan, UnbalancedForce, World,
 };
+use hydro::suction_stress::suction_stresses_pa;
 use hydro::{FluxLaw, HydroConfig, HydroModel, Hyetograph, Scheme, VanGenuchten};
 use soil_calib::{ClampRecord, FrictionLaw};
 use std::ops::ControlFlow;
@@ -411,14 +412,9 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         if s.physics.suction_stress {
             // The body stands with the suction of its initial water: its traction on the
             // settled free surface, relaxed on what is left of the budget.
-            let notes = self.assumptions.len();
-            let surface = self.free_surface()?;
-            self.assumptions.truncate(notes);
-            let field: Vec<f64> = self
-                .theta
-                .iter()
-                .map(|&t| hydro::suction_stress::suction_stress_pa(&self.soil, t))
-                .collect();
+            let (catchment, _) = self.catchment()?;
+            let surface = self.free_surface_of(&catchment);
+            let field = suction_stresses_pa(&self.soil, &self.theta);
             let traction = surface_traction_n(&surface, &field, None);
             self.built
                 .world
@@ -510,6 +506,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         self.assumptions.extend(model.assumption());
         let rec = self.new_record(settle, settle_s, &sensors);
         let radii = self.built.world.particles().radii().to_vec();
+        let settled_m = self.built.world.particles().positions().to_vec();
         let balance = WaterBalance {
             hydro: hydro.mass_balance(),
             storage_m3: hydro.storage_m3(),
@@ -536,9 +533,8 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             hydro_s: 0.0,
             mech_s: 0.0,
             balance,
-            settled_m: Vec::new(),
+            settled_m,
         };
-        rain.settled_m = rain.run.built.world.particles().positions().to_vec();
         let bed = &rain.run.built.terrain.bed;
         sink.scene(&[SceneMesh {
             name: "bed",
@@ -576,8 +572,17 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
     }
 
     /// The particles the rain falls on, each with its plan area, m²: by vertical rays
-    /// or by the paper's contact-count heuristic (`physics.rain_by_rays`).
+    /// or by the paper's contact-count heuristic (`physics.rain_by_rays`); the record's
+    /// note on it is added to the assumptions.
     fn rain_surface(&mut self) -> Result<Vec<(usize, f64)>, ScenarioError> {
+        let (surface, note) = self.catchment()?;
+        self.assumptions.push(note);
+        Ok(surface)
+    }
+
+    /// The rain's surface particles with their plan areas on the world now, and the
+    /// record's note on how they were picked.
+    fn catchment(&self) -> Result<(Vec<(usize, f64)>, String), ScenarioError> {
         let terrain_error = |source| ScenarioError::Terrain {
             file: self.l.file.clone(),
             source: Box::new(source),
@@ -592,16 +597,18 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 &RainParams::default(),
             )
             .map_err(terrain_error)?;
-            self.assumptions.push(format!(
+            let note = format!(
                 "rain: vertical rays on {:.3} m cells; {:.1} m² of the rained plan falls on bare bed or \
                  misses and leaves as surface water, not counted as rain on the body",
                 c.cell_m,
                 c.bare_area_m2() + c.missed_area_m2
-            ));
-            Ok(c.surface_particles()
+            );
+            let surface = c
+                .surface_particles()
                 .into_iter()
                 .map(|i| (i, c.area_m2[i]))
-                .collect())
+                .collect();
+            Ok((surface, note))
         } else {
             let flags = contact_count_surface(settled, radii, &ContactCountParams::default())
                 .map_err(terrain_error)?;
@@ -609,22 +616,16 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 .filter(|&i| flags[i])
                 .map(|i| (i, std::f64::consts::PI * radii[i] * radii[i]))
                 .collect();
-            self.assumptions.push(
-                "rain: the paper's contact-count heuristic picks the surface particles; each gets its plan \
-                 cross-section πr² of rain"
-                    .into(),
-            );
-            Ok(surface)
+            let note =
+                "rain: the paper's contact-count heuristic picks the surface particles; each gets \
+                 its plan cross-section πr² of rain"
+                    .to_string();
+            Ok((surface, note))
         }
     }
 
-    /// The free surface now: the rain's catchment particles with their free-surface
-    /// vectors on the ground mesh (`water_mechanics::free_surface_m2`).
-    fn free_surface(&mut self) -> Result<Vec<SurfaceParticle>, ScenarioError> {
-        let catchment = self.rain_surface()?;
-        Ok(self.free_surface_of(&catchment))
-    }
-
+    /// The free surface of the rain's `catchment` particles: their free-surface vectors
+    /// on the ground mesh (`water_mechanics::free_surface_m2`).
     fn free_surface_of(&self, catchment: &[(usize, f64)]) -> Vec<SurfaceParticle> {
         let p = self.built.world.particles();
         free_surface_m2(
@@ -954,10 +955,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
         let p = world.particles();
         let soil = &run.soil;
         let head: Vec<f64> = theta.iter().map(|&t| soil.head_m(t)).collect();
-        let suction: Vec<f64> = theta
-            .iter()
-            .map(|&t| hydro::suction_stress::suction_stress_pa(soil, t))
-            .collect();
+        let suction = suction_stresses_pa(soil, theta);
         let displacement: Vec<DVec3> = p
             .positions()
             .iter()

@@ -60,7 +60,7 @@ use crate::error::ScenarioError;
 use crate::record::MassBalanceRecord;
 use crate::schema::{ModelVariant, Scenario, SeepageDirectionSpec, SeepageForm};
 use dem_core::{DVec3, World};
-use hydro::suction_stress::suction_stress_pa;
+use hydro::suction_stress::suction_stresses_pa;
 use hydro::{HydroError, HydroModel, MassBalance, Scheme, SeepageDirection, VanGenuchten};
 use soil_calib::{ClampRecord, FrictionLaw};
 
@@ -579,10 +579,7 @@ impl<L: FrictionLaw, M: WaterMechanics<L>> WaterMechanics<L> for WithSuctionStre
             }
             Some(f)
         } else {
-            let field: Vec<f64> = theta
-                .iter()
-                .map(|&t| suction_stress_pa(&self.soil, t))
-                .collect();
+            let field = suction_stresses_pa(&self.soil, theta);
             Some(surface_traction_n(&self.surface, &field, None))
         }
     }

@@ -34,6 +34,14 @@ fn decode_base64(s: &str) -> Vec<u8> {
     out
 }
 
+/// Every message of an MCAP file's bytes, read with the mcap crate's reader.
+fn messages_of(bytes: &[u8]) -> Vec<mcap::Message<'_>> {
+    mcap::MessageStream::new(bytes)
+        .unwrap()
+        .collect::<Result<_, _>>()
+        .unwrap()
+}
+
 #[test]
 fn base64_matches_rfc_4648_vectors() {
     for (plain, enc) in [
@@ -71,10 +79,7 @@ fn mcap_reads_back_with_the_mcap_reader() {
     sink.finish().unwrap();
 
     let bytes = std::fs::read(&path).unwrap();
-    let messages: Vec<_> = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .collect::<Result<_, _>>()
-        .unwrap();
+    let messages = messages_of(&bytes);
     assert_eq!(messages.len(), 3);
     let m = &messages[2];
     assert_eq!(m.channel.topic, TOPIC);
@@ -187,10 +192,7 @@ fn the_bed_goes_into_the_mcap_as_a_scene_update_of_triangle_lists() {
     sink.frame(&particles().frame(0.0)).unwrap();
     sink.finish().unwrap();
     let bytes = std::fs::read(&path).unwrap();
-    let messages: Vec<_> = mcap::MessageStream::new(&bytes)
-        .unwrap()
-        .collect::<Result<_, _>>()
-        .unwrap();
+    let messages = messages_of(&bytes);
     let scene: Vec<_> = messages
         .iter()
         .filter(|m| m.channel.topic == SCENE_TOPIC)
