@@ -19,6 +19,7 @@ mod fos;
 mod gen_spheres;
 mod settle;
 mod speed_accuracy;
+mod strength;
 mod tidy;
 mod validate;
 
@@ -44,6 +45,7 @@ fn main() -> anyhow::Result<()> {
         "diag-settle" => diag::run(&args),
         "settle" => settle::run(&args),
         "fos" => fos::run(&args),
+        "strength" => strength::run(&args),
         other => anyhow::bail!("unknown task `{other}`; run `cargo xtask help`"),
     }
 }
@@ -63,6 +65,9 @@ fn print_help() {
          no comment names an issue, a session, a recent date or a promise\n  \
          calibrate    --lab FILE.csv [--out target/calibrate] [--particles 2000] [--grid μ,…]\n               \
          fits μ(w) on the DEM direct shear test; writes the law (RON) and a chart (SVG)\n  \
+         strength     [--particles 400] [--radii 0.25,0.40] [--stresses 50,100,200] [--seeds 1,2,3]\n               \
+         [--mu M --bond-kpa B | --target-c-kpa C --target-phi-deg P] [--out FILE.json]\n               \
+         c′ (kPa) and φ′ of μ and a contact bond strength, or the μ and bond of a c′ and φ′\n  \
          validate-nanping [--quick] [--fos] [--out target/nanping]\n               \
          both events, three models; summary.json, report.md, charts, recordings\n  \
          run-scenario FILE.ron [--quick] [--out FILE.json]\n               \

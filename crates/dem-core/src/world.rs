@@ -350,6 +350,17 @@ impl World {
         Ok(())
     }
 
+    /// Sets the contact bonds' strengths from the next step on: bonds already made
+    /// keep their flag and take the new strengths (a virtual test that shears one
+    /// prepared sample at several bond strengths). The model's checks apply: the
+    /// Hertz–Mindlin law refuses any strength, a negative or non-finite one is refused.
+    pub fn set_bond_strength(&mut self, bond: crate::BondStrength) -> Result<(), DemError> {
+        let model = ContactModel { bond, ..self.model };
+        model.validate()?;
+        self.model = model;
+        Ok(())
+    }
+
     /// Whether bonding is on.
     pub fn bonding(&self) -> bool {
         self.bonding

@@ -147,8 +147,8 @@ use crate::inversion::ShearStrengthOracle;
 use crate::mohr_coulomb::{fit_mohr_coulomb, MohrCoulombError, MohrCoulombFit};
 use crate::sample_packing::{loose_fcc_packing, plan_side_m, LATTICE_GAP};
 use dem_core::{
-    ContactModel, DVec3, DemError, IntegrationParameters, ParticleSpec, StepError, TriMeshWall,
-    WallId, WallMaterial, World,
+    BondStrength, ContactModel, DVec3, DemError, IntegrationParameters, ParticleSpec, StepError,
+    TriMeshWall, WallId, WallMaterial, World,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -444,6 +444,16 @@ pub struct DirectShearResult {
     pub normal_stress_error_max_rel: f64,
     /// Mean (σ_window − σ_target) / σ_target over the shearing phase.
     pub normal_stress_error_mean_rel: f64,
+    /// Strength of the contact bonds made before shearing (tensile = shear, on the
+    /// bond area π·min(rᵢ, rⱼ)²), Pa; 0: none.
+    #[serde(default)]
+    pub bond_strength_pa: f64,
+    /// Bonds made in the consolidated sample before shearing.
+    #[serde(default)]
+    pub bonds_made: usize,
+    /// Bonds left intact at the end of the shear.
+    #[serde(default)]
+    pub bonds_left: usize,
     /// Wall time of the shearing, s.
     pub seconds: f64,
 }
@@ -683,6 +693,18 @@ impl DirectShearSettings {
             friction,
             normal_damping_ratio: self.contact_damping_ratio,
         }
+    }
+}
+
+fn check_bond_strength(bond_strength_pa: f64) -> Result<(), DirectShearError> {
+    if bond_strength_pa.is_finite() && bond_strength_pa >= 0.0 {
+        Ok(())
+    } else {
+        Err(DirectShearError::Invalid {
+            field: "bond_strength_pa",
+            value: bond_strength_pa.to_string(),
+            problem: "a contact bond strength is a finite stress ≥ 0 Pa (0: no bonds)".into(),
+        })
     }
 }
 
@@ -966,7 +988,21 @@ impl PreparedSample {
     /// Shears a copy of the sample with every particle's friction set to
     /// `particle_friction`, holding the normal stress with the servo.
     pub fn shear(&self, particle_friction: f64) -> Result<DirectShearResult, DirectShearError> {
+        self.shear_bonded(particle_friction, 0.0)
+    }
+
+    /// Shears a copy of the sample as [`PreparedSample::shear`], with every touching
+    /// pair of particles first bonded by a contact bond of tensile and shear strength
+    /// `bond_strength_pa` (Pa, ≥ 0; 0: no bonds), as the slope's body is bonded where
+    /// it settled (dem-core's linear contact bond; no bonds to the box). Bonds only
+    /// break while shearing.
+    pub fn shear_bonded(
+        &self,
+        particle_friction: f64,
+        bond_strength_pa: f64,
+    ) -> Result<DirectShearResult, DirectShearError> {
         check_friction(particle_friction)?;
+        check_bond_strength(bond_strength_pa)?;
         let s = &self.settings;
         let sigma_t = self.normal_stress_pa;
         // The skeleton's stress: what the servo holds and what sets the rate.
@@ -991,6 +1027,15 @@ impl PreparedSample {
         let t0 = Instant::now();
         let mut world = self.world.clone();
         world.frictions_mut().fill(particle_friction);
+        let bonded = bond_strength_pa > 0.0;
+        if bonded {
+            world.set_bond_strength(BondStrength {
+                tensile_pa: bond_strength_pa,
+                shear_pa: bond_strength_pa,
+                to_walls: false,
+            })?;
+            world.set_bonding(true)?;
+        }
         let dt = world.time_step();
         let area = g.length_m * g.width_m;
         let mut servo = Servo {
@@ -1009,6 +1054,7 @@ impl PreparedSample {
         let mut curve = Vec::with_capacity(s.records + 1);
         let (mut sum_lo, mut sum_up, mut sum_sigma, mut n) = (0.0, 0.0, 0.0, 0u64);
         let (mut k, mut end) = (0u64, aim);
+        let mut bonds_made = 0;
         let peak = loop {
             while k < end {
                 world.step().map_err(|error| DirectShearError::Step {
@@ -1016,6 +1062,11 @@ impl PreparedSample {
                     error,
                 })?;
                 k += 1;
+                if k == 1 && bonded {
+                    // The first step bonded every touching pair; from here they break.
+                    world.set_bonding(false)?;
+                    bonds_made = world.bond_count();
+                }
                 sum_sigma += servo.update(&mut world, self.platen)?;
                 sum_lo += -world.wall(self.lower).force().x / area;
                 sum_up += world.wall(self.upper).force().x / area;
@@ -1061,6 +1112,9 @@ impl PreparedSample {
             peak_status: peak.status,
             normal_stress_error_max_rel: errs.iter().fold(0.0, |a: f64, e| a.max(e.abs())),
             normal_stress_error_mean_rel: errs.iter().sum::<f64>() / errs.len() as f64,
+            bond_strength_pa,
+            bonds_made,
+            bonds_left: world.bond_count(),
             curve,
             seconds: t0.elapsed().as_secs_f64(),
         })

@@ -20,7 +20,10 @@
 //! 7. [`direct_shear`] — the virtual direct shear test on dem-core: split box, servo
 //!    platen, peak and residual, [`DirectShearOracle`] (the [`ShearStrengthOracle`] the
 //!    calibration runs on); its sample comes from [`sample_packing`].
-//! 8. [`chart_svg`] — a minimal hand-made SVG of a [`FitChart`].
+//! 8. [`strength_envelope`] — c′ (kPa) and φ′ of the micro-parameters μ and contact bond
+//!    strength σ_b over several packings ([`StrengthSamples`]), and the (μ, σ_b) that
+//!    give a stated c′ and φ′ ([`calibrate_strength`]).
+//! 9. [`chart_svg`] — a minimal hand-made SVG of a [`FitChart`].
 //!
 //! ## How the DEM half plugs in
 //!
@@ -68,6 +71,7 @@ pub mod lab_table;
 pub mod mohr_coulomb;
 pub mod polyfit;
 pub mod sample_packing;
+pub mod strength_envelope;
 pub mod tabulated_oracle;
 
 pub use chart_svg::fit_chart_svg;
@@ -92,4 +96,9 @@ pub use inversion::{
 pub use lab_table::{LabGroup, LabTable, LabTableError, LabTest};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulombError, MohrCoulombFit};
 pub use polyfit::{polyfit, PolyFit, PolyFitError};
+pub use strength_envelope::{
+    calibrate_strength, DirectShearSummary, MicroParameters, StrengthCalibration,
+    StrengthCalibrationError, StrengthCalibrationSettings, StrengthEnvelope, StrengthSamples,
+    StrengthTarget,
+};
 pub use tabulated_oracle::TabulatedOracle;

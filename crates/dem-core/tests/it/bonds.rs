@@ -335,3 +335,31 @@ fn a_bonded_cantilever_breaks_in_bending_at_sigma_t_pi_r3_over_4() {
     }
     panic!("the bond never broke");
 }
+
+#[test]
+fn a_bond_takes_a_strength_set_after_it_was_made() {
+    let weak = BondStrength {
+        tensile_pa: stress_for(0.5 * STRENGTH_N),
+        shear_pa: stress_for(10.0 * STRENGTH_N),
+        to_walls: false,
+    };
+    let mut w = bonded_pair(weak);
+    w.set_bond_strength(BondStrength {
+        tensile_pa: stress_for(STRENGTH_N),
+        ..weak
+    })
+    .unwrap();
+    let f = breaking_force(&mut w, DVec3::X);
+    assert!(
+        (f - STRENGTH_N).abs() < 0.01 * STRENGTH_N,
+        "broke at {f} N, strength {STRENGTH_N} N after the change"
+    );
+    let bad = w.set_bond_strength(BondStrength {
+        tensile_pa: -1.0,
+        ..weak
+    });
+    assert!(
+        format!("{}", bad.unwrap_err()).contains("bond.tensile_pa"),
+        "a negative strength names its field"
+    );
+}
