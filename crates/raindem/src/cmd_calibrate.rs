@@ -6,6 +6,8 @@
 //! 2. run the virtual direct shear test at every μ of the grid and every normal stress
 //!    of the table, invert every lab test for μ and fit μ(w) — all of it
 //!    [`soil_calib::calibrate_on_dem`], which `cargo xtask calibrate` calls too;
+//! 3. print the lab's own c′ (kPa) and φ′ at each water content (Mohr–Coulomb through
+//!    its tests);
 //! 4. write `friction_law.ron` (paste it into a scenario's `friction_law:`),
 //!    `friction_fit.svg` (the chart) and `calibration.json` (the DEM table, every
 //!    inversion and every shear run).
@@ -15,8 +17,8 @@ use crate::failure::Failure;
 use crate::progress::human_duration;
 use crate::shown;
 use soil_calib::{
-    calibrate_on_dem, fit_chart_svg, lab_stresses_pa, CalibrationError, DemCalibrationError,
-    DirectShearSettings, LabTable, DEFAULT_MU_GRID,
+    calibrate_on_dem, fit_chart_svg, fit_mohr_coulomb, lab_stresses_pa, CalibrationError,
+    DemCalibrationError, DirectShearSettings, LabTable, DEFAULT_MU_GRID,
 };
 use std::path::{Path, PathBuf};
 
@@ -114,6 +116,23 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
     }
     let out = a.out.clone().unwrap_or_else(|| default_out(&a.lab));
     crate::create_out_dir(&out)?;
+    // The lab's own Mohr–Coulomb strength per water content, c′ in kPa, as a report
+    // states it; the DEM's is in calibration.json (`dem_envelopes`).
+    for g in &groups {
+        let s: Vec<f64> = g.tests.iter().map(|t| t.normal_stress_pa).collect();
+        let t: Vec<f64> = g.tests.iter().map(|t| t.shear_strength_pa).collect();
+        match fit_mohr_coulomb(&s, &t) {
+            Ok(f) => println!(
+                "lab, w = {:>5} %: c′ = {:.2} kPa, φ′ = {:.2}° (R² = {:.4}, {} tests)",
+                g.water_content_pct,
+                f.c_pa / 1e3,
+                f.phi_deg,
+                f.r_squared,
+                g.tests.len()
+            ),
+            Err(e) => println!("lab, w = {:>5} %: no envelope ({e})", g.water_content_pct),
+        }
+    }
 
     let stresses = lab_stresses_pa(&table);
     let total = grid.len() * stresses.len();

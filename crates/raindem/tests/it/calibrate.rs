@@ -23,6 +23,12 @@ fn calibrate_fits_a_law_that_reads_back() {
         0,
     );
     assert!(out.contains("6 DEM runs"), "{out}");
+    // The example's rows are τ = 1 kPa + σ·μ(w) of eq. 10: its own envelope has
+    // c′ = 1 kPa and tan φ′ = μ(w) at every water content (μ(10) = 0.5456: 28.62°).
+    assert!(
+        out.contains("lab, w =    10 %: c′ = 1.00 kPa, φ′ = 28.62°"),
+        "{out}"
+    );
     let ron = std::fs::read_to_string(out_dir.join("friction_law.ron")).unwrap();
     let law = soil_calib::FrictionLawSpec::load_ron_str(&ron, "friction_law.ron").unwrap();
     assert!(
