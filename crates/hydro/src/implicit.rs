@@ -29,12 +29,20 @@
 //! and is held at θs in the next linear solve, as a Dirichlet node at h = 0, so that it
 //! neither pulls its neighbours nor flips in and out of saturation between iterates; it is
 //! released as soon as its residual asks for less water. A node at θr asking for less
-//! water is likewise converged (the outflow limiter catches the deficit). When the
-//! residual grows between iterates the update is under-relaxed by halves (down to 1/16) and
-//! relaxed back as it falls again, but within a step never above a relaxation at which
-//! it grew: going back to it repeats the overshoot, a cycle of two iterates that no
-//! step length ends (seen at the onset of ponding on a fine soil, n = 1.1).
-//! Convergence is `maxᵢ |Rᵢ|/Vᵢ ≤ tolerance_theta`.
+//! water is likewise converged (the outflow limiter catches the deficit).
+//!
+//! Globalisation by backtracking: each Picard direction δθ is first taken in full; an
+//! iterate whose residual `maxᵢ |Rᵢ|/Vᵢ` is not below the last accepted one's is replaced
+//! by θᵏ + λ·δθ with λ halved (down to [`MIN_RELAXATION`]) before a new direction is
+//! solved for. The residual therefore falls at every accepted iterate, so the iteration
+//! cannot cycle, and a direction that is good in full is not held back by an earlier
+//! overshoot. Both failure modes were seen at the onset of ponding on a fine soil
+//! (n = 1.1), where a node below the saturating top one sits at the switch Se =
+//! [`SWITCH_SE`] between the head and the water-content update: a relaxation that went
+//! back to the full step after every decrease cycled between two iterates, and one capped
+//! at the smallest fraction that had once helped (1/8) converged by a factor 7/8 per
+//! iteration, too slowly for the iteration limit, until the step could not be halved any
+//! more. Convergence is `maxᵢ |Rᵢ|/Vᵢ ≤ tolerance_theta`.
 //!
 //! Exact conservation: once converged, the step is *applied* in flux form with the fluxes
 //! evaluated at θ* (`θⁿ⁺¹ = θⁿ + Δt·net(θ*)/V`, the same conservative update as the explicit
@@ -59,6 +67,9 @@ use crate::model::{AdvanceReport, HydroModel};
 /// overshoots or stalls.
 pub const SWITCH_SE: f64 = 0.95;
 
+/// The smallest fraction of a Picard direction the backtracking tries.
+pub const MIN_RELAXATION: f64 = 1.0 / 16.0;
+
 /// A step that converged in at most this many Picard iterations lets the next one grow.
 pub const GROW_BELOW_ITERATIONS: usize = 8;
 
@@ -78,10 +89,15 @@ impl HydroModel {
         let mut pinned = vec![false; n];
         let mut worst = f64::INFINITY;
         let mut previous = f64::INFINITY;
+        // The last Picard direction, from `base`, and the fraction of it taken.
+        let mut base = theta_n.clone();
+        let mut dtheta = vec![0.0; n];
+        let mut last_dtheta = vec![0.0; n];
+        let mut have_last = false;
+        // Aitken's factor for the next direction, and the fraction of this one taken.
+        let mut omega = 1.0f64;
         let mut relax = 1.0f64;
-        // The largest relaxation allowed for the rest of the step: once the residual
-        // grew at some relaxation, going back to it only repeats the overshoot.
-        let mut relax_cap = 1.0f64;
+        let richards = matches!(self.config.flux_law, FluxLaw::Richards { .. });
         for it in 0..settings.max_iterations {
             self.evaluate(&iterate);
             worst = 0.0;
@@ -104,13 +120,16 @@ impl HydroModel {
                 self.apply(dt_s);
                 return Ok(it + 1);
             }
-            // Frozen-K Picard can cycle near saturation (K and the complementarity at θs
-            // switch between iterates): halve the update whenever the residual grows.
-            if worst > previous {
-                relax = (0.5 * relax).max(1.0 / 16.0);
-                relax_cap = relax;
-            } else if worst < 0.9 * previous {
-                relax = (2.0 * relax).min(relax_cap);
+            // Backtracking: a step along the last direction that did not lower the
+            // residual is halved (down to MIN_RELAXATION) before a new direction is
+            // solved for, so the residual falls at every accepted iterate and no cycle of
+            // iterates can form; each new direction is tried in full first.
+            if worst >= previous && relax > MIN_RELAXATION {
+                relax *= 0.5;
+                for i in 0..n {
+                    iterate[i] = self.clamped(i, base[i] + relax * dtheta[i], base[i]);
+                }
+                continue;
             }
             previous = worst;
             let solve_started = std::time::Instant::now();
@@ -134,10 +153,11 @@ impl HydroModel {
                 4 * n + 100,
             );
             self.timers.linear_solve_s += solve_started.elapsed().as_secs_f64();
-            let richards = matches!(self.config.flux_law, FluxLaw::Richards { .. });
+            base.copy_from_slice(&iterate);
+            std::mem::swap(&mut dtheta, &mut last_dtheta);
             for i in 0..n {
                 let soil = self.soil(i);
-                let dtheta = if richards {
+                dtheta[i] = if richards {
                     let nh = &self.scratch.node[i];
                     if soil.effective_saturation(iterate[i]) >= SWITCH_SE {
                         // Near saturation θ is the better primary variable: the linear step
@@ -149,12 +169,17 @@ impl HydroModel {
                 } else {
                     x[i]
                 };
-                let t = iterate[i] + relax * dtheta;
-                iterate[i] = if t.is_finite() {
-                    t.clamp(self.geo.theta_r[i], self.theta_cap[i])
-                } else {
-                    iterate[i]
-                };
+                if !dtheta[i].is_finite() {
+                    dtheta[i] = 0.0;
+                }
+            }
+            if have_last {
+                omega = aitken_factor(relax, &last_dtheta, &dtheta);
+            }
+            have_last = true;
+            relax = omega;
+            for i in 0..n {
+                iterate[i] = self.clamped(i, base[i] + relax * dtheta[i], base[i]);
             }
         }
         Err(HydroError::ImplicitNotConverged {
@@ -162,6 +187,15 @@ impl HydroModel {
             dt_s,
             residual: worst,
         })
+    }
+
+    /// `t` clamped to node i's range [θr, cap], or `fallback` when it is not finite.
+    fn clamped(&self, i: usize, t: f64, fallback: f64) -> f64 {
+        if t.is_finite() {
+            t.clamp(self.geo.theta_r[i], self.theta_cap[i])
+        } else {
+            fallback
+        }
     }
 
     /// Diagonal and edge coefficients of the Picard system at the last evaluation.
@@ -259,6 +293,32 @@ impl HydroModel {
     }
 }
 
+/// Aitken's dynamic relaxation factor (Irons & Tuck 1969, in the vector form of Küttler &
+/// Wall 2008) for the next Picard increment `d1` after `d0` taken with factor `omega`:
+///
+/// ```text
+/// ω₁ = −ω₀ · ⟨d₀, d₁ − d₀⟩ / ‖d₁ − d₀‖²
+/// ```
+///
+/// For a fixed-point iteration that converges linearly with factor ρ (d₁ ≈ ρ·d₀) this is
+/// 1/(1 − ρ): about ½ for the alternating overshoot ρ → −1 of a frozen-conductivity
+/// iteration near saturation, where a full step barely converges. Kept in
+/// [[`MIN_RELAXATION`], 1].
+pub(crate) fn aitken_factor(omega: f64, d0: &[f64], d1: &[f64]) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for (a, b) in d0.iter().zip(d1) {
+        let diff = b - a;
+        num += a * diff;
+        den += diff * diff;
+    }
+    let w = -omega * num / den;
+    if w.is_finite() {
+        w.clamp(MIN_RELAXATION, 1.0)
+    } else {
+        omega
+    }
+}
+
 /// Jacobi-preconditioned conjugate gradients for `A x = b` with
 /// `(A x)ᵢ = diagᵢ xᵢ + Σ_e coef_e (xᵢ − x_other)` (symmetric positive definite when
 /// diag > 0). Sequential; returns the iterations used.
@@ -337,6 +397,26 @@ pub(crate) fn pcg(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn aitken_gives_one_over_one_minus_the_contraction() {
+        let d0 = [1.0, -2.0, 0.5];
+        for (rho, want) in [
+            (-1.0, 0.5),
+            (-0.94, 1.0 / 1.94),
+            (-0.5, 1.0 / 1.5),
+            (0.5, 1.0),
+        ] {
+            let d1: Vec<f64> = d0.iter().map(|d| rho * d).collect();
+            let w = aitken_factor(1.0, &d0, &d1);
+            assert!((w - want).abs() < 1e-12, "ρ = {rho}: ω = {w}, want {want}");
+        }
+        // Taken at half, an alternating iteration asks for half of that.
+        let d1: Vec<f64> = d0.iter().map(|d| -0.5 * d).collect();
+        assert!((aitken_factor(0.5, &d0, &d1) - 0.5 / 1.5).abs() < 1e-12);
+        // No change between increments: the factor stays.
+        assert_eq!(aitken_factor(0.25, &d0, &d0), 0.25);
+    }
 
     #[test]
     fn pcg_solves_a_small_laplacian() {

@@ -216,31 +216,47 @@ fn a_saturating_column_takes_large_implicit_steps_too() {
     assert!(rep.steps < 200, "{rep:?}");
 }
 
+/// A 0.4 m column of the Table 1 soil made fine-textured (n = 1.1) from θ = 0.2 under
+/// rain ten times its Ks, draining freely, at `spacing_m`, run to `until_s`.
+fn fine_column(spacing_m: f64, until_s: f64) -> hydro::column::ColumnOutput {
+    let text = format!(
+        "(soil: (theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n: 1.1, m: None, \
+         ks_m_per_s: 2.46e-6), length_m: 0.4, spacing_m: {spacing_m}, initial: Theta(0.2), \
+         top: Flux([(0.0, 2.46e-5)]), bottom: FreeDrainage, output_times_s: [{until_s}])"
+    );
+    hydro::column::ColumnConfig::parse(&text, "fine.ron")
+        .unwrap()
+        .run()
+        .unwrap()
+}
+
 #[test]
 fn the_implicit_scheme_converges_through_the_onset_of_ponding_on_a_fine_soil() {
-    // A 0.4 m column of the Table 1 soil made fine-textured (n = 1.1) under rain ten
-    // times its Ks: ponding starts at about 330 s, where the wetting front sits between
-    // the top node (almost saturated) and the one below it (h ≈ −0.9 m). There the
+    // At 2 cm ponding starts at about 330 s, where the wetting front sits between the
+    // top node (almost saturated) and the one below it (h ≈ −0.9 m). There the
     // frozen-conductivity Picard iteration overshoots at full step and converges at half
     // of it; a relaxation that went back to the full step after every decrease cycled
     // between the two until the step could not be halved any more (it stopped at
     // t = 323 s).
-    let text = r#"(
-        soil: (theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n: 1.1, m: None, ks_m_per_s: 2.46e-6),
-        length_m: 0.4,
-        spacing_m: 0.02,
-        initial: Theta(0.2),
-        top: Flux([(0.0, 2.46e-5)]),
-        bottom: FreeDrainage,
-        output_times_s: [400.0],
-    )"#;
-    let out = hydro::column::ColumnConfig::parse(text, "fine.ron")
-        .unwrap()
-        .run()
-        .unwrap();
+    let out = fine_column(0.02, 400.0);
     let mb = out.mass_balance;
     let ponding = out.first_runoff_s.expect("the rain ponds");
     assert!(ponding > 300.0 && ponding < 400.0, "{ponding}");
     assert!(mb.runoff_m3 > 0.0);
+    assert!(mb.relative_residual().abs() < 1e-12, "{mb}");
+}
+
+#[test]
+fn the_implicit_scheme_converges_on_the_fine_soil_at_the_finer_spacing() {
+    // At 1 cm ponding starts at about 184 s, where the node below the saturating top
+    // one sits at Se ≈ 0.95 and the frozen-conductivity iteration overshoots back and
+    // forth (increments alternating with a factor ≈ −0.94). With a relaxation capped at
+    // the smallest fraction that had once helped (1/8) it converged by 7/8 per
+    // iteration, too slowly for the 40 allowed, and the run stopped at t = 184.03 s with
+    // the minimum step; Aitken's factor (≈ ½ here) converges it.
+    let out = fine_column(0.01, 600.0);
+    let mb = out.mass_balance;
+    let ponding = out.first_runoff_s.expect("the rain ponds");
+    assert!(ponding > 150.0 && ponding < 250.0, "{ponding}");
     assert!(mb.relative_residual().abs() < 1e-12, "{mb}");
 }
