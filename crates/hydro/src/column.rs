@@ -21,7 +21,9 @@
 //! )
 //! ```
 //!
-//! Optional extra fields: `conductivity_mean` (`Arithmetic`, default, `Harmonic`,
+//! The soil may add `air_entry_m: Some(-0.02)` (the air-entry head of Vogel et al. 2001,
+//! `van_genuchten.rs`), which fine soils (n < 2) need for an answer that converges with
+//! the spacing under ponding. Optional extra fields: `conductivity_mean` (`Arithmetic`, default, `Harmonic`,
 //! `Geometric`, `Upstream`), `max_dt_s` (largest implicit step, default 3600 s),
 //! `specific_storage_per_m` (Ss, 1/m: the soil holds positive pressure, so water over
 //! an impermeable bottom builds a water table and the CSV's `h_m` is positive below it;

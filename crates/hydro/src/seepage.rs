@@ -198,6 +198,7 @@ mod tests {
             n: 2.0,
             m: None,
             ks_m_per_s: 1e-5,
+            air_entry_m: None,
         }
         .build()
         .unwrap()

@@ -81,6 +81,7 @@ mod tests {
             n: 2.5,
             m: None,
             ks_m_per_s: 1e-5,
+            air_entry_m: None,
         }
         .build()
         .unwrap()
@@ -112,12 +113,8 @@ mod tests {
         assert_eq!(suction_stress_pa(&soil, 0.05), 0.0);
         assert_eq!(suction_stress_pa(&soil, 0.0), 0.0);
         let clay = VanGenuchtenParams {
-            theta_r: 0.008,
-            theta_s: 0.4,
-            alpha_per_m: 1.76,
             n: 1.1,
-            m: None,
-            ks_m_per_s: 2.46e-6,
+            ..VanGenuchtenParams::table1(crate::Table1Reading::A)
         }
         .build()
         .unwrap();

@@ -26,6 +26,22 @@
 //! the paper); D is still K·dh/dθ so that the `paper` and `richards` flux laws describe the
 //! same soil.
 //!
+//! # Air entry (Vogel, van Genuchten & Císlerová 2001; Ippisch, Vogel & Bastian 2006)
+//!
+//! For n < 2 the plain Mualem K has an infinite slope at saturation (for n = 1.1,
+//! K(Se = 1 − 10⁻⁶) ≈ 0.42 Ks), so the thickness of a node sets when it saturates and a
+//! numerical solution under ponding does not converge with the grid. With an air-entry
+//! head h_s < 0 ([`VanGenuchtenParams::air_entry_m`]) the curve is cut at h_s and
+//! rescaled:
+//!
+//! ```text
+//! S_c = [1 + (α|h_s|)ⁿ]^(−m),   S = S_c·Se = [1 + (α|h|)ⁿ]^(−m)    (h < h_s),   Se = 1 (h ≥ h_s)
+//! K(Se) = Ks · Se^½ · [(1 − (1 − S^(1/m))^m) / (1 − (1 − S_c^(1/m))^m)]²
+//! ```
+//!
+//! so K reaches Ks at Se = 1 with a finite slope; without h_s, S_c = 1 and this is the
+//! plain model. Everything below (regularisation, derivatives) applies to either.
+//!
 //! # Table 1 of the paper
 //!
 //! Table 1 prints "α, m, n = 1.76, 4.53, 0.22", unusable as printed (m must lie in (0, 1)).
@@ -98,6 +114,12 @@ pub struct VanGenuchtenParams {
     pub m: Option<f64>,
     /// Saturated hydraulic conductivity Ks, m/s, > 0.
     pub ks_m_per_s: f64,
+    /// Air-entry head h_s, m (< 0), of the modified model of Vogel et al. (2001): the
+    /// soil is saturated for h ≥ h_s and K has a finite slope at saturation (module doc).
+    /// `None` (the default): the plain model, h_s = 0. HYDRUS uses −0.02 m for n < 1.3;
+    /// give it for fine soils, whose plain Mualem K is steeper than any grid at Se = 1.
+    #[serde(default)]
+    pub air_entry_m: Option<f64>,
 }
 
 impl VanGenuchtenParams {
@@ -115,6 +137,7 @@ impl VanGenuchtenParams {
             n,
             m,
             ks_m_per_s: 2.46e-6,
+            air_entry_m: None,
         }
     }
 
@@ -128,6 +151,7 @@ impl VanGenuchtenParams {
             n: 0.22,
             m: Some(4.53),
             ks_m_per_s: 2.46e-6,
+            air_entry_m: None,
         }
     }
 
@@ -161,6 +185,13 @@ pub struct VanGenuchten {
     mualem_constraint: bool,
     /// Specific storage Ss, 1/m, above θs; 0 when the soil holds no positive pressure.
     specific_storage_per_m: f64,
+    /// S_c = [1 + (α|h_s|)ⁿ]^(−m), the plain curve's saturation at the air-entry head
+    /// (1 without one): the curve's S is S_c·Se.
+    s_c: f64,
+    /// 1 / [1 − (1 − S_c^(1/m))^m]², the normalisation of K (1 without air entry).
+    k_norm: f64,
+    /// The air-entry head h_s, m (0 without one).
+    air_entry_m: f64,
     /// 1/m, 1/n, 1/(θs − θr), 1/α (m) and 1/(α n m (θs − θr)) (m), precomputed.
     inv_m: f64,
     inv_n: f64,
@@ -272,7 +303,26 @@ impl VanGenuchten {
                  A (n = 4.53) or B (n = 1.282)",
             ));
         }
+        let air_entry_m = match p.air_entry_m {
+            None => 0.0,
+            Some(h) => {
+                if !(h.is_finite() && h < 0.0) {
+                    return Err(invalid(
+                        "air_entry_m",
+                        h,
+                        "the air-entry head is a finite negative pressure head in m (HYDRUS \
+                         uses -0.02 for fine soils); leave it out for the plain model",
+                    ));
+                }
+                h
+            }
+        };
+        let s_c = (1.0 + (p.alpha_per_m * -air_entry_m).powf(p.n)).powf(-m);
+        let k_root = 1.0 - (1.0 - s_c.powf(1.0 / m)).powf(m);
         let mut soil = Self {
+            s_c,
+            k_norm: 1.0 / (k_root * k_root),
+            air_entry_m,
             theta_r: p.theta_r,
             theta_s: p.theta_s,
             alpha_per_m: p.alpha_per_m,
@@ -372,18 +422,18 @@ impl VanGenuchten {
 
     fn set_saturated_segment(&mut self) {
         let s0 = self.se_max;
-        let y = s0.powf(1.0 / self.m);
+        let y = (s0 * self.s_c).powf(1.0 / self.m);
         let x = 1.0 / y;
         let p = (x - 1.0).powf(1.0 / self.n);
         self.h_at_se_max_m = -p / self.alpha_per_m;
-        // dh/dSe of the raw curve at se_max (> 0).
+        // dh/dSe of the raw curve at se_max (> 0; S_c·dh/dS = dh/dS·S/Se).
         self.dh_dse_at_se_max_m = x * p / ((x - 1.0) * self.alpha_per_m * self.n * self.m * s0);
         let w = 1.0 - s0;
         // h(s0 + t) = h0 + h0'·t + c·t², h(1) = 0. c > 0 because the raw curve's chord to
         // (1, 0) is steeper than its tangent; then dh/dSe = h0' + 2ct > 0 on the segment.
         self.seg_c_m = ((-self.h_at_se_max_m - self.dh_dse_at_se_max_m * w) / (w * w)).max(0.0);
         let f = 1.0 - (1.0 - y).powf(self.m);
-        self.k_at_se_max_m_per_s = self.ks_m_per_s * s0.sqrt() * f * f;
+        self.k_at_se_max_m_per_s = self.ks_m_per_s * s0.sqrt() * f * f * self.k_norm;
     }
 
     /// h on the saturated segment at t = Se − se_max, m.
@@ -393,7 +443,7 @@ impl VanGenuchten {
     }
 
     fn se_of_suction(&self, suction_m: f64) -> f64 {
-        (1.0 + (self.alpha_per_m * suction_m).powf(self.n)).powf(-self.m)
+        ((1.0 + (self.alpha_per_m * suction_m).powf(self.n)).powf(-self.m) / self.s_c).min(1.0)
     }
 
     /// Residual water content θr.
@@ -431,6 +481,10 @@ impl VanGenuchten {
     /// Se at the suction cap.
     pub fn se_min(&self) -> f64 {
         self.se_min
+    }
+    /// The air-entry head h_s, m, of the modified model; `None` for the plain one.
+    pub fn air_entry_m(&self) -> Option<f64> {
+        (self.air_entry_m < 0.0).then_some(self.air_entry_m)
     }
 
     /// Effective saturation of θ, clamped to [0, 1].
@@ -477,7 +531,7 @@ impl VanGenuchten {
             return self.segment_head_m(se - self.se_max);
         }
         // The same operations as `hydraulics`, so both give bitwise the same head.
-        let x = 1.0 / se.powf(self.inv_m);
+        let x = 1.0 / (se * self.s_c).powf(self.inv_m);
         -((x - 1.0).powf(self.inv_n) * self.inv_alpha_m).min(self.suction_cap_m)
     }
 
@@ -492,9 +546,9 @@ impl VanGenuchten {
             let t = (se - self.se_max) / (1.0 - self.se_max);
             return self.k_at_se_max_m_per_s + (self.ks_m_per_s - self.k_at_se_max_m_per_s) * t;
         }
-        let y = se.powf(1.0 / self.m);
+        let y = (se * self.s_c).powf(1.0 / self.m);
         let f = 1.0 - (1.0 - y).powf(self.m);
-        self.ks_m_per_s * se.sqrt() * f * f
+        self.ks_m_per_s * se.sqrt() * f * f * self.k_norm
     }
 
     /// dh/dθ, m (finite and positive; regularised as in the module doc).
@@ -554,21 +608,25 @@ impl VanGenuchten {
         }
         // Derivatives at Se clamped to the suction cap.
         let se = se_raw.max(self.se_min);
-        let y = se.powf(self.inv_m); // Se^(1/m)
+        // The plain curve's saturation S = S_c·Se (S = Se without air entry).
+        let s = se * self.s_c;
+        let y = s.powf(self.inv_m); // S^(1/m)
         let x = 1.0 / y; // Se^(-1/m)
         let xm1 = x - 1.0;
         let p = xm1.powf(self.inv_n); // (x-1)^(1/n) = α|h|
         let inv_se = 1.0 / se;
         let sq = se.sqrt();
         let (q, dk_dse) = if self.mualem_constraint {
-            // With m = 1 - 1/n: 1 - y = (x - 1)/x, x^(-m) = Se and (x - 1)^m = (x - 1)/p, so
-            // (1 - y)^m = Se·(x - 1)/p and (1 - y)^(m-1)·y/Se = 1/p: one power fewer.
+            // With m = 1 - 1/n: 1 - y = (x - 1)/x, x^(-m) = S and (x - 1)^m = (x - 1)/p, so
+            // (1 - y)^m = S·(x - 1)/p and (1 - y)^(m-1)·y/S = 1/p: one power fewer.
             let inv_p = 1.0 / p;
-            let q = se * xm1 * inv_p;
+            let q = s * xm1 * inv_p;
             let f = 1.0 - q;
             (
                 q,
-                self.ks_m_per_s * (0.5 * f * f * sq * inv_se + 2.0 * f * sq * inv_p),
+                self.ks_m_per_s
+                    * self.k_norm
+                    * (0.5 * f * f * sq * inv_se + 2.0 * f * sq * inv_p * self.s_c),
             )
         } else {
             let one_minus_y = 1.0 - y;
@@ -577,6 +635,7 @@ impl VanGenuchten {
             (
                 q,
                 self.ks_m_per_s
+                    * self.k_norm
                     * (0.5 * f * f * sq * inv_se + 2.0 * f * sq * (q / one_minus_y) * y * inv_se),
             )
         };
@@ -587,7 +646,7 @@ impl VanGenuchten {
         } else {
             (
                 -(p * self.inv_alpha_m).min(self.suction_cap_m),
-                self.ks_m_per_s * sq * f * f,
+                self.ks_m_per_s * sq * f * f * self.k_norm,
             )
         };
         Hydraulics {
@@ -611,6 +670,7 @@ mod tests {
             n: 2.0,
             m: None,
             ks_m_per_s: 9.22e-5,
+            air_entry_m: None,
         }
         .build()
         .unwrap()
@@ -685,8 +745,13 @@ mod tests {
 
     #[test]
     fn derivatives_match_finite_differences() {
-        let s = celia();
-        for &th in &[0.15, 0.2, 0.3, 0.35] {
+        derivatives_match_finite_differences_at(&celia(), &[0.15, 0.2, 0.3, 0.35]);
+    }
+
+    /// dh/dθ and dK/dθ of `hydraulics` against central differences of `head_m` and
+    /// `conductivity_m_per_s`, and its h and K against theirs, at each θ.
+    fn derivatives_match_finite_differences_at(s: &VanGenuchten, thetas: &[f64]) {
+        for &th in thetas {
             let e = 1e-7;
             let hy = s.hydraulics(th);
             let dh = (s.head_m(th + e) - s.head_m(th - e)) / (2.0 * e);
@@ -743,6 +808,7 @@ mod tests {
             n: 2.0,
             m: None,
             ks_m_per_s: 1e-5,
+            air_entry_m: None,
         };
         let cases: [(VanGenuchtenParams, &str); 7] = [
             (
@@ -879,5 +945,91 @@ mod tests {
             prev = kk;
         }
         assert_eq!(prev, s.ks_m_per_s());
+    }
+
+    /// Table 1's soil made fine (n = 1.1) with HYDRUS's air-entry head of −2 cm.
+    fn fine_with_air_entry() -> VanGenuchten {
+        VanGenuchtenParams {
+            theta_r: 0.008,
+            theta_s: 0.4,
+            alpha_per_m: 1.76,
+            n: 1.1,
+            m: None,
+            ks_m_per_s: 2.46e-6,
+            air_entry_m: Some(-0.02),
+        }
+        .build()
+        .unwrap()
+    }
+
+    #[test]
+    fn air_entry_follows_vogel_et_al_closed_forms() {
+        let s = fine_with_air_entry();
+        let (tr, ts, a, n) = (0.008, 0.4, 1.76, 1.1);
+        let m = 1.0 - 1.0 / n;
+        let plain = |h: f64| (1.0 + (a * -h).powf(n)).powf(-m);
+        let sc = plain(-0.02);
+        let big_f = |x: f64| (1.0 - x.powf(1.0 / m)).powf(m);
+        for &h in &[-0.05, -0.5, -5.0, -50.0] {
+            let se = plain(h) / sc;
+            let theta = tr + (ts - tr) * se;
+            assert!((s.theta_of_head(h) - theta).abs() < 1e-14, "θ({h})");
+            assert!((s.head_m(theta) - h).abs() < 1e-9 * h.abs(), "h(θ({h}))");
+            let k = 2.46e-6 * se.sqrt() * ((1.0 - big_f(se * sc)) / (1.0 - big_f(sc))).powi(2);
+            let got = s.conductivity_m_per_s(theta);
+            assert!((got - k).abs() < 1e-12 * k, "K({h}) = {got}, Vogel {k}");
+            // The two evaluations of q = 1 − f differ by a few ε: K by ~2·(few ε)/f.
+            let f = 1.0 - big_f(se * sc);
+            let tol = 16.0 * f64::EPSILON / f * got;
+            assert!((s.hydraulics(theta).k_m_per_s - got).abs() < tol, "K({h})");
+        }
+        // Saturated from h_s up (within the regularised millionth of Se below θs); K
+        // reaches Ks there with a finite slope.
+        assert!(ts - s.theta_of_head(-0.01) <= (1.0 - s.se_max()) * (ts - tr));
+        assert_eq!(s.conductivity_m_per_s(ts), 2.46e-6);
+        let below = s.hydraulics(ts - 1e-6 * (ts - tr));
+        assert!(below.k_m_per_s > 0.999 * 2.46e-6, "{below:?}");
+        assert_eq!(s.air_entry_m(), Some(-0.02));
+        assert_eq!(celia().air_entry_m(), None);
+        // Without air entry the same soil's K is already 0.42 Ks a millionth below θs.
+        let plain_soil = VanGenuchtenParams {
+            air_entry_m: None,
+            ..VanGenuchtenParams::table1(Table1Reading::A)
+        };
+        let plain_soil = VanGenuchtenParams {
+            n: 1.1,
+            ..plain_soil
+        }
+        .build()
+        .unwrap();
+        let k6 = plain_soil.conductivity_m_per_s(ts - 1e-6 * (ts - tr));
+        assert!((k6 / 2.46e-6 - 0.42).abs() < 0.01, "{k6}");
+    }
+
+    #[test]
+    fn air_entry_derivatives_match_finite_differences_and_k_is_monotone() {
+        let s = fine_with_air_entry();
+        // Above θ(−suction cap) ≈ 0.16 for n = 1.1.
+        derivatives_match_finite_differences_at(&s, &[0.2, 0.25, 0.3, 0.39]);
+        let mut prev = 0.0;
+        for k in 0..=200 {
+            let th = s.theta_r() + (s.theta_s() - s.theta_r()) * k as f64 / 200.0;
+            let kk = s.conductivity_m_per_s(th);
+            assert!(kk >= prev, "K falls at θ = {th}");
+            prev = kk;
+        }
+    }
+
+    #[test]
+    fn a_non_negative_air_entry_is_refused_by_name() {
+        for h in [0.0, 0.1, f64::NAN] {
+            let e = VanGenuchtenParams {
+                air_entry_m: Some(h),
+                ..VanGenuchtenParams::table1(Table1Reading::A)
+            }
+            .build()
+            .unwrap_err();
+            assert!(e.to_string().contains("air_entry_m"), "{e}");
+        }
     }
 }

@@ -155,6 +155,7 @@ mod tests {
             n: 1.8,
             m: None,
             ks_m_per_s: 1e-5,
+            air_entry_m: None,
         })
         .unwrap();
         let theta = [0.1, 0.3, 0.2];

@@ -117,6 +117,7 @@ fn network(spacing_m: f64) -> (Vec<(f64, f64)>, f64) {
             n: N,
             m: None,
             ks_m_per_s: KS,
+            air_entry_m: None,
         },
         length_m: L,
         spacing_m,

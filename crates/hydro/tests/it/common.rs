@@ -28,6 +28,7 @@ pub fn celia_soil() -> VanGenuchten {
         n: 2.0,
         m: None,
         ks_m_per_s: 9.22e-5,
+        air_entry_m: None,
     }
     .build()
     .unwrap()

@@ -219,10 +219,16 @@ fn a_saturating_column_takes_large_implicit_steps_too() {
 /// A 0.4 m column of the Table 1 soil made fine-textured (n = 1.1) from θ = 0.2 under
 /// rain ten times its Ks, draining freely, at `spacing_m`, run to `until_s`.
 fn fine_column(spacing_m: f64, until_s: f64) -> hydro::column::ColumnOutput {
+    fine_column_with(spacing_m, until_s, "")
+}
+
+/// [`fine_column`] with `extra` appended to the soil's fields.
+fn fine_column_with(spacing_m: f64, until_s: f64, extra: &str) -> hydro::column::ColumnOutput {
     let text = format!(
         "(soil: (theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n: 1.1, m: None, \
-         ks_m_per_s: 2.46e-6), length_m: 0.4, spacing_m: {spacing_m}, initial: Theta(0.2), \
-         top: Flux([(0.0, 2.46e-5)]), bottom: FreeDrainage, output_times_s: [{until_s}])"
+         ks_m_per_s: 2.46e-6{extra}), length_m: 0.4, spacing_m: {spacing_m}, \
+         initial: Theta(0.2), top: Flux([(0.0, 2.46e-5)]), bottom: FreeDrainage, \
+         output_times_s: [{until_s}])"
     );
     hydro::column::ColumnConfig::parse(&text, "fine.ron")
         .unwrap()
@@ -259,4 +265,44 @@ fn the_implicit_scheme_converges_on_the_fine_soil_at_the_finer_spacing() {
     let ponding = out.first_runoff_s.expect("the rain ponds");
     assert!(ponding > 150.0 && ponding < 250.0, "{ponding}");
     assert!(mb.relative_residual().abs() < 1e-12, "{mb}");
+}
+
+#[test]
+fn with_an_air_entry_head_the_fine_soil_converges_with_the_grid_and_runs_for_days() {
+    // The plain Mualem K of n = 1.1 has an infinite slope at saturation (0.42 Ks a
+    // millionth of Se below it), so the top node's thickness decides when it saturates:
+    // the infiltrated depth at 1 h was 13.3 mm at 1 cm and 10.8 mm at 0.5 cm, and the
+    // 0.25 cm column did not converge. With HYDRUS's air-entry head of −2 cm (Vogel et
+    // al. 2001) the infiltrated depth I = rain − runoff − drainage converges as the grid
+    // is halved from 2 cm to 0.25 cm, at first order (the rain enters the top node over
+    // its whole thickness): each halving halves the change, so the finest grid is a
+    // reference for the coarser ones, the Richardson limit 2·I(h/2) − I(h) as well.
+    let infiltrated: Vec<f64> = [0.02, 0.01, 0.005, 0.0025]
+        .iter()
+        .map(|&dz| {
+            let out = fine_column_with(dz, 3600.0, ", air_entry_m: Some(-0.02)");
+            let mb = out.mass_balance;
+            assert!(mb.relative_residual().abs() < 1e-12, "{dz}: {mb}");
+            mb.rain_in_m3 - mb.runoff_m3 - mb.boundary_out_m3
+        })
+        .collect();
+    let d: Vec<f64> = infiltrated.windows(2).map(|w| w[0] - w[1]).collect();
+    for k in 0..2 {
+        let order = (d[k] / d[k + 1]).log2();
+        assert!(
+            (0.8..=1.2).contains(&order),
+            "observed order {order} between spacings {k} and {}: I = {infiltrated:?} m",
+            k + 1
+        );
+    }
+    let limit = 2.0 * infiltrated[3] - infiltrated[2];
+    let err_1cm = (infiltrated[1] - limit) / limit;
+    assert!(
+        err_1cm.abs() < 0.15,
+        "1 cm: {err_1cm} against the limit {limit} m"
+    );
+    // Three days of the same rain at 1 cm: the steps grow once the column is wet through.
+    let days = fine_column_with(0.01, 259200.0, ", air_entry_m: Some(-0.02)");
+    assert!(days.mass_balance.relative_residual().abs() < 1e-12);
+    assert!(days.steps < 5000, "{} steps for 3 days", days.steps);
 }

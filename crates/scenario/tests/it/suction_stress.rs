@@ -68,6 +68,7 @@ fn sand() -> VanGenuchten {
         n: 2.5,
         m: None,
         ks_m_per_s: 1e-5,
+        air_entry_m: None,
     }
     .build()
     .unwrap()
