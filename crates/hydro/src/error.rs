@@ -72,7 +72,9 @@ pub enum HydroError {
     /// The implicit nonlinear solve did not converge even at the smallest allowed step.
     #[error(
         "implicit solve did not converge at t = {time_s} s with the minimum step {dt_s:.3e} s (max residual \
-         {residual:.3e} in θ): lower `min_dt_s`, raise `max_iterations`, or check the boundary data"
+         {residual:.3e} in θ, at node {node} with θ = {theta:.6}): lower `min_dt_s`, raise \
+         `max_iterations`, or check the boundary data; for a fine soil (n < 2) under ponding give \
+         the soil an air-entry head (`air_entry_m: Some(-0.02)`)"
     )]
     ImplicitNotConverged {
         /// Model time at the start of the failed step, s.
@@ -81,6 +83,10 @@ pub enum HydroError {
         dt_s: f64,
         /// Largest scaled residual |R_i| / V_i at the last iteration.
         residual: f64,
+        /// The node where it is.
+        node: usize,
+        /// That node's water content at the last iterate.
+        theta: f64,
     },
     /// A hyetograph is malformed.
     #[error("hyetograph {source_name}{line}: {reason}", line = line.map(|l| format!(" line {l}")).unwrap_or_default())]

@@ -98,6 +98,7 @@ impl HydroModel {
         let mut omega = 1.0f64;
         let mut relax = 1.0f64;
         let richards = matches!(self.config.flux_law, FluxLaw::Richards { .. });
+        let mut worst_node = 0;
         for it in 0..settings.max_iterations {
             self.evaluate(&iterate);
             worst = 0.0;
@@ -113,7 +114,10 @@ impl HydroModel {
                     r = 0.0;
                 }
                 residual[i] = -r;
-                worst = f64::max(worst, r.abs() / self.geo.volume_m3[i]);
+                let scaled = r.abs() / self.geo.volume_m3[i];
+                if scaled > worst {
+                    (worst, worst_node) = (scaled, i);
+                }
             }
             if worst <= settings.tolerance_theta {
                 // Fluxes in the scratch are those at θ*: apply them conservatively.
@@ -186,6 +190,8 @@ impl HydroModel {
             time_s: self.time_s,
             dt_s,
             residual: worst,
+            node: worst_node,
+            theta: iterate[worst_node],
         })
     }
 

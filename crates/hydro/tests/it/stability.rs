@@ -224,6 +224,14 @@ fn fine_column(spacing_m: f64, until_s: f64) -> hydro::column::ColumnOutput {
 
 /// [`fine_column`] with `extra` appended to the soil's fields.
 fn fine_column_with(spacing_m: f64, until_s: f64, extra: &str) -> hydro::column::ColumnOutput {
+    try_fine_column(spacing_m, until_s, extra).unwrap()
+}
+
+fn try_fine_column(
+    spacing_m: f64,
+    until_s: f64,
+    extra: &str,
+) -> Result<hydro::column::ColumnOutput, hydro::HydroError> {
     let text = format!(
         "(soil: (theta_r: 0.008, theta_s: 0.4, alpha_per_m: 1.76, n: 1.1, m: None, \
          ks_m_per_s: 2.46e-6{extra}), length_m: 0.4, spacing_m: {spacing_m}, \
@@ -233,7 +241,6 @@ fn fine_column_with(spacing_m: f64, until_s: f64, extra: &str) -> hydro::column:
     hydro::column::ColumnConfig::parse(&text, "fine.ron")
         .unwrap()
         .run()
-        .unwrap()
 }
 
 #[test]
@@ -305,4 +312,17 @@ fn with_an_air_entry_head_the_fine_soil_converges_with_the_grid_and_runs_for_day
     let days = fine_column_with(0.01, 259200.0, ", air_entry_m: Some(-0.02)");
     assert!(days.mass_balance.relative_residual().abs() < 1e-12);
     assert!(days.steps < 5000, "{} steps for 3 days", days.steps);
+}
+
+#[test]
+fn a_solve_that_cannot_converge_names_the_time_the_node_and_the_remedy() {
+    // The plain n = 1.1 soil at 0.25 cm: its K is steeper at saturation than the
+    // iteration can follow in the minimum step (it stops at t ≈ 61 s under the top).
+    let e = try_fine_column(0.0025, 120.0, "").unwrap_err().to_string();
+    assert!(
+        e.starts_with("implicit solve did not converge at t = "),
+        "{e}"
+    );
+    assert!(e.contains(", at node ") && e.contains("with θ = "), "{e}");
+    assert!(e.contains("air_entry_m: Some(-0.02)"), "{e}");
 }
