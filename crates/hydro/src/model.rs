@@ -256,6 +256,9 @@ pub struct HydroModel {
     pub(crate) theta: Vec<f64>,
     pub(crate) links: Vec<BoundaryLink>,
     pub(crate) rain_node: Vec<u32>,
+    /// Per rain node: whether it is open to the air (the default) or an interior node
+    /// the rain reaches through a gap ([`HydroModel::close_rain_nodes`]).
+    pub(crate) rain_open: Vec<bool>,
     /// The most water each node holds per volume: θs at a node open to the air (a rain
     /// node: its pressure is that of the atmosphere, so water beyond θs runs off, as
     /// ponding or from a seepage face) and at a node of a soil without specific storage;
@@ -360,6 +363,7 @@ impl HydroModel {
             theta: theta0.to_vec(),
             links: Vec::new(),
             rain_node: Vec::new(),
+            rain_open: Vec::new(),
             theta_cap: Vec::new(),
             rain_area_m2: Vec::new(),
             hyetograph: Hyetograph::dry(),
@@ -386,8 +390,10 @@ impl HydroModel {
         s.link_q.resize(self.links.len(), 0.0);
         s.rain_q.resize(self.rain_node.len(), 0.0);
         let mut cap: Vec<f64> = (0..n).map(|i| self.soil(i).theta_cap()).collect();
-        for &i in &self.rain_node {
-            cap[i as usize] = self.geo.theta_s[i as usize];
+        for (&i, &open) in self.rain_node.iter().zip(&self.rain_open) {
+            if open {
+                cap[i as usize] = self.geo.theta_s[i as usize];
+            }
         }
         self.theta_cap = cap;
     }
@@ -436,8 +442,32 @@ impl HydroModel {
             }
         }
         self.rain_node = surface.iter().map(|s| s.0 as u32).collect();
+        self.rain_open = vec![true; surface.len()];
         self.rain_area_m2 = surface.iter().map(|s| s.1).collect();
         self.hyetograph = hyetograph;
+        self.refresh_derived();
+        Ok(())
+    }
+
+    /// Marks rain nodes of [`HydroModel::set_rain`] as not open to the air: interior
+    /// nodes that the rain reaches through a gap between the surface ones. They take
+    /// their rain, and with specific storage hold water above θs under positive pressure
+    /// as any interior node does (a water table rises past them); only the open rain
+    /// nodes cap θ at θs and shed the excess as runoff. An index that is not a rain node
+    /// is refused.
+    pub fn close_rain_nodes(&mut self, nodes: &[usize]) -> Result<(), HydroError> {
+        for &i in nodes {
+            let k = self
+                .rain_node
+                .iter()
+                .position(|&r| r as usize == i)
+                .ok_or_else(|| HydroError::InvalidParameter {
+                    field: "closed rain node",
+                    value: i as f64,
+                    reason: "not a rain node: set the rain on it first".into(),
+                })?;
+            self.rain_open[k] = false;
+        }
         self.refresh_derived();
         Ok(())
     }

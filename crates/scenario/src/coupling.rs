@@ -49,7 +49,7 @@ use soil_calib::{ClampRecord, FrictionLaw};
 use std::ops::ControlFlow;
 use std::time::Instant;
 use terrain_import::rain_surface::{
-    contact_count_surface, rain_catchment, ContactCountParams, RainParams,
+    contact_count_surface, exposed_particles, rain_catchment, ContactCountParams, RainParams,
 };
 
 pub use crate::water_mechanics::WATER_DENSITY_KG_PER_M3;
@@ -276,6 +276,27 @@ pub fn run_cached(
     rain.finish(t_start)
 }
 
+/// Where the rain falls: every rained particle with its plan area (m²), and those of them
+/// that are the body's free surface (open to the air; the suction's traction acts on
+/// them).
+struct Catchment {
+    surface: Vec<(usize, f64)>,
+    exposed: Vec<usize>,
+    note: String,
+}
+
+impl Catchment {
+    /// The rained particles that are not the free surface, in the order of `surface`.
+    fn interior(&self) -> Vec<usize> {
+        let exposed: std::collections::HashSet<usize> = self.exposed.iter().copied().collect();
+        self.surface
+            .iter()
+            .map(|s| s.0)
+            .filter(|i| !exposed.contains(i))
+            .collect()
+    }
+}
+
 /// A run up to the rain: the world, the particles' water, and the record's notes on
 /// them. The phases of the loop are its methods and those of [`Rain`].
 struct Run<'a, L> {
@@ -412,7 +433,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         if s.physics.suction_stress {
             // The body stands with the suction of its initial water: its traction on the
             // settled free surface, relaxed on what is left of the budget.
-            let (catchment, _) = self.catchment()?;
+            let catchment = self.catchment()?;
             let surface = self.free_surface_of(&catchment);
             let field = suction_stresses_pa(&self.soil, &self.theta);
             let traction = surface_traction_n(&surface, &field, None);
@@ -497,11 +518,14 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         )?;
         let rain = hyetograph(self.l)?;
         let mut hydro = self.hydro_model()?;
-        let surface = self.rain_surface()?;
+        let catchment = self.rain_surface()?;
         hydro
-            .set_rain(&surface, rain.clone())
+            .set_rain(&catchment.surface, rain.clone())
             .map_err(|e| hydro_error(f, "rainfall", e))?;
-        let free = self.free_surface_of(&surface);
+        hydro
+            .close_rain_nodes(&catchment.interior())
+            .map_err(|e| hydro_error(f, "rainfall", e))?;
+        let free = self.free_surface_of(&catchment);
         let model = model_of::<L>(s, &self.soil, &free, rain_end_s(s, &rain));
         self.assumptions.extend(model.assumption());
         let rec = self.new_record(settle, settle_s, &sensors);
@@ -571,18 +595,19 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             .map_err(|e| hydro_error(self.file(), "soil", e))
     }
 
-    /// The particles the rain falls on, each with its plan area, m²: by vertical rays
-    /// or by the paper's contact-count heuristic (`physics.rain_by_rays`); the record's
-    /// note on it is added to the assumptions.
-    fn rain_surface(&mut self) -> Result<Vec<(usize, f64)>, ScenarioError> {
-        let (surface, note) = self.catchment()?;
-        self.assumptions.push(note);
-        Ok(surface)
+    /// The particles the rain falls on, each with its plan area, m² (by vertical rays or
+    /// by the paper's contact-count heuristic, `physics.rain_by_rays`), and those of them
+    /// that are the body's free surface; the record's note on it is added to the
+    /// assumptions.
+    fn rain_surface(&mut self) -> Result<Catchment, ScenarioError> {
+        let c = self.catchment()?;
+        self.assumptions.push(c.note.clone());
+        Ok(c)
     }
 
-    /// The rain's surface particles with their plan areas on the world now, and the
-    /// record's note on how they were picked.
-    fn catchment(&self) -> Result<(Vec<(usize, f64)>, String), ScenarioError> {
+    /// The rain's particles with their plan areas on the world now, which of them are the
+    /// free surface, and the record's note on how they were picked.
+    fn catchment(&self) -> Result<Catchment, ScenarioError> {
         let terrain_error = |source| ScenarioError::Terrain {
             file: self.l.file.clone(),
             source: Box::new(source),
@@ -597,22 +622,35 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 &RainParams::default(),
             )
             .map_err(terrain_error)?;
+            let rained = c.surface_particles();
+            // The free surface: within one largest radius of the local top of the rained
+            // particles (two largest radii around in plan), as the contact-count rule's
+            // depth clause; the rest are grains a ray reached through a gap.
+            let r_max = self.l.scenario.particles.radius_max_m;
+            let exposed = exposed_particles(settled, radii, &rained, r_max, 2.0 * r_max)
+                .map_err(terrain_error)?;
             let note = format!(
                 "rain: vertical rays on {:.3} m cells; {:.1} m² of the rained plan falls on bare bed or \
-                 misses and leaves as surface water, not counted as rain on the body",
+                 misses and leaves as surface water, not counted as rain on the body; of the {} \
+                 particles rained on, {} are the free surface (open to the air, loaded by the \
+                 suction on it) and {} lie inside the body, reached through gaps between surface \
+                 grains (they take their rain but are not open to the air)",
                 c.cell_m,
-                c.bare_area_m2() + c.missed_area_m2
+                c.bare_area_m2() + c.missed_area_m2,
+                rained.len(),
+                exposed.len(),
+                rained.len() - exposed.len()
             );
-            let surface = c
-                .surface_particles()
-                .into_iter()
-                .map(|i| (i, c.area_m2[i]))
-                .collect();
-            Ok((surface, note))
+            let surface = rained.iter().map(|&i| (i, c.area_m2[i])).collect();
+            Ok(Catchment {
+                surface,
+                exposed,
+                note,
+            })
         } else {
             let flags = contact_count_surface(settled, radii, &ContactCountParams::default())
                 .map_err(terrain_error)?;
-            let surface = (0..radii.len())
+            let surface: Vec<(usize, f64)> = (0..radii.len())
                 .filter(|&i| flags[i])
                 .map(|i| (i, std::f64::consts::PI * radii[i] * radii[i]))
                 .collect();
@@ -620,16 +658,22 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 "rain: the paper's contact-count heuristic picks the surface particles; each gets \
                  its plan cross-section πr² of rain"
                     .to_string();
-            Ok((surface, note))
+            Ok(Catchment {
+                exposed: surface.iter().map(|s| s.0).collect(),
+                surface,
+                note,
+            })
         }
     }
 
-    /// The free surface of the rain's `catchment` particles: their free-surface vectors
-    /// on the ground mesh (`water_mechanics::free_surface_m2`).
-    fn free_surface_of(&self, catchment: &[(usize, f64)]) -> Vec<SurfaceParticle> {
+    /// The free surface of a catchment: its exposed particles' free-surface vectors on
+    /// the ground mesh over their catchment areas (`water_mechanics::free_surface_m2`).
+    fn free_surface_of(&self, c: &Catchment) -> Vec<SurfaceParticle> {
         let p = self.built.world.particles();
+        let area: std::collections::HashMap<usize, f64> = c.surface.iter().copied().collect();
+        let exposed: Vec<(usize, f64)> = c.exposed.iter().map(|&i| (i, area[&i])).collect();
         free_surface_m2(
-            catchment,
+            &exposed,
             p.positions(),
             p.radii(),
             &self.built.terrain.ground,

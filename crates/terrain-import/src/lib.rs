@@ -12,7 +12,9 @@
 //! - [`sphere_fill::fill_body`]: non-overlapping spheres between a bed and a ground
 //!   surface, ready to be settled by dem-core;
 //! - [`rain_surface::rain_catchment`]: the true rain surface by vertical ray casting
-//!   (per-particle catchment area), and [`rain_surface::contact_count_surface`], the
+//!   (per-particle catchment area), [`rain_surface::exposed_particles`] (which of the
+//!   rained particles are the free surface, not interior grains a ray reached through
+//!   a gap), and [`rain_surface::contact_count_surface`], the
 //!   paper's heuristic kept for comparison.
 //!
 //! The crate does not depend on dem-core: spheres go out as plain positions and radii.

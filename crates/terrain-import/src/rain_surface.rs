@@ -300,6 +300,60 @@ impl Default for ContactCountParams {
     }
 }
 
+/// The rained particles that make the body's free surface: those whose top cᵢ,z + rᵢ is
+/// within `depth_m` of the local top, the highest top among the `rained` particles whose
+/// centres are within `plan_radius_m` of cᵢ in plan (i included) — the second clause of
+/// the contact-count rule, over the particles the rays reached. In a loose, coarse
+/// packing a ray passes between surface grains to one lower down: that particle gets its
+/// rain but lies inside the body, where the pore water is not open to the air. Returns
+/// the exposed indices in the order of `rained`.
+pub fn exposed_particles(
+    centers: &[DVec3],
+    radii: &[f64],
+    rained: &[usize],
+    depth_m: f64,
+    plan_radius_m: f64,
+) -> Result<Vec<usize>, ImportError> {
+    check_spheres(centers, radii)?;
+    for (name, v, least) in [
+        ("depth_m", depth_m, 0.0),
+        ("plan_radius_m", plan_radius_m, 1e-9),
+    ] {
+        if !(v.is_finite() && v >= least) {
+            return Err(ImportError::param(
+                name,
+                v,
+                "must be finite and ≥ 0 (metres; the plan radius > 0)",
+            ));
+        }
+    }
+    if let Some(&bad) = rained.iter().find(|&&i| i >= centers.len()) {
+        return Err(ImportError::param(
+            "rained",
+            bad,
+            format!("particle index must be below {}", centers.len()),
+        ));
+    }
+    let c: Vec<DVec3> = rained.iter().map(|&i| centers[i]).collect();
+    let zeros = vec![0.0; c.len()];
+    let buckets = plan_buckets(&c, &zeros, plan_radius_m);
+    Ok((0..c.len())
+        .filter(|&k| {
+            let i = rained[k];
+            let top_i = centers[i].z + radii[i];
+            let mut top = top_i;
+            buckets.for_each_near([c[k].x, c[k].y], |m| {
+                let j = rained[m];
+                if (c[m].truncate() - c[k].truncate()).length() <= plan_radius_m {
+                    top = top.max(centers[j].z + radii[j]);
+                }
+            });
+            top_i >= top - depth_m
+        })
+        .map(|k| rained[k])
+        .collect())
+}
+
 /// The paper's contact-count heuristic: `true` for the particles it calls surface
 /// particles.
 pub fn contact_count_surface(

@@ -165,6 +165,54 @@ fn rain_below_ks_raises_the_water_table_at_q_over_the_fillable_porosity() {
 }
 
 #[test]
+fn a_rain_node_inside_the_body_lets_the_water_table_rise_past_it_when_closed() {
+    // The same column, with a share of the rain on a node 1 m above the base as well (a
+    // ray through a gap between surface grains). Open to the air, that node caps θ at θs
+    // and sheds what reaches it as runoff: the water table stops there. Closed
+    // (interior), it holds positive pressure like its neighbours and the table rises
+    // past it, the rain being all stored.
+    let (n, dz) = (80, 0.05);
+    let net = OwnedNetwork::column(n, dz, 1.0);
+    let soil = pressure_soil();
+    let q = 0.1 * soil.ks_m_per_s();
+    let inner = 20; // centre at 1.025 m
+    let run = |closed: bool| {
+        let mut m = HydroModel::new(&net, soil, &vec![0.3; n], HydroConfig::default()).unwrap();
+        m.set_rain(
+            &[(n - 1, 0.8), (inner, 0.2)],
+            Hyetograph::constant(q).unwrap(),
+        )
+        .unwrap();
+        if closed {
+            m.close_rain_nodes(&[inner]).unwrap();
+        }
+        let z = m.height_m().to_vec();
+        // 4 h: 0.13 m of rain against 0.068 of fillable porosity, a table ≈ 1.9 m high.
+        for _ in 0..24 {
+            m.advance(600.0, Scheme::Implicit).unwrap();
+        }
+        (water_table_m(&z, &m.head_m()), m.mass_balance())
+    };
+    let (open_wt, open_mb) = run(false);
+    let (closed_wt, closed_mb) = run(true);
+    let open_wt = open_wt.expect("a table below the open node");
+    let closed_wt = closed_wt.expect("a table");
+    assert!(open_wt < 1.1, "the open node drains the table: {open_wt} m");
+    assert!(open_mb.runoff_m3 > 0.0, "{open_mb}");
+    assert!(
+        closed_wt > 1.5,
+        "the closed node lets it rise: {closed_wt} m"
+    );
+    assert_eq!(closed_mb.runoff_m3, 0.0, "{closed_mb}");
+    assert!(closed_mb.relative_residual().abs() < 1e-12, "{closed_mb}");
+    let e = HydroModel::new(&net, soil, &vec![0.3; n], HydroConfig::default())
+        .unwrap()
+        .close_rain_nodes(&[3])
+        .unwrap_err();
+    assert!(e.to_string().contains("closed rain node"), "{e}");
+}
+
+#[test]
 fn a_saturated_layer_on_an_inclined_bed_carries_ks_d_sin_beta() {
     // A layer of 5 × 0.2 m over an impermeable plane at 20°, 48 nodes along the slope
     // (a cubic lattice one node wide, its heights set on the incline). Rain beyond Ks

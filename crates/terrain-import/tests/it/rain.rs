@@ -3,7 +3,7 @@
 use glam::DVec3;
 use std::f64::consts::PI;
 use terrain_import::rain_surface::{
-    contact_count_surface, rain_catchment, ContactCountParams, RainParams,
+    contact_count_surface, exposed_particles, rain_catchment, ContactCountParams, RainParams,
 };
 use terrain_import::sphere_fill::{fill_body, FillParams};
 
@@ -190,4 +190,36 @@ mod properties {
             }
         }
     }
+}
+
+#[test]
+fn a_grain_the_rain_reaches_through_a_gap_is_rained_on_but_not_exposed() {
+    // Three layers of columns with the top sphere of one inner column taken out: the
+    // rays over that column reach the sphere below it, which gets a whole disc of rain
+    // but lies a diameter below the top of its neighbours: inside the body.
+    let r = 0.3;
+    let (mut c, mut radii, mut layer) = columns(5, 5, 3, r, 0.0);
+    // Column (2, 2) is the 13th; its top sphere is index 12·3 + 2.
+    let gone = 12 * 3 + 2;
+    c.remove(gone);
+    radii.remove(gone);
+    layer.remove(gone);
+    let below = gone - 1;
+    let bed = plane(3.0, 3.0, 0.0, 0.0);
+    let rain = rain_catchment(&c, &radii, &bed, &RainParams::default()).unwrap();
+    let rained = rain.surface_particles();
+    assert!(rained.contains(&below), "{rained:?}");
+    assert!(
+        (rain.area_m2[below] - PI * r * r).abs() <= disc_error_bound(r, rain.cell_m),
+        "{}",
+        rain.area_m2[below]
+    );
+    let exposed = exposed_particles(&c, &radii, &rained, r, 2.0 * r).unwrap();
+    let top: Vec<usize> = (0..c.len()).filter(|&i| layer[i] == 2).collect();
+    assert_eq!(exposed, top, "the top layer and nothing else");
+    // Bad arguments name themselves.
+    let e = exposed_particles(&c, &radii, &[c.len()], r, 2.0 * r).unwrap_err();
+    assert!(e.to_string().contains("rained"), "{e}");
+    let e = exposed_particles(&c, &radii, &rained, r, 0.0).unwrap_err();
+    assert!(e.to_string().contains("plan_radius_m"), "{e}");
 }
