@@ -183,6 +183,13 @@ pub fn relax_reporting(
     Ok(Relaxed { outcome, state })
 }
 
+/// The steps a later stage of the settle may take when the earlier ones took `used` of
+/// the settle's `budget`: what is left, and at least a quarter of the budget
+/// (`numerics.max_settle_steps`).
+fn later_stage_budget(budget: u64, used: u64) -> u64 {
+    budget.saturating_sub(used).max(budget / 4).max(1)
+}
+
 fn relax_record(r: &Relaxed) -> RelaxRecord {
     let o = &r.outcome;
     RelaxRecord {
@@ -427,7 +434,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 .set_bonding(false)
                 .map_err(|e| dem_error(f, "mechanics.bond", e))?;
             let first = settle.outcome.steps;
-            let left = nu.max_settle_steps.saturating_sub(first).max(1000);
+            let left = later_stage_budget(nu.max_settle_steps, first);
             settle = self.relax_settle(RunPhase::SettlingOnBonds, first, left, progress)?;
         }
         if s.physics.suction_stress {
@@ -446,7 +453,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                     .into(),
             );
             let first = settle.outcome.steps;
-            let left = nu.max_settle_steps.saturating_sub(first).max(1000);
+            let left = later_stage_budget(nu.max_settle_steps, first);
             settle = self.relax_settle(RunPhase::SettlingWithSuction, first, left, progress)?;
         }
         Ok(settle)
@@ -1058,5 +1065,18 @@ impl<L: FrictionLaw> Rain<'_, L> {
         rec.timings.dem_integration_s = c.integration.as_secs_f64();
         rec.timings.total_s = t_start.elapsed().as_secs_f64();
         Ok(rec)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::later_stage_budget;
+
+    #[test]
+    fn a_later_settle_stage_gets_what_is_left_and_at_least_a_quarter() {
+        assert_eq!(later_stage_budget(200_000, 15_300), 184_700);
+        assert_eq!(later_stage_budget(300_000, 300_000), 75_000);
+        assert_eq!(later_stage_budget(300_000, 280_000), 75_000);
+        assert_eq!(later_stage_budget(3, 3), 1);
     }
 }

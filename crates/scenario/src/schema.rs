@@ -491,7 +491,11 @@ pub struct Numerics {
     pub equilibrium_hold_steps: u64,
     /// Step budget of each relaxation after an interval. Default 20 000.
     pub max_relax_steps: u64,
-    /// Step budget of the first settling. Default 200 000.
+    /// Step budget of the settle, shared by its stages (under gravity; on the bonds
+    /// made, bonding off; with the suction of the initial water): each later stage gets
+    /// what the earlier ones left, and at least a quarter of it, so a body that creeps
+    /// through the first stage is still given room to come to rest in its own last one.
+    /// Default 200 000.
     pub max_settle_steps: u64,
     /// Hydro scheme. Default implicit.
     pub hydro_scheme: HydroScheme,
