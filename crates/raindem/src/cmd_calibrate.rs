@@ -17,8 +17,8 @@ use crate::failure::Failure;
 use crate::progress::human_duration;
 use crate::shown;
 use soil_calib::{
-    calibrate_on_dem, fit_chart_svg, fit_mohr_coulomb, lab_stresses_pa, CalibrationError,
-    DemCalibrationError, DirectShearSettings, LabTable, DEFAULT_MU_GRID,
+    calibrate_on_dem, fit_chart_svg, lab_stresses_pa, CalibrationError, DemCalibrationError,
+    DirectShearSettings, LabTable, DEFAULT_MU_GRID,
 };
 use std::path::{Path, PathBuf};
 
@@ -119,9 +119,7 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
     // The lab's own Mohr–Coulomb strength per water content, c′ in kPa, as a report
     // states it; the DEM's is in calibration.json (`dem_envelopes`).
     for g in &groups {
-        let s: Vec<f64> = g.tests.iter().map(|t| t.normal_stress_pa).collect();
-        let t: Vec<f64> = g.tests.iter().map(|t| t.shear_strength_pa).collect();
-        match fit_mohr_coulomb(&s, &t) {
+        match g.mohr_coulomb() {
             Ok(f) => println!(
                 "lab, w = {:>5} %: c′ = {:.2} kPa, φ′ = {:.2}° (R² = {:.4}, {} tests)",
                 g.water_content_pct,
