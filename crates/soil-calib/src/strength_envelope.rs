@@ -423,14 +423,18 @@ pub fn calibrate_strength(
     on_envelope: &mut dyn FnMut(&StrengthEnvelope),
 ) -> Result<StrengthCalibration, StrengthCalibrationError> {
     target.validate()?;
-    let history = std::cell::RefCell::new(Vec::new());
     let on_envelope = std::cell::RefCell::new(on_envelope);
+    // Every envelope measured, so that a point two searches share (the unbonded one at
+    // the μ of the first round is both the φ′ search's answer and the c′ search's lower
+    // end) is sheared once.
+    let measured: std::cell::RefCell<Vec<StrengthEnvelope>> = Default::default();
     let measure = |micro: MicroParameters| -> Result<StrengthEnvelope, DirectShearError> {
+        if let Some(e) = measured.borrow().iter().find(|e| e.micro == micro) {
+            return Ok(e.clone());
+        }
         let e = samples.envelope(micro)?;
-        history
-            .borrow_mut()
-            .push((micro, e.pooled.c_pa, e.pooled.phi_deg));
         (on_envelope.borrow_mut())(&e);
+        measured.borrow_mut().push(e.clone());
         Ok(e)
     };
     let tan_target = target.friction_angle_deg.to_radians().tan();
@@ -522,7 +526,11 @@ pub fn calibrate_strength(
                 target,
                 micro,
                 envelope: e,
-                history: history.into_inner(),
+                history: measured
+                    .borrow()
+                    .iter()
+                    .map(|e| (e.micro, e.pooled.c_pa, e.pooled.phi_deg))
+                    .collect(),
             });
         }
         last = Some((round + 1, e));
@@ -667,6 +675,15 @@ mod tests {
         );
         assert!((cal.micro.particle_friction - mu).abs() < 1e-3, "μ {mu}");
         assert!(cal.history.len() >= 4, "every envelope is in the history");
+        // No point is sheared twice: the unbonded envelope at the first round's μ ends the
+        // φ′ search and starts the c′ search.
+        for (k, a) in cal.history.iter().enumerate() {
+            assert!(
+                cal.history[..k].iter().all(|b| b.0 != a.0),
+                "{:?} measured twice",
+                a.0
+            );
+        }
     }
 
     /// The closed form with the intercepts of its packings spread by ±2 kPa.
