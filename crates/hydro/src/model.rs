@@ -456,17 +456,23 @@ impl HydroModel {
     /// nodes cap θ at θs and shed the excess as runoff. An index that is not a rain node
     /// is refused.
     pub fn close_rain_nodes(&mut self, nodes: &[usize]) -> Result<(), HydroError> {
+        let mut is_rain = vec![false; self.theta.len()];
+        for &r in &self.rain_node {
+            is_rain[r as usize] = true;
+        }
+        let mut closed = vec![false; self.theta.len()];
         for &i in nodes {
-            let k = self
-                .rain_node
-                .iter()
-                .position(|&r| r as usize == i)
-                .ok_or_else(|| HydroError::InvalidParameter {
+            if !is_rain.get(i).copied().unwrap_or(false) {
+                return Err(HydroError::InvalidParameter {
                     field: "closed rain node",
                     value: i as f64,
                     reason: "not a rain node: set the rain on it first".into(),
-                })?;
-            self.rain_open[k] = false;
+                });
+            }
+            closed[i] = true;
+        }
+        for (open, &r) in self.rain_open.iter_mut().zip(&self.rain_node) {
+            *open &= !closed[r as usize];
         }
         self.refresh_derived();
         Ok(())
