@@ -36,17 +36,9 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         ..defaults
     };
     settings.validate()?;
-    let grid: Vec<f64> = match opts.get("grid") {
-        None => DEFAULT_MU_GRID.to_vec(),
-        Some(s) => s
-            .split(',')
-            .map(|t| {
-                t.trim()
-                    .parse::<f64>()
-                    .map_err(|e| anyhow::anyhow!("--grid `{t}`: {e}"))
-            })
-            .collect::<anyhow::Result<_>>()?,
-    };
+    let grid: Vec<f64> = opts
+        .list("grid")?
+        .unwrap_or_else(|| DEFAULT_MU_GRID.to_vec());
     let degree: usize = opts.parse("degree", 2)?;
 
     let table = LabTable::read(std::path::Path::new(lab))?;

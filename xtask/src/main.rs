@@ -129,6 +129,24 @@ impl Opts {
             .map(|p| p[1].as_str())
     }
 
+    /// A comma-separated list `--name a,b,c`, or `None` when the option is absent.
+    pub fn list<T: std::str::FromStr>(&self, name: &str) -> anyhow::Result<Option<Vec<T>>>
+    where
+        T::Err: std::fmt::Display,
+    {
+        self.get(name)
+            .map(|s| {
+                s.split(',')
+                    .map(|t| {
+                        t.trim()
+                            .parse::<T>()
+                            .map_err(|e| anyhow::anyhow!("--{name} `{t}`: {e}"))
+                    })
+                    .collect()
+            })
+            .transpose()
+    }
+
     pub fn parse<T: std::str::FromStr>(&self, name: &str, default: T) -> anyhow::Result<T>
     where
         T::Err: std::fmt::Display,

@@ -14,22 +14,10 @@ use soil_calib::{
     StrengthSamples, StrengthTarget,
 };
 
-fn list(o: &Opts, name: &str, default: &str) -> anyhow::Result<Vec<f64>> {
-    o.get(name)
-        .unwrap_or(default)
-        .split(',')
-        .map(|t| {
-            t.trim()
-                .parse::<f64>()
-                .map_err(|e| anyhow::anyhow!("--{name} `{t}`: {e}"))
-        })
-        .collect()
-}
-
 pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     let o = Opts::new(args)?;
     let d = DirectShearSettings::default();
-    let radii = list(&o, "radii", "0.25,0.40")?;
+    let radii: Vec<f64> = o.list("radii")?.unwrap_or_else(|| vec![0.25, 0.40]);
     anyhow::ensure!(radii.len() == 2, "--radii takes MIN,MAX in m");
     let settings = DirectShearSettings {
         particle_count: o.parse("particles", 400)?,
@@ -39,14 +27,13 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         ..d
     };
     settings.validate()?;
-    let stresses: Vec<f64> = list(&o, "stresses", "50,100,200")?
+    let stresses: Vec<f64> = o
+        .list::<f64>("stresses")?
+        .unwrap_or_else(|| vec![50.0, 100.0, 200.0])
         .into_iter()
         .map(|s| s * 1e3)
         .collect();
-    let seeds: Vec<u64> = list(&o, "seeds", "1,2,3")?
-        .into_iter()
-        .map(|s| s as u64)
-        .collect();
+    let seeds: Vec<u64> = o.list("seeds")?.unwrap_or_else(|| vec![1, 2, 3]);
     let t0 = std::time::Instant::now();
     let samples = StrengthSamples::prepare(&settings, &stresses, &seeds)?;
     let prepared_s = t0.elapsed().as_secs_f64();
