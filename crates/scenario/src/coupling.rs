@@ -283,23 +283,33 @@ pub fn run_cached(
     rain.finish(t_start)
 }
 
-/// Where the rain falls: every rained particle with its plan area (m²), and those of them
-/// that are the body's free surface (open to the air; the suction's traction acts on
-/// them).
+/// Where the rain falls: every rained particle with its plan area (m²), and whether it
+/// is part of the body's free surface (open to the air; the suction's traction acts on
+/// it), one flag per entry of `surface`.
 struct Catchment {
     surface: Vec<(usize, f64)>,
-    exposed: Vec<usize>,
+    exposed: Vec<bool>,
     note: String,
 }
 
 impl Catchment {
     /// The rained particles that are not the free surface, in the order of `surface`.
     fn interior(&self) -> Vec<usize> {
-        let exposed: std::collections::HashSet<usize> = self.exposed.iter().copied().collect();
         self.surface
             .iter()
-            .map(|s| s.0)
-            .filter(|i| !exposed.contains(i))
+            .zip(&self.exposed)
+            .filter(|(_, &e)| !e)
+            .map(|(s, _)| s.0)
+            .collect()
+    }
+
+    /// The free-surface particles with their plan areas, in the order of `surface`.
+    fn exposed_with_areas(&self) -> Vec<(usize, f64)> {
+        self.surface
+            .iter()
+            .zip(&self.exposed)
+            .filter(|(_, &e)| e)
+            .map(|(&s, _)| s)
             .collect()
     }
 }
@@ -648,10 +658,16 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 exposed.len(),
                 rained.len() - exposed.len()
             );
+            // `exposed` is the subsequence of `rained` that is the free surface.
+            let mut next = exposed.iter().peekable();
+            let flags = rained
+                .iter()
+                .map(|i| next.next_if(|&e| e == i).is_some())
+                .collect();
             let surface = rained.iter().map(|&i| (i, c.area_m2[i])).collect();
             Ok(Catchment {
                 surface,
-                exposed,
+                exposed: flags,
                 note,
             })
         } else {
@@ -666,7 +682,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                  its plan cross-section πr² of rain"
                     .to_string();
             Ok(Catchment {
-                exposed: surface.iter().map(|s| s.0).collect(),
+                exposed: vec![true; surface.len()],
                 surface,
                 note,
             })
@@ -677,10 +693,8 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
     /// the ground mesh over their catchment areas (`water_mechanics::free_surface_m2`).
     fn free_surface_of(&self, c: &Catchment) -> Vec<SurfaceParticle> {
         let p = self.built.world.particles();
-        let area: std::collections::HashMap<usize, f64> = c.surface.iter().copied().collect();
-        let exposed: Vec<(usize, f64)> = c.exposed.iter().map(|&i| (i, area[&i])).collect();
         free_surface_m2(
-            &exposed,
+            &c.exposed_with_areas(),
             p.positions(),
             p.radii(),
             &self.built.terrain.ground,
