@@ -217,7 +217,8 @@ impl HeightRaster {
 }
 
 /// Volume between the bed group of `bed` and `ground`, m³, by the midpoint rule on a
-/// `cell_m` plan grid over the ground's extent (thickness clipped at zero).
+/// `cell_m` plan grid over the ground's extent (thickness clipped at zero), coarsened to
+/// at most about 4·10⁷ samples.
 pub fn volume_between_m3(bed: &TriMesh, ground: &TriMesh, cell_m: f64) -> f64 {
     let bed_only = bed.group_only(GROUP_BED);
     let bi = PlanIndex::new(&bed_only, 2.0);
@@ -225,6 +226,9 @@ pub fn volume_between_m3(bed: &TriMesh, ground: &TriMesh, cell_m: f64) -> f64 {
     let Some((lo, hi)) = ground.bounds() else {
         return 0.0;
     };
+    // At most about 4·10⁷ samples: a survey of square kilometres at the fill's spacing
+    // would otherwise take minutes before the fill is even costed.
+    let cell_m = cell_m.max(((hi.x - lo.x) * (hi.y - lo.y) / 4e7).sqrt());
     let nx = ((hi.x - lo.x) / cell_m).floor() as usize;
     let ny = ((hi.y - lo.y) / cell_m).floor() as usize;
     let mut v = 0.0;

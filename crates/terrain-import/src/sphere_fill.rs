@@ -5,7 +5,9 @@
 //! (Mościński, Bargieł, Rycerz & Jacobs 1989) and Lubachevsky–Stillinger growth:
 //! 1. the body volume V is measured between the meshes
 //!    ([`crate::height_field::volume_between_m3`]); the number of spheres is
-//!    N = round((1 − n_target) V / V̄), V̄ the mean volume of the radius distribution;
+//!    N = round((1 − n_target) V / V̄), V̄ the mean volume of the radius distribution
+//!    ([`plan_fill`] finds N before anything is allocated, so a caller can cost a fill
+//!    first; a fill of more than `max_spheres` is refused);
 //! 2. N radii are drawn uniformly on [r_min, r_max] and N centres uniformly in the body
 //!    volume (rejection sampling), all from one [`SplitMix64`] stream, so a seed fixes
 //!    the result;
@@ -72,6 +74,9 @@ pub struct FillParams {
     /// the body: this is how a settling stage can reach a count that the body's own
     /// volume holds only when packed densely.
     pub top_lift_m: f64,
+    /// Most spheres the fill may place; a body that would take more is refused
+    /// before anything is allocated. Default 10⁷ (about 3 GB for the fill alone).
+    pub max_spheres: usize,
 }
 
 impl Default for FillParams {
@@ -85,8 +90,22 @@ impl Default for FillParams {
             gap_m: 0.002,
             raster_cell_m: 0.25,
             top_lift_m: 0.0,
+            max_spheres: 10_000_000,
         }
     }
+}
+
+/// What a fill would place, found from the meshes' volumes without drawing a sphere
+/// ([`plan_fill`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FillPlan {
+    /// Body volume between bed and ground, m³.
+    pub body_volume_m3: f64,
+    /// Volume of the region filled (bed to ground + `top_lift_m`), m³.
+    pub fill_volume_m3: f64,
+    /// Spheres the fill starts with, N = round((1 − n_target) V_fill / V̄); the fill
+    /// keeps at most this many.
+    pub sphere_count: usize,
 }
 
 /// Spheres as struct-of-arrays, ready for a DEM engine.
@@ -190,14 +209,16 @@ fn check_params(p: &FillParams) -> Result<(), ImportError> {
     Ok(())
 }
 
-/// Fills the region between `bed` (its [`GROUP_BED`] facets bound the body from below;
-/// all its facets, wall included, must keep their distance) and `ground` (the top) with
-/// non-overlapping spheres, as described in the module doc.
-pub fn fill_body(
+/// The plan of a fill: the body's volume and the number of spheres [`fill_body`]
+/// would start with, found from the meshes without drawing a sphere, so a caller can
+/// cost (and refuse) a fill before its memory is taken. Refuses bad parameters, an
+/// empty ground, a bed without bed facets, a ground and bed that do not overlap in
+/// plan, a body too thin for one sphere and more than `params.max_spheres` spheres.
+pub fn plan_fill(
     bed: &TriMesh,
     ground: &TriMesh,
     params: &FillParams,
-) -> Result<(SpherePacking, FillReport), ImportError> {
+) -> Result<FillPlan, ImportError> {
     check_params(params)?;
     bed.validate("bed mesh")?;
     ground.validate("ground mesh")?;
@@ -212,7 +233,79 @@ pub fn fill_body(
             "the bed mesh has no facets in the bed group (0)",
         ));
     }
-    let body_volume = volume_between_m3(bed, ground, 0.5 * params.raster_cell_m);
+    let (blo, bhi) = bed_only
+        .triangles
+        .iter()
+        .flatten()
+        .map(|&v| bed.vertices[v as usize])
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    let overlap_x = ghi.x.min(bhi.x) - glo.x.max(blo.x);
+    let overlap_y = ghi.y.min(bhi.y) - glo.y.max(blo.y);
+    if !(overlap_x > 0.0 && overlap_y > 0.0) {
+        return Err(ImportError::param(
+            "bed/ground",
+            format!(
+                "ground x {:.3} .. {:.3}, y {:.3} .. {:.3} m; bed x {:.3} .. {:.3}, y {:.3} .. {:.3} m",
+                glo.x, ghi.x, glo.y, ghi.y, blo.x, bhi.x, blo.y, bhi.y
+            ),
+            "the ground and the bed do not overlap in plan: give both in the same coordinates \
+             (the same unit_scale_m, y_up and origin)",
+        ));
+    }
+    let body_volume_m3 = volume_between_m3(bed, ground, 0.5 * params.raster_cell_m);
+    let fill_volume_m3 = if params.top_lift_m > 0.0 {
+        let mut lifted = ground.clone();
+        for v in &mut lifted.vertices {
+            v.z += params.top_lift_m;
+        }
+        volume_between_m3(bed, &lifted, 0.5 * params.raster_cell_m)
+    } else {
+        body_volume_m3
+    };
+    let vbar = mean_sphere_volume_m3(params.radius_min_m, params.radius_max_m);
+    let count = ((1.0 - params.target_porosity) * fill_volume_m3 / vbar).round();
+    if count.is_nan() || count < 1.0 {
+        return Err(ImportError::param(
+            "bed/ground",
+            format!("body volume {body_volume_m3:.3} m³"),
+            "the body between bed and ground is too thin to hold one sphere",
+        ));
+    }
+    if count > params.max_spheres as f64 {
+        return Err(ImportError::param(
+            "max_spheres",
+            params.max_spheres,
+            format!(
+                "the body of {fill_volume_m3:.4e} m³ takes {count:.4e} spheres of {} .. {} m; \
+                 use larger radii or raise the limit",
+                params.radius_min_m, params.radius_max_m
+            ),
+        ));
+    }
+    Ok(FillPlan {
+        body_volume_m3,
+        fill_volume_m3,
+        sphere_count: count as usize,
+    })
+}
+
+/// Fills the region between `bed` (its [`GROUP_BED`] facets bound the body from below;
+/// all its facets, wall included, must keep their distance) and `ground` (the top) with
+/// non-overlapping spheres, as described in the module doc.
+pub fn fill_body(
+    bed: &TriMesh,
+    ground: &TriMesh,
+    params: &FillParams,
+) -> Result<(SpherePacking, FillReport), ImportError> {
+    let plan = plan_fill(bed, ground, params)?;
+    let n = plan.sphere_count;
+    let (body_volume, fill_volume) = (plan.body_volume_m3, plan.fill_volume_m3);
+    let (glo, ghi) = ground.bounds().ok_or_else(|| {
+        ImportError::param("ground", "empty mesh", "the ground surface has no vertices")
+    })?;
+    let bed_only = bed.group_only(GROUP_BED);
     let lifted;
     let ground = if params.top_lift_m > 0.0 {
         let mut g = ground.clone();
@@ -224,21 +317,7 @@ pub fn fill_body(
     } else {
         ground
     };
-    let fill_volume = if params.top_lift_m > 0.0 {
-        volume_between_m3(bed, ground, 0.5 * params.raster_cell_m)
-    } else {
-        body_volume
-    };
     let (a, b) = (params.radius_min_m, params.radius_max_m);
-    let vbar = mean_sphere_volume_m3(a, b);
-    let n = ((1.0 - params.target_porosity) * fill_volume / vbar).round() as usize;
-    if n == 0 {
-        return Err(ImportError::param(
-            "bed/ground",
-            format!("body volume {body_volume:.3} m³"),
-            "the body between bed and ground is too thin to hold one sphere",
-        ));
-    }
 
     let cell = params.raster_cell_m;
     let (lo2, hi2) = (glo.truncate(), ghi.truncate());

@@ -1,7 +1,7 @@
 //! Sphere filling between a bed and a ground surface.
 
 use glam::DVec3;
-use terrain_import::sphere_fill::{fill_body, FillParams, SpherePacking};
+use terrain_import::sphere_fill::{fill_body, plan_fill, FillParams, SpherePacking};
 use terrain_import::TriMesh;
 
 /// A rectangle [0, a] × [0, b] as two triangles on the plane z = z0 + x·tan(tilt).
@@ -168,4 +168,65 @@ fn a_top_lift_fills_above_the_ground_and_reports_both_volumes() {
         "some spheres sit in the lifted part"
     );
     assert_no_overlap(&p);
+}
+
+/// The plan's count is N = round((1 − n) V / V̄) with V̄ the mean sphere volume of radii
+/// uniform on [a, b], (π/3)(b⁴ − a⁴)/(b − a), found without a sphere drawn; the fill starts
+/// with exactly that many; more than `max_spheres` is refused before allocating, and a
+/// ground beside the bed is named as such.
+#[test]
+fn the_plan_counts_the_spheres_before_the_fill_and_refuses_too_many() {
+    let bed = plane(4.0, 4.0, 0.0, 0.0);
+    let ground = plane(4.0, 4.0, 1.0, 0.0);
+    let params = FillParams {
+        radius_min_m: 0.2,
+        radius_max_m: 0.3,
+        ..FillParams::default()
+    };
+    let (a, b) = (0.2f64, 0.3f64);
+    let vbar = std::f64::consts::PI / 3.0 * (b.powi(4) - a.powi(4)) / (b - a);
+    let expect = (0.5 * 16.0 / vbar).round() as usize;
+    let plan = plan_fill(&bed, &ground, &params).unwrap();
+    assert_eq!(plan.sphere_count, expect);
+    assert!((plan.body_volume_m3 - 16.0).abs() < 1e-9);
+    let (_, report) = fill_body(&bed, &ground, &params).unwrap();
+    assert_eq!(report.placed, expect);
+
+    let capped = FillParams {
+        max_spheres: expect - 1,
+        ..params.clone()
+    };
+    let e = plan_fill(&bed, &ground, &capped).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("invalid parameter max_spheres = {}", expect - 1))
+            && e.contains(&format!(
+                "takes {:.4e} spheres of 0.2 .. 0.3 m",
+                expect as f64
+            )),
+        "{e}"
+    );
+    // Radii of a millimetre in a 16 m³ body: 1.9·10⁹ spheres, refused at once.
+    let e = plan_fill(
+        &bed,
+        &ground,
+        &FillParams {
+            radius_min_m: 0.001,
+            radius_max_m: 0.001,
+            gap_m: 0.0,
+            ..FillParams::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("max_spheres = 10000000"), "{e}");
+
+    let mut beside = ground.clone();
+    for v in &mut beside.vertices {
+        v.x += 100.0;
+    }
+    let e = plan_fill(&bed, &beside, &params).unwrap_err().to_string();
+    assert!(
+        e.contains("the ground and the bed do not overlap in plan"),
+        "{e}"
+    );
 }
