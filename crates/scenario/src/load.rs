@@ -392,6 +392,14 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             "must be > 0 (steps over which the ratio must stay at or below the target)",
         ));
     }
+    for (field, v) in [
+        ("numerics.max_particles", n.max_particles),
+        ("numerics.max_total_steps", n.max_total_steps),
+    ] {
+        if v == 0 {
+            return Err(ScenarioError::invalid(f, field, 0, "a limit must be > 0"));
+        }
+    }
     if n.max_relax_steps == 0 || n.max_settle_steps == 0 {
         return Err(ScenarioError::invalid(
             f,

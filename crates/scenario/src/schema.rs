@@ -499,6 +499,14 @@ pub struct Numerics {
     pub max_settle_steps: u64,
     /// Hydro scheme. Default implicit.
     pub hydro_scheme: HydroScheme,
+    /// Most particles the body may take; a scenario whose fill would place more is
+    /// refused before anything is built (`raindem run --max-particles` raises it for one
+    /// run). Default 1 000 000.
+    pub max_particles: u64,
+    /// Most DEM steps the step budgets may allow in all (3/2 of the settle's plus one
+    /// relaxation budget per interval); more is refused before anything is built.
+    /// Default 10⁹.
+    pub max_total_steps: u64,
 }
 
 impl Default for Numerics {
@@ -510,6 +518,8 @@ impl Default for Numerics {
             max_relax_steps: 20_000,
             max_settle_steps: 200_000,
             hydro_scheme: HydroScheme::Implicit,
+            max_particles: crate::cost::DEFAULT_MAX_PARTICLES,
+            max_total_steps: crate::cost::DEFAULT_MAX_TOTAL_STEPS,
         }
     }
 }

@@ -14,7 +14,7 @@ use dem_core::{
     World,
 };
 use std::time::Instant;
-use terrain_import::sphere_fill::{fill_body, FillParams, FillReport};
+use terrain_import::sphere_fill::{fill_body, FillReport};
 use terrain_import::{FacetGroup, TerrainSource, TriMesh};
 
 /// The terrain meshes (metres, Z up).
@@ -69,7 +69,9 @@ pub fn build(l: &LoadedScenario) -> Result<Built, ScenarioError> {
 }
 
 /// Builds the world of a scenario on the slope `source` (the scenario's `terrain`
-/// section is not read): fill, particles, the bed wall and the gauge. The source's
+/// section is not read): fill, particles, the bed wall and the gauge. The fill is
+/// costed first ([`crate::cost`]) and refused beyond the scenario's limits before
+/// anything is allocated. The source's
 /// meshes end up in [`Built::terrain`].
 ///
 /// The source is a boxed trait object because the scenario picks it at run time, and
@@ -84,13 +86,9 @@ pub fn build_on(
     let s = &l.scenario;
     let f = &l.file;
     let p = &s.particles;
-    let params = FillParams {
-        radius_min_m: p.radius_min_m,
-        radius_max_m: p.radius_max_m,
-        target_porosity: p.fill_porosity,
-        seed: p.seed,
-        ..FillParams::default()
-    };
+    let cost = crate::cost::plan(l, &*source)?;
+    crate::cost::enforce(l, &cost, crate::cost::available_memory_bytes())?;
+    let params = crate::cost::fill_params(l);
     let (packing, fill) = fill_body(source.bed(), source.ground(), &params).map_err(|source| {
         ScenarioError::Terrain {
             file: f.clone(),

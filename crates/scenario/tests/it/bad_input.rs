@@ -80,6 +80,16 @@ fn invalid_values_name_their_field() {
         ),
         (
             "coupling_interval_s: 600.0",
+            "coupling_interval_s: 600.0, max_particles: 0",
+            "`numerics.max_particles` = 0: a limit must be > 0",
+        ),
+        (
+            "coupling_interval_s: 600.0",
+            "coupling_interval_s: 600.0, max_total_steps: 0",
+            "`numerics.max_total_steps` = 0: a limit must be > 0",
+        ),
+        (
+            "coupling_interval_s: 600.0",
             "coupling_interval_s: 600.0, equilibrium_hold_steps: 0",
             "`numerics.equilibrium_hold_steps` = 0: must be > 0",
         ),
