@@ -10,6 +10,12 @@
 //!    places them again on the settled body, which sits a little lower.
 //! 5. Rain: depth over the duration (mm) and volume over the ground's plan area (m³,
 //!    an upper bound: rain on bare bed is not rain on the body).
+//! 6. Cost: the particles, the memory and the step budget ([`scenario::cost`]), refused
+//!    beyond their limits before the fill; the time the budget bounds, at the cost of a
+//!    step measured on a copy of the built world.
+//!
+//! Values that are legal but almost certainly a slip of units are warned about on
+//! stderr ([`scenario::plausibility`]); `run` warns the same.
 
 use crate::failure::Failure;
 use crate::progress::human_duration;
@@ -38,7 +44,14 @@ count, mesh facets, rain total and the coupling intervals.
 pub struct CheckArgs {
     /// The scenario file (RON).
     pub scenario: PathBuf,
+    /// Most particles the body may take [default: the scenario's
+    /// numerics.max_particles, 1 000 000].
+    #[arg(long, value_name = "N")]
+    pub max_particles: Option<u64>,
 }
+
+/// DEM steps `check` takes on a copy of the built world to measure a step's cost.
+pub const TIMED_STEPS: u64 = 50;
 
 /// Plan area of a mesh: the sum of its triangles' horizontal projections, m².
 pub fn plan_area_m2(mesh: &TriMesh) -> f64 {
@@ -49,9 +62,13 @@ pub fn plan_area_m2(mesh: &TriMesh) -> f64 {
 
 /// Runs `raindem check`.
 pub fn check(a: &CheckArgs) -> Result<(), Failure> {
-    let l = scenario::load(&a.scenario)?;
+    let l = crate::load_with_limit(&a.scenario, a.max_particles)?;
+    crate::print_warnings(&l)?;
     let s = &l.scenario;
-    let built = scenario::world_build::build(&l)?;
+    let source = scenario::load::terrain_source(&l)?;
+    let cost = scenario::cost::plan(&l, &*source)?;
+    scenario::cost::enforce(&l, &cost, scenario::cost::available_memory_bytes())?;
+    let built = scenario::world_build::build_on(&l, source)?;
     let t = &built.terrain;
     let positions = scenario::moisture::sensor_positions(&l.file, &s.sensors, &t.ground)?;
     let centres = built.world.particles().positions();
@@ -155,6 +172,7 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
         nu.max_relax_steps
     );
     println!("model: {}", s.model.record_name());
+    print_cost(&cost, &built);
     let p = &s.physics;
     println!(
         "water on the soil: {}; {}",
@@ -186,4 +204,43 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
             .collect::<String>()
     );
     Ok(())
+}
+
+/// Prints the cost: the particles, the memory estimate and the step budget, with the
+/// time it bounds at the cost per step measured on a copy of the built world.
+fn print_cost(cost: &scenario::cost::Cost, built: &scenario::world_build::Built) {
+    let world = &built.world;
+    use scenario::cost::human_bytes;
+    let mut timed = world.clone();
+    let t0 = std::time::Instant::now();
+    let per_step_s = match timed.run(TIMED_STEPS) {
+        Ok(()) => Some(t0.elapsed().as_secs_f64() / TIMED_STEPS as f64),
+        Err(_) => None,
+    };
+    println!(
+        "cost: {} particles (the fill's plan: at most {}), about {} of memory{}",
+        world.len(),
+        cost.particles,
+        human_bytes(cost.memory_bytes),
+        match scenario::cost::available_memory_bytes() {
+            Some(m) => format!(" ({} available)", human_bytes(m)),
+            None => String::new(),
+        }
+    );
+    match per_step_s {
+        Some(dt) => println!(
+            "  at most {} DEM steps (every step budget used): at most {} (a step of the fill \
+             takes {:.3} ms here, {TIMED_STEPS} measured; one of the settled body up to {}× \
+             that); a run that comes to rest early takes less",
+            cost.step_budget,
+            human_duration(dt * scenario::cost::SETTLED_STEP_FACTOR * cost.step_budget as f64),
+            dt * 1e3,
+            scenario::cost::SETTLED_STEP_FACTOR
+        ),
+        None => println!(
+            "  at most {} DEM steps (every step budget used); the fill's first steps were \
+             unstable, so no time is estimated",
+            cost.step_budget
+        ),
+    }
 }

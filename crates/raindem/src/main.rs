@@ -131,6 +131,33 @@ fn main() -> ExitCode {
     }
 }
 
+/// Loads a scenario, with `--max-particles` (when given) in place of its
+/// `numerics.max_particles`.
+pub(crate) fn load_with_limit(
+    path: &std::path::Path,
+    max_particles: Option<u64>,
+) -> Result<scenario::LoadedScenario, Failure> {
+    let mut l = scenario::load(path)?;
+    if let Some(n) = max_particles {
+        if n == 0 {
+            return Err(Failure::bad(
+                "--max-particles 0: give a limit of at least 1",
+            ));
+        }
+        l.scenario.numerics.max_particles = n;
+    }
+    Ok(l)
+}
+
+/// Prints the scenario's plausibility warnings to stderr.
+pub(crate) fn print_warnings(l: &scenario::LoadedScenario) -> Result<(), Failure> {
+    let rain = scenario::load::hyetograph(l)?;
+    for w in scenario::plausibility::warnings(l, &rain) {
+        eprintln!("warning: {}: {w}", l.file);
+    }
+    Ok(())
+}
+
 /// The path as the user typed it, for messages.
 pub(crate) fn shown(p: &std::path::Path) -> String {
     p.display().to_string()

@@ -3,9 +3,12 @@
 //!
 //! - [`schema`]: the format ([`Scenario`] and its parts), unknown fields refused;
 //! - [`load`]: [`load`]/[`parse_str`] with file:line:column errors and value checks;
+//! - [`cost`]: particles, memory and steps a scenario asks for, and the limits that
+//!   refuse it before any work;
 //! - [`world_build`]: terrain (files or the Nanping generator) → fill → dem-core world;
 //! - [`moisture`]: initial water content (zones, interpolation, uniform) and sensors;
 //! - [`network`]: the contact network hydro sees;
+//! - [`plausibility`]: warnings for legal values that are almost certainly a slip;
 //! - [`coupling`]: [`run`], the loop, returning a [`RunRecord`];
 //! - [`record`]: the record and the [`FrameSink`] for recordings;
 //! - [`infinite_slope`]: the infinite-slope FS per column (TRIGRS form), a map and its
@@ -17,19 +20,21 @@
 //! terrain-import each stay ignorant of the others.
 
 pub mod body;
+pub mod cost;
 pub mod coupling;
 pub mod error;
 pub mod infinite_slope;
 pub mod load;
 pub mod moisture;
 pub mod network;
+pub mod plausibility;
 pub mod record;
 pub mod schema;
 pub mod stability;
 pub mod water_mechanics;
 pub mod world_build;
 
-pub use coupling::{run, run_cached, Progress, RunPhase, SettleCache};
+pub use coupling::{run, run_cached, run_stoppable, Progress, RunPhase, SettleCache};
 pub use error::ScenarioError;
 pub use load::{load, parse_str, LoadedScenario};
 pub use record::{Frame, FrameSink, NoFrames, RunRecord, StabilityRecord, MOVING_SPEED_M_PER_S};

@@ -111,3 +111,82 @@ fn check_passes_on_the_committed_storm_scenario() {
         assert!(out.contains(needle), "`{needle}` not in\n{out}");
     }
 }
+
+#[test]
+fn check_prints_the_cost_before_a_run() {
+    let dir = example("check-cost");
+    let (out, _) = assert_code(&raindem([Path::new("check"), &dir.join("scenario.ron")]), 0);
+    for needle in [
+        "cost: ",
+        "(the fill's plan: at most ",
+        " of memory",
+        // 3/2 × 50 000 settle steps and 6 intervals × 3 000.
+        "at most 93000 DEM steps (every step budget used): at most ",
+    ] {
+        assert!(out.contains(needle), "`{needle}` not in\n{out}");
+    }
+}
+
+#[test]
+fn a_scenario_of_too_many_particles_exits_2_before_any_work() {
+    let dir = example("check-too-many");
+    let file = dir.join("scenario.ron");
+    edit(
+        &file,
+        "radius_min_m: 0.25, radius_max_m: 0.35",
+        "radius_min_m: 0.003, radius_max_m: 0.004",
+    );
+    for cmd in ["check", "run"] {
+        let (_, err) = assert_code(&raindem([Path::new(cmd), &file]), 2);
+        assert!(
+            err.contains("scenario.ron: `numerics.max_particles` = 1000000: the body of "),
+            "{err}"
+        );
+        assert!(err.contains("--max-particles "), "{err}");
+    }
+    // Radii of half a millimetre: raising the limit meets the machine's memory.
+    edit(
+        &file,
+        "radius_min_m: 0.003, radius_max_m: 0.004",
+        "radius_min_m: 0.0005, radius_max_m: 0.0006",
+    );
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("check"),
+            &file,
+            Path::new("--max-particles"),
+            Path::new("1000000000000"),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains("scenario.ron: `particles` = radius 0.0005 .. 0.0006 m: "),
+        "{err}"
+    );
+    assert!(err.contains("of memory and this machine has "), "{err}");
+    assert!(!err.contains("gap_m"), "{err}");
+}
+
+#[test]
+fn unit_slips_are_warned_about_and_the_check_goes_on() {
+    let dir = example("check-warnings");
+    let file = dir.join("scenario.ron");
+    // Rain of 18 mm/h typed as 18 m/s, and one interval as long as the run.
+    edit(&file, "(0.0, 5.0e-6)", "(0.0, 18.0)");
+    edit(
+        &file,
+        "coupling_interval_s: 600.0",
+        "coupling_interval_s: 3600.0",
+    );
+    let (_, err) = assert_code(&raindem([Path::new("check"), &file]), 0);
+    assert!(
+        err.contains("warning: ") && err.contains("scenario.ron: `rainfall` = peak 1.8e1 m/s: that is 64800000 mm/h, above 100 mm/h (a cloudburst)"),
+        "{err}"
+    );
+    assert!(
+        err.contains(
+            "`numerics.coupling_interval_s` = 3600 s: not shorter than duration_s = 3600 s"
+        ),
+        "{err}"
+    );
+}

@@ -3,6 +3,7 @@
 
 mod bad_input;
 mod contact_law;
+mod cost;
 mod end_to_end;
 mod stability;
 mod suction_stress;
