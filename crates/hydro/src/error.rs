@@ -88,6 +88,29 @@ pub enum HydroError {
         /// That node's water content at the last iterate.
         theta: f64,
     },
+    /// The implicit solve used its whole step budget within one interval.
+    #[error(
+        "implicit solve took {max_steps} steps within one interval of {interval_s} s and reached \
+         only t = {time_s} s (last step {dt_s:.3e} s): the soil makes the solve crawl; a van \
+         Genuchten n close to 1 does (give n ≥ 1.05, or an air-entry head `air_entry_m: \
+         Some(-0.02)`), as does rain far above Ks on a fine soil"
+    )]
+    ImplicitTooManySteps {
+        /// The interval that was asked for, s.
+        interval_s: f64,
+        /// The step budget ([`crate::ImplicitSettings::max_steps`]).
+        max_steps: usize,
+        /// Model time reached, s.
+        time_s: f64,
+        /// The step size when the budget ran out, s.
+        dt_s: f64,
+    },
+    /// The stop flag ([`crate::HydroModel::set_stop_flag`]) ended an advance.
+    #[error("stopped at t = {time_s} s (the stop flag was set)")]
+    Stopped {
+        /// Model time reached, s: the state is whole at this time.
+        time_s: f64,
+    },
     /// A hyetograph is malformed.
     #[error("hyetograph {source_name}{line}: {reason}", line = line.map(|l| format!(" line {l}")).unwrap_or_default())]
     InvalidHyetograph {

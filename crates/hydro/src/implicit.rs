@@ -269,6 +269,19 @@ impl HydroModel {
         };
         self.implicit_dt_s = self.implicit_dt_s.clamp(s.min_dt_s, s.max_dt_s);
         while self.time_s < t_end {
+            if self.stop_requested() {
+                return Err(HydroError::Stopped {
+                    time_s: self.time_s,
+                });
+            }
+            if rep.steps + rep.rejected_steps >= s.max_steps {
+                return Err(HydroError::ImplicitTooManySteps {
+                    interval_s,
+                    max_steps: s.max_steps,
+                    time_s: self.time_s,
+                    dt_s: self.implicit_dt_s,
+                });
+            }
             let (dt, landing) = self.cut_step(self.implicit_dt_s, t_end);
             match self.step_implicit(dt) {
                 Ok(iters) => {

@@ -36,6 +36,8 @@
 
 use glam::DVec3;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use crate::boundary::{BoundaryKind, BoundaryLink};
 use crate::error::HydroError;
@@ -119,6 +121,11 @@ pub struct ImplicitSettings {
     /// [`crate::implicit::GROW_BELOW_ITERATIONS`] iterations.
     /// Default 1.3.
     pub growth: f64,
+    /// Most steps (accepted and rejected) of one [`HydroModel::advance`]; more is
+    /// [`HydroError::ImplicitTooManySteps`], so a soil on which the solve crawls at its
+    /// smallest steps (a van Genuchten n close to 1) stops with a diagnosis instead of
+    /// running for hours. Default 200 000.
+    pub max_steps: usize,
 }
 
 impl Default for ImplicitSettings {
@@ -130,6 +137,7 @@ impl Default for ImplicitSettings {
             max_iterations: 40,
             tolerance_theta: 1e-10,
             growth: 1.3,
+            max_steps: 200_000,
         }
     }
 }
@@ -272,6 +280,8 @@ pub struct HydroModel {
     pub(crate) implicit_dt_s: f64,
     pub(crate) first_runoff_s: Option<f64>,
     pub(crate) timers: StageTimers,
+    /// Set from outside (Ctrl-C) to end an [`HydroModel::advance`] between two steps.
+    pub(crate) stop: Option<Arc<AtomicBool>>,
 }
 
 /// Wall-clock time spent in each stage since the model was built (or the timers reset), s.
@@ -295,6 +305,20 @@ pub struct StageTimers {
 }
 
 impl HydroModel {
+    /// Lets `flag` end an [`HydroModel::advance`] between two of its steps: once the flag
+    /// is set, `advance` returns [`HydroError::Stopped`] with the time reached (the state
+    /// is whole, at that time). `None` removes the flag.
+    pub fn set_stop_flag(&mut self, flag: Option<Arc<AtomicBool>>) {
+        self.stop = flag;
+    }
+
+    /// Whether the stop flag is set.
+    pub(crate) fn stop_requested(&self) -> bool {
+        self.stop
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
+    }
+
     /// A model on `net` with one soil everywhere and initial water contents `theta0`
     /// (one per node, each in [θr, θs]).
     pub fn new(
@@ -358,6 +382,7 @@ impl HydroModel {
         }
         let mut model = Self {
             implicit_dt_s: config.implicit.initial_dt_s,
+            stop: None,
             config,
             geo,
             theta: theta0.to_vec(),
@@ -1054,6 +1079,13 @@ fn validate_config(c: &HydroConfig) -> Result<(), HydroError> {
         m.tolerance_theta > 0.0,
         "must be > 0; default 1e-10",
     )?;
+    if m.max_steps == 0 {
+        return Err(HydroError::InvalidParameter {
+            field: "implicit.max_steps",
+            value: 0.0,
+            reason: "must be at least 1; default 200000".into(),
+        });
+    }
     p(
         "implicit.growth",
         m.growth,

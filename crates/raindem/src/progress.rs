@@ -8,8 +8,10 @@
 //! intervals done so far (settling excluded: it is a one-off cost):
 //! `left = elapsed_since_settled × (duration − t) / t`.
 //!
-//! Ctrl-C sets a flag; the run's progress callback returns `Break` when it is set, so the
-//! run ends at the next report (after the current interval) and its record is written.
+//! Ctrl-C sets a flag; the run's progress callback returns `Break` when it is set, and
+//! the run (`scenario::run_stoppable`) reads it between two steps of the water and every
+//! 2 000 steps of a relaxation, so the run ends within its interval and the record of
+//! the intervals done is written.
 //! A second Ctrl-C exits at once (code 130) without writing.
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -31,8 +33,8 @@ pub fn ctrl_c_flag() -> Result<Arc<AtomicBool>, ctrlc::Error> {
             std::process::exit(130);
         }
         eprintln!(
-            "\nraindem: Ctrl-C: stopping after the current interval and writing what was done \
-             (Ctrl-C again to exit at once)"
+            "\nraindem: Ctrl-C: stopping and writing the intervals done (Ctrl-C again to exit at \
+             once)"
         );
     })?;
     Ok(flag)

@@ -19,8 +19,10 @@
 //! 6. The factor of safety (`stability.rs`), when the scenario asks: on the settled
 //!    state and the last recorded state, or on every recorded state.
 //!
-//! The progress callback may stop the run (Ctrl-C): the record then holds what was
-//! done, with `stopped_early` set.
+//! The progress callback may stop the run (Ctrl-C) at its next call, and the stop flag
+//! of [`run_stoppable`] within an interval, between two steps of the water or the
+//! relaxation: the record then holds the intervals done, with `stopped_early` set (an
+//! interval stopped midway is not recorded).
 //!
 //! The phases are methods: `Run::new` (the world, θ₀, friction and weight from
 //! θ₀), `settle`, `start_rain` (hydro, rain surface, model, first record), then
@@ -47,6 +49,8 @@ use hydro::suction_stress::suction_stresses_pa;
 use hydro::{FluxLaw, HydroConfig, HydroModel, Hyetograph, Scheme, VanGenuchten};
 use soil_calib::{ClampRecord, FrictionLaw};
 use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 use terrain_import::rain_surface::{
     contact_count_surface, exposed_particles, rain_catchment, ContactCountParams, RainParams,
@@ -251,6 +255,18 @@ pub fn run(
     run_cached(l, &mut None, sink, progress)
 }
 
+/// As [`run`], also stopped within an interval once `stop` is set (between two steps of
+/// the water or of the relaxation), as Ctrl-C sets it; the record then holds the
+/// intervals done, with `stopped_early` set.
+pub fn run_stoppable(
+    l: &LoadedScenario,
+    sink: &mut dyn FrameSink,
+    progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
+    stop: Arc<AtomicBool>,
+) -> Result<RunRecord, ScenarioError> {
+    run_inner(l, &mut None, sink, progress, Some(stop))
+}
+
 /// As [`run`], starting from the settled state in `cache` when it was made from the
 /// same settling inputs, and leaving this run's settled state there otherwise.
 pub fn run_cached(
@@ -258,6 +274,16 @@ pub fn run_cached(
     cache: &mut Option<SettleCache>,
     sink: &mut dyn FrameSink,
     progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
+) -> Result<RunRecord, ScenarioError> {
+    run_inner(l, cache, sink, progress, None)
+}
+
+fn run_inner(
+    l: &LoadedScenario,
+    cache: &mut Option<SettleCache>,
+    sink: &mut dyn FrameSink,
+    progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
+    stop: Option<Arc<AtomicBool>>,
 ) -> Result<RunRecord, ScenarioError> {
     let t_start = Instant::now();
     let law = l.scenario.friction_law.validate().map_err(|e| {
@@ -271,6 +297,7 @@ pub fn run_cached(
     let key = settle_key(l);
     let hit = cache.as_ref().filter(|c| c.key == key).cloned();
     let mut run = Run::new(l, hit.as_ref(), law)?;
+    run.stop = stop;
     let t_settle = Instant::now();
     let settle = run.settle(hit, key, cache, progress)?;
     let settle_s = t_settle.elapsed().as_secs_f64();
@@ -333,6 +360,8 @@ struct Run<'a, L> {
     assumptions: Vec<String>,
     /// The progress callback asked to stop.
     stopped: bool,
+    /// Set from outside to stop within an interval.
+    stop: Option<Arc<AtomicBool>>,
 }
 
 impl<'a, L: FrictionLaw> Run<'a, L> {
@@ -375,6 +404,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             clamp: ClampRecord::default(),
             assumptions,
             stopped: false,
+            stop: None,
         };
         run.wet
             .set_friction_and_mass(&mut run.built.world, &run.theta, &mut run.clamp, f)?;
@@ -608,8 +638,17 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             ..HydroConfig::default()
         };
         let net = ContactNetwork::new(&self.built.world, self.porosity());
-        HydroModel::new(&net, self.soil, &self.theta, config)
-            .map_err(|e| hydro_error(self.file(), "soil", e))
+        let mut hydro = HydroModel::new(&net, self.soil, &self.theta, config)
+            .map_err(|e| hydro_error(self.file(), "soil", e))?;
+        hydro.set_stop_flag(self.stop.clone());
+        Ok(hydro)
+    }
+
+    /// Whether the stop flag is set.
+    fn stop_requested(&self) -> bool {
+        self.stop
+            .as_ref()
+            .is_some_and(|f| f.load(Ordering::Relaxed))
     }
 
     /// The particles the rain falls on, each with its plan area, m² (by vertical rays or
@@ -908,7 +947,10 @@ impl<L: FrictionLaw> Rain<'_, L> {
         let l = self.run.l;
         let s = &l.scenario;
         let f = self.run.file();
-        self.advance_water()?;
+        if !self.advance_water()? {
+            self.run.stopped = true;
+            return Ok(ControlFlow::Break(()));
+        }
         let tm = Instant::now();
         let run = &mut self.run;
         let world = &mut run.built.world;
@@ -919,6 +961,11 @@ impl<L: FrictionLaw> Rain<'_, L> {
         let Some(out) = self.relax_interval() else {
             return Ok(ControlFlow::Break(()));
         };
+        if self.run.stop_requested() {
+            // Stopped midway through the relaxation: that state is not a result.
+            self.run.stopped = true;
+            return Ok(ControlFlow::Break(()));
+        }
         self.mech_s += tm.elapsed().as_secs_f64();
         self.rec.relaxations.push(relax_record(&out));
         self.rec.equilibrium_reached &= out.outcome.reached();
@@ -948,8 +995,8 @@ impl<L: FrictionLaw> Rain<'_, L> {
     }
 
     /// The water over the next interval, as the model moves it, and its external force;
-    /// the clock moves to the interval's end.
-    fn advance_water(&mut self) -> Result<(), ScenarioError> {
+    /// the clock moves to the interval's end. `false` when the stop flag ended it.
+    fn advance_water(&mut self) -> Result<bool, ScenarioError> {
         let l = self.run.l;
         let s = &l.scenario;
         let interval = Interval {
@@ -959,28 +1006,37 @@ impl<L: FrictionLaw> Rain<'_, L> {
         };
         let th = Instant::now();
         let run = &mut self.run;
-        self.model
+        match self
+            .model
             .advance_water(&mut self.hydro, interval, &run.theta0, &mut run.theta)
-            .map_err(|e| hydro_error(run.l.file.as_str(), "numerics.hydro_scheme", e))?;
+        {
+            Err(hydro::HydroError::Stopped { .. }) => return Ok(false),
+            Err(e) => return Err(hydro_error(run.l.file.as_str(), "numerics.hydro_scheme", e)),
+            Ok(()) => {}
+        }
         if let Some(forces) = self.model.external_forces_n(&self.hydro, &run.theta) {
             self.seepage = forces;
         }
         self.hydro_s += th.elapsed().as_secs_f64();
         self.t += interval.length_s;
-        Ok(())
+        Ok(true)
     }
 
     /// Relaxes the body; `None` when it blew up, the record then saying why.
     fn relax_interval(&mut self) -> Option<Relaxed> {
         let l = self.run.l;
         let nu = &l.scenario.numerics;
+        let stop = self.run.stop.clone();
         match relax_reporting(
             &mut self.run.built.world,
             Judge::Body,
             nu.equilibrium_ratio,
             nu.equilibrium_hold_steps,
             nu.max_relax_steps,
-            &mut |_, _| ControlFlow::Continue(()),
+            &mut |_, _| match &stop {
+                Some(f) if f.load(Ordering::Relaxed) => ControlFlow::Break(()),
+                _ => ControlFlow::Continue(()),
+            },
         ) {
             Ok(out) => Some(out),
             Err(source) => {

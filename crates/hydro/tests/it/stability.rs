@@ -326,3 +326,67 @@ fn a_solve_that_cannot_converge_names_the_time_the_node_and_the_remedy() {
     assert!(e.contains(", at node ") && e.contains("with θ = "), "{e}");
     assert!(e.contains("air_entry_m: Some(-0.02)"), "{e}");
 }
+
+/// A soil on which the implicit solve crawls stops at its step budget with the budget,
+/// the time reached and the remedy, and leaves a whole state at that time.
+#[test]
+fn an_implicit_advance_past_its_step_budget_says_how_far_it_got() {
+    let mut m = near_saturated_column(1.0, true, 1e-4);
+    m.config_mut().implicit.max_steps = 5;
+    m.config_mut().implicit.initial_dt_s = 1.0;
+    m.config_mut().implicit.max_dt_s = 1.0;
+    let e = m.advance(600.0, Scheme::Implicit).unwrap_err();
+    let HydroError::ImplicitTooManySteps {
+        max_steps, time_s, ..
+    } = e
+    else {
+        panic!("{e}");
+    };
+    assert_eq!(max_steps, 5);
+    // Five accepted steps of 1 s (none is rejected on this soil at 1 s).
+    assert_eq!(time_s, 5.0);
+    assert_eq!(m.time_s(), 5.0);
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with(
+            "implicit solve took 5 steps within one interval of 600 s and reached only t = 5 s"
+        ),
+        "{msg}"
+    );
+    assert!(msg.contains("give n ≥ 1.05, or an air-entry head"), "{msg}");
+    assert!(m.mass_balance().relative_residual().abs() < 1e-12);
+    let mut bad = HydroConfig::default();
+    bad.implicit.max_steps = 0;
+    let net = OwnedNetwork::column(4, 0.05, 1.0);
+    let s = VanGenuchtenParams::table1(Table1Reading::A)
+        .build()
+        .unwrap();
+    let e = HydroModel::new(&net, s, &[0.2; 4], bad)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("implicit.max_steps"), "{e}");
+}
+
+/// A stop flag set from outside ends an advance between two steps, with the time reached
+/// and the state whole there, in both schemes; cleared, the advance goes on.
+#[test]
+fn a_stop_flag_ends_an_advance_between_two_steps() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+    for scheme in [Scheme::Implicit, Scheme::Explicit] {
+        let mut m = near_saturated_column(0.5, true, 1e-2);
+        let flag = Arc::new(AtomicBool::new(true));
+        m.set_stop_flag(Some(flag.clone()));
+        let before = m.theta().to_vec();
+        let e = m.advance(600.0, scheme).unwrap_err();
+        assert!(
+            matches!(e, HydroError::Stopped { time_s } if time_s == 0.0),
+            "{scheme:?}: {e}"
+        );
+        assert_eq!(e.to_string(), "stopped at t = 0 s (the stop flag was set)");
+        assert_eq!(m.theta(), &before[..]);
+        flag.store(false, Ordering::Relaxed);
+        m.advance(600.0, scheme).unwrap();
+        assert!((m.time_s() - 600.0).abs() < 1e-9, "{}", m.time_s());
+    }
+}
