@@ -8,8 +8,10 @@
 //! run starts, so a bad one costs no run (exit 2); an observed name the scenario does
 //! not have is warned about then and listed as not compared.
 //!
-//! The run is judged after the outputs are written, so a failed run still leaves its
-//! evidence: a slope that did not reach equilibrium exits 1 with the interval where it
+//! The outputs are written into a staging folder and moved into `DIR` together
+//! ([`outputs::Staging`]), so the previous run's results stay whole until this run's are
+//! all written. The run is judged after the outputs are written, so a failed run still
+//! leaves its evidence: a slope that did not reach equilibrium exits 1 with the interval where it
 //! first failed; Ctrl-C exits 130 with the record of what was done.
 
 use crate::failure::Failure;
@@ -48,7 +50,8 @@ Observed readings (--observed): a CSV in the long format, one reading a row:
   south wall,1800,1.31,kPa
   units: fraction, percent (θ), Pa, kPa, pressure_unstated (a gauge of unknown unit)
 
-Ctrl-C stops after the current coupling interval and writes what was done.
+Ctrl-C stops the run within its interval (between two steps) and writes the
+intervals done; a second Ctrl-C exits at once without writing.
 
 ",
     exit_codes!()
@@ -65,6 +68,10 @@ pub struct RunArgs {
     /// The site's readings to set the run beside (CSV `sensor,time_s,value,unit`).
     #[arg(long, value_name = "FILE.csv")]
     pub observed: Option<PathBuf>,
+    /// Most particles the body may take [default: the scenario's
+    /// numerics.max_particles, 1 000 000].
+    #[arg(long, value_name = "N")]
+    pub max_particles: Option<u64>,
 }
 
 /// The default output folder: `<stem>-out` beside the scenario.
@@ -81,7 +88,8 @@ fn default_out(scenario: &Path) -> PathBuf {
 
 /// Runs `raindem run`.
 pub fn run(a: &RunArgs) -> Result<(), Failure> {
-    let l = scenario::load(&a.scenario)?;
+    let l = crate::load_with_limit(&a.scenario, a.max_particles)?;
+    crate::print_warnings(&l)?;
     let observed = match &a.observed {
         Some(path) => {
             let o = report::CsvObservations::load(path).map_err(|e| Failure::bad(e.to_string()))?;
@@ -91,7 +99,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         None => None,
     };
     let out = a.out.clone().unwrap_or_else(|| default_out(&a.scenario));
-    crate::create_out_dir(&out)?;
+    let staging = outputs::Staging::open(&out)?;
     let s = &l.scenario;
     eprintln!(
         "raindem run: `{}` ({}): {} of simulated time in {} s intervals; results in {}",
@@ -101,8 +109,8 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         s.numerics.coupling_interval_s,
         shown(&out)
     );
-    outputs::remove_previous(&out, &recordings::vtk_stem(&a.scenario))?;
-    let mut recs = recordings::open(&l, &a.scenario, &out)?;
+    let vtk_stem = recordings::vtk_stem(&a.scenario);
+    let mut recs = recordings::open(&l, &a.scenario, staging.dir())?;
     let stop = match ctrl_c_flag() {
         Ok(f) => Some(f),
         Err(e) => {
@@ -110,13 +118,17 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             None
         }
     };
+    let flag = stop.clone();
     let mut progress = RunProgress::new(
         s.duration_s,
         s.numerics.equilibrium_ratio,
         s.numerics.max_settle_steps,
         stop,
     );
-    let result = scenario::run(&l, &mut recs, &mut |p| progress.report(p));
+    let result = match flag {
+        Some(f) => scenario::run_stoppable(&l, &mut recs, &mut |p| progress.report(p), f),
+        None => scenario::run(&l, &mut recs, &mut |p| progress.report(p)),
+    };
     progress.finish();
     // Complete the recordings whatever happened, so what was recorded stays readable.
     let recorded = recordings::finish(recs);
@@ -124,7 +136,9 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         Ok(rec) => rec,
         Err(e) => {
             match recorded {
-                Ok(files) => outputs::write_manifest(&out, &files)?,
+                Ok(files) => {
+                    staging.commit(&files, &vtk_stem)?;
+                }
                 Err(f) => eprintln!("error: {f}"),
             }
             return Err(e.into());
@@ -132,8 +146,14 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     };
     let comparison = observed.as_ref().map(|o| report::compare(&rec, o));
     let mut written = Vec::new();
-    let wrote = write_results(&rec, recorded, comparison.as_ref(), &out, &mut written);
-    outputs::write_manifest(&out, &written)?;
+    let wrote = write_results(
+        &rec,
+        recorded,
+        comparison.as_ref(),
+        staging.dir(),
+        &mut written,
+    );
+    let written = staging.commit(&written, &vtk_stem)?;
     wrote?;
     print_summary(&rec, &written);
     if let Some(c) = &comparison {

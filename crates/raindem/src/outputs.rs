@@ -10,9 +10,15 @@
 //!   [`report::comparison`]): `comparison.json` (the [`report::Comparison`]),
 //!   `comparison.md` (its tables) and `comparison.svg` (its chart).
 //!
-//! Each file is written whole to a temporary name and then renamed, so a reader (or a
-//! second Ctrl-C) never finds half a file. The folder's [`MANIFEST`] lists what the last
-//! run wrote there; the next run removes those files, and only those, before it starts.
+//! A run writes into a staging folder inside its output folder ([`Staging`], the
+//! folder [`STAGING`]) and moves its files into place only when it has written them
+//! all (also after a failed or stopped run, whose record it keeps): until then the
+//! previous run's results stay whole, and a run killed outright leaves them untouched.
+//! Opening the staging folder writes a file into it, so a folder the run cannot write
+//! is refused before any work. The output folder's [`MANIFEST`] lists what the last run
+//! wrote there; moving a new run's files into place removes those files, and only
+//! those. Each file outside a run is written whole to a temporary name and then
+//! renamed ([`write_atomically`]), so a reader never finds half a file.
 
 use crate::failure::Failure;
 use scenario::RunRecord;
@@ -135,6 +141,93 @@ pub fn remove_previous(dir: &Path, vtk_stem: &str) -> Result<(), Failure> {
             if ours {
                 remove(&e.path())?;
             }
+        }
+    }
+    Ok(())
+}
+
+/// The folder, inside a run's output folder, that the run writes into.
+pub const STAGING: &str = ".raindem-staging";
+
+/// A run's staging folder: where its files are written before they are moved into the
+/// output folder together ([`Staging::commit`]).
+#[derive(Debug)]
+pub struct Staging {
+    out: PathBuf,
+    dir: PathBuf,
+}
+
+impl Staging {
+    /// Creates `out` and its staging folder (clearing a staging folder a killed run left)
+    /// and writes a file there, so an output folder that cannot be written is bad input
+    /// found before the run.
+    pub fn open(out: &Path) -> Result<Self, Failure> {
+        crate::create_out_dir(&out.to_path_buf())?;
+        let dir = out.join(STAGING);
+        let cannot = |e: std::io::Error| {
+            Failure::bad(format!(
+                "{}: cannot write into the output folder: {e}; choose another with --out",
+                out.display()
+            ))
+        };
+        match std::fs::remove_dir_all(&dir) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(cannot(e)),
+            _ => {}
+        }
+        std::fs::create_dir(&dir).map_err(cannot)?;
+        std::fs::write(dir.join(MANIFEST), b"").map_err(cannot)?;
+        Ok(Self {
+            out: out.to_path_buf(),
+            dir,
+        })
+    }
+
+    /// The folder to write into.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Moves every file of the staging folder into the output folder (the VTK frames
+    /// too), after removing what the previous run there wrote ([`remove_previous`]),
+    /// writes the [`MANIFEST`] and removes the staging folder. Returns the final paths
+    /// of `written`, the files the run names in its summary.
+    pub fn commit(self, written: &[PathBuf], vtk_stem: &str) -> Result<Vec<PathBuf>, Failure> {
+        remove_previous(&self.out, vtk_stem)?;
+        let probe = self.dir.join(MANIFEST);
+        let mut staged = Vec::new();
+        files_under(&self.dir, &mut staged).map_err(|e| Failure::write(&self.dir, e))?;
+        let mut moved = Vec::with_capacity(staged.len());
+        for p in staged.iter().filter(|p| **p != probe) {
+            let Ok(rel) = p.strip_prefix(&self.dir) else {
+                continue;
+            };
+            let to = self.out.join(rel);
+            if let Some(parent) = to.parent() {
+                std::fs::create_dir_all(parent).map_err(|e| Failure::write(&to, e))?;
+            }
+            std::fs::rename(p, &to).map_err(|e| Failure::write(&to, e))?;
+            moved.push(to);
+        }
+        write_manifest(&self.out, &moved)?;
+        std::fs::remove_dir_all(&self.dir).map_err(|e| Failure::write(&self.dir, e))?;
+        Ok(written
+            .iter()
+            .map(|p| match p.strip_prefix(&self.dir) {
+                Ok(rel) => self.out.join(rel),
+                Err(_) => p.clone(),
+            })
+            .collect())
+    }
+}
+
+/// Appends the files under `dir` (recursively) to `out`.
+fn files_under(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for e in std::fs::read_dir(dir)? {
+        let e = e?;
+        if e.file_type()?.is_dir() {
+            files_under(&e.path(), out)?;
+        } else {
+            out.push(e.path());
         }
     }
     Ok(())

@@ -144,9 +144,115 @@ fn ctrl_c_stops_the_run_and_keeps_what_was_done() {
         "coupling_interval_s: 600.0",
         "coupling_interval_s: 60.0",
     );
+    let seen = interrupt_run(&file, "t = 120 /", std::time::Duration::ZERO);
+    assert!(seen.contains("stopped by Ctrl-C at t = "), "{seen}");
+    let rec: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("scenario-out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(rec["stopped_early"], true);
+    let n = rec["times_s"].as_array().unwrap().len();
+    assert!((3..100).contains(&n), "{n} record times");
+    let csv = std::fs::read_to_string(dir.join("scenario-out/sensors.csv")).unwrap();
+    assert_eq!(csv.lines().count(), n + 1);
+}
+
+/// A soil on which the water solve crawls (n = 1.0001: minutes per interval) and one
+/// interval as long as the run: Ctrl-C after the body has settled stops inside that
+/// interval, so the record holds the settled state alone. Read only between intervals,
+/// the signal would wait for the interval and the record would reach t = 3600 s.
+#[test]
+fn ctrl_c_inside_a_slow_interval_stops_it_without_waiting_for_its_end() {
+    let dir = example("run-ctrl-c-interval");
+    let file = dir.join("scenario.ron");
+    edit(
+        &file,
+        "    soil: Table1(A),",
+        "    soil: Custom((theta_r: 0.05, theta_s: 0.45, alpha_per_m: 1.76, n: 1.0001, \
+         ks_m_per_s: 1e-5)),",
+    );
+    edit(
+        &file,
+        "coupling_interval_s: 600.0",
+        "coupling_interval_s: 3600.0",
+    );
+    // The settle takes about 2 s here; the interval minutes.
+    let seen = interrupt_run(&file, "settling", std::time::Duration::from_secs(12));
+    assert!(
+        seen.contains("stopped by Ctrl-C at t = 0 s of 3600 s"),
+        "{seen}"
+    );
+    let rec: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("scenario-out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(rec["settle"]["reached"], true, "{seen}");
+    assert_eq!(rec["stopped_early"], true);
+    assert_eq!(rec["times_s"], serde_json::json!([0.0]));
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_written_exits_2_before_any_work() {
+    let dir = example("run-unwritable");
+    // A folder that exists but takes no new entry, even for root.
+    let (out, err) = assert_code(
+        &raindem([
+            Path::new("run"),
+            &dir.join("scenario.ron"),
+            Path::new("--out"),
+            Path::new("/proc/self"),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains("/proc/self: cannot write into the output folder: "),
+        "{err}"
+    );
+    assert!(err.contains("choose another with --out"), "{err}");
+    assert!(!err.contains("settling"), "{err}");
+    assert!(out.is_empty(), "{out}");
+}
+
+/// A run's files appear together: the staging folder is gone after the run, nothing
+/// of the run is left in it, and the manifest lists the VTK frames with the tables.
+#[test]
+fn a_run_moves_its_files_into_place_together() {
+    let dir = example("run-staging");
+    let file = dir.join("scenario.ron");
+    edit(
+        &file,
+        "outputs: (mcap: false, vtk: false)",
+        "outputs: (mcap: true, vtk: true)",
+    );
+    let out = dir.join("scenario-out");
+    // What a run killed outright leaves: a staging folder with half its files.
+    std::fs::create_dir_all(out.join(".raindem-staging")).unwrap();
+    std::fs::write(out.join(".raindem-staging/summary.json"), "{").unwrap();
+    assert_code(&raindem([Path::new("run"), &file]), 0);
+    assert!(!out.join(".raindem-staging").exists());
+    let manifest = std::fs::read_to_string(out.join(".raindem-outputs")).unwrap();
+    for f in [
+        "summary.json",
+        "sensors.csv",
+        "recording.mcap",
+        "vtk/scenario.pvd",
+        "vtk/scenario_00000.vtp",
+        "vtk/scenario_bed.vtp",
+    ] {
+        assert!(manifest.lines().any(|l| l == f), "`{f}` not in\n{manifest}");
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(rec["times_s"].as_array().unwrap().len(), 7);
+}
+
+/// Runs `raindem run FILE`, sends it SIGINT `wait` after the first stderr line holding
+/// `marker`, and returns all it wrote to stderr once it has exited 130.
+fn interrupt_run(file: &Path, marker: &str, wait: std::time::Duration) -> String {
     let mut child = Command::new(raindem_exe())
         .arg("run")
-        .arg(&file)
+        .arg(file)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -160,10 +266,11 @@ fn ctrl_c_stops_the_run_and_keeps_what_was_done() {
             "ended early:\n{seen}"
         );
         seen.push_str(&line);
-        if line.contains("t = 120 /") {
+        if line.contains(marker) {
             break;
         }
     }
+    std::thread::sleep(wait);
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -174,14 +281,5 @@ fn ctrl_c_stops_the_run_and_keeps_what_was_done() {
     let status = child.wait().unwrap();
     seen.push_str(&rest);
     assert_eq!(status.code(), Some(130), "{seen}");
-    assert!(seen.contains("stopped by Ctrl-C at t = "), "{seen}");
-    let rec: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("scenario-out/summary.json")).unwrap(),
-    )
-    .unwrap();
-    assert_eq!(rec["stopped_early"], true);
-    let n = rec["times_s"].as_array().unwrap().len();
-    assert!((3..100).contains(&n), "{n} record times");
-    let csv = std::fs::read_to_string(dir.join("scenario-out/sensors.csv")).unwrap();
-    assert_eq!(csv.lines().count(), n + 1);
+    seen
 }
