@@ -67,7 +67,15 @@ pub struct CalibrateArgs {
     /// Seed of the shear box's packing.
     #[arg(long, value_name = "S", default_value_t = DirectShearSettings::default().seed)]
     pub seed: u64,
+    /// Most particles a shear box may take: a larger --particles is refused before any
+    /// run unless this is raised too.
+    #[arg(long, value_name = "N", default_value_t = MAX_BOX_PARTICLES)]
+    pub max_particles: usize,
 }
+
+/// Default `--max-particles`: fifty times the default box; one shear run of this many
+/// particles takes hours on two cores.
+pub const MAX_BOX_PARTICLES: usize = 100_000;
 
 fn default_out(lab: &Path) -> PathBuf {
     let stem = lab
@@ -81,6 +89,31 @@ fn default_out(lab: &Path) -> PathBuf {
 
 /// Runs `raindem calibrate`.
 pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
+    if a.particles > a.max_particles {
+        return Err(Failure::bad(format!(
+            "--particles {}: more than --max-particles {} (a box of {} particles takes about {} \
+             of memory and each of its shear runs takes hours); use fewer, or raise \
+             --max-particles if you mean it",
+            a.particles,
+            a.max_particles,
+            a.particles,
+            scenario::cost::human_bytes(
+                (a.particles as u64).saturating_mul(scenario::cost::BYTES_PER_PARTICLE)
+            )
+        )));
+    }
+    if let Some(avail) = scenario::cost::available_memory_bytes() {
+        let need = (a.particles as u64).saturating_mul(scenario::cost::BYTES_PER_PARTICLE);
+        if need > avail {
+            return Err(Failure::bad(format!(
+                "--particles {}: a box of this many particles needs about {} of memory and this \
+                 machine has {} available; use fewer",
+                a.particles,
+                scenario::cost::human_bytes(need),
+                scenario::cost::human_bytes(avail)
+            )));
+        }
+    }
     let table = LabTable::read(&a.lab).map_err(|e| Failure::bad(e.to_string()))?;
     let settings = DirectShearSettings {
         particle_count: a.particles,
@@ -112,6 +145,17 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
              another water content",
             shown(&a.lab),
             groups.len()
+        )));
+    }
+    if groups.len() <= a.degree {
+        return Err(Failure::bad(format!(
+            "{}: tests at {} water contents cannot fix a polynomial μ(w) of --degree {} (it \
+             needs {}); use --degree {}, or add tests at another water content",
+            shown(&a.lab),
+            groups.len(),
+            a.degree,
+            a.degree + 1,
+            groups.len() - 1
         )));
     }
     let out = a.out.clone().unwrap_or_else(|| default_out(&a.lab));

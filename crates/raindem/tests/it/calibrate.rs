@@ -88,3 +88,54 @@ fn bad_lab_tables_exit_2_with_the_line() {
     );
     assert!(err.contains("rolling_resistance"), "{err}");
 }
+
+/// Bad input found before any DEM run, with exit 2: a fit the table cannot fix, and a
+/// box too large for the limit or for the machine's memory.
+#[test]
+fn a_calibration_that_cannot_be_done_exits_2_before_any_shear_run() {
+    let dir = scratch("calibrate-early");
+    let two = dir.join("two.csv");
+    std::fs::write(
+        &two,
+        "water_content_pct,normal_stress_kpa,shear_strength_kpa\n10,50,28.28\n10,100,55.56\n\
+         20,50,31.28\n20,100,61.56\n",
+    )
+    .unwrap();
+    let (out, err) = assert_code(&raindem([Path::new("calibrate"), &two]), 2);
+    assert!(
+        err.contains("two.csv: tests at 2 water contents cannot fix a polynomial μ(w) of --degree 2 (it needs 3); use --degree 1"),
+        "{err}"
+    );
+    assert!(!err.contains("runs"), "a shear run started:\n{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(!dir.join("two-calibration").exists());
+
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("calibrate"),
+            &two,
+            Path::new("--particles"),
+            Path::new("100000000000"),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains("--particles 100000000000: more than --max-particles 100000"),
+        "{err}"
+    );
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("calibrate"),
+            &two,
+            Path::new("--particles"),
+            Path::new("100000000000"),
+            Path::new("--max-particles"),
+            Path::new("100000000000"),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains("--particles 100000000000: a box of this many particles needs about "),
+        "{err}"
+    );
+}
