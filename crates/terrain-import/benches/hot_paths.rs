@@ -1,7 +1,9 @@
 //! Hot paths on the Nanping geometry: the rain-surface ray casting on ~22 000 spheres
-//! and the sphere fill of the sliding body; and the mesh check on a million facets,
-//! clean (a grid) and all copies of one triangle (the duplicate removal). Three samples of one run each, so divan's
-//! median, fastest and slowest are the median, min and max of three runs.
+//! and the sphere fill of the sliding body; the mesh check on a million facets, clean
+//! (a grid) and all copies of one triangle (the duplicate removal); and the whole import
+//! of a binary STL holding one triangle a million times (reading, welding, checking).
+//! Three samples of one run each, so divan's median, fastest and slowest are the
+//! median, min and max of three runs.
 //!
 //! `cargo bench -p terrain-import --bench hot_paths`
 
@@ -104,4 +106,35 @@ fn mesh_check_one_triangle_1m_times(b: Bencher) {
     };
     b.with_inputs(one)
         .bench_values(|m| check_and_repair(m, std::path::Path::new("repeated")).unwrap());
+}
+
+/// Binary STL of one triangle 1 000 000 times, in alternating windings.
+fn one_triangle_1m_times_stl() -> Vec<u8> {
+    let mut b = vec![b' '; 80];
+    let n: u32 = 1_000_000;
+    b.extend_from_slice(&n.to_le_bytes());
+    let (p, q, r) = ([0.0f32; 3], [1.0f32, 0.0, 0.0], [0.0f32, 1.0, 0.0]);
+    for k in 0..n {
+        b.extend_from_slice(&[0; 12]);
+        let corners = if k % 2 == 0 { [p, q, r] } else { [p, r, q] };
+        for c in corners.iter().flatten() {
+            b.extend_from_slice(&c.to_le_bytes());
+        }
+        b.extend_from_slice(&[0; 2]);
+    }
+    b
+}
+
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn import_stl_one_triangle_1m_times(b: Bencher) {
+    let bytes = one_triangle_1m_times_stl();
+    b.bench(|| {
+        terrain_import::import_bytes(
+            &bytes,
+            terrain_import::MeshFormat::Stl,
+            std::path::Path::new("repeated.stl"),
+            &terrain_import::ImportOptions::default(),
+        )
+        .unwrap()
+    });
 }

@@ -85,7 +85,8 @@ pub enum ImportError {
         b_xyz_m: [f64; 3],
         /// How many triangles share the edge.
         count: usize,
-        /// The triangle records (0-based, in file order) sharing the edge, comma separated.
+        /// The triangle records (0-based, in file order) sharing the edge, comma separated:
+        /// the first few and the count, as [`crate::mesh_check::list_records`] gives them.
         records: String,
     },
 

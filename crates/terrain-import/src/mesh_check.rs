@@ -31,6 +31,25 @@ use crate::mesh::TriMesh;
 /// Relative height below which a triangle counts as degenerate (see the module doc).
 pub const DEGENERATE_RELATIVE_HEIGHT: f64 = 1e-10;
 
+/// How many records a message lists before it says how many there are in all.
+pub const RECORDS_LISTED: usize = 8;
+
+/// The first [`RECORDS_LISTED`] of `records`, comma separated, then `… (N in all)` when
+/// there are more: a message stays one line however many records it is about.
+pub fn list_records(records: &[usize]) -> String {
+    let shown: Vec<String> = records
+        .iter()
+        .take(RECORDS_LISTED)
+        .map(|r| r.to_string())
+        .collect();
+    let more = if records.len() > RECORDS_LISTED {
+        format!(", … ({} in all)", records.len())
+    } else {
+        String::new()
+    };
+    format!("{}{more}", shown.join(", "))
+}
+
 /// What [`check_and_repair`] changed.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct RepairReport {
@@ -54,23 +73,16 @@ impl RepairReport {
             && self.flipped.is_empty()
     }
 
-    /// One line per kind of repair made, for logs (empty when clean).
+    /// One line per kind of repair made, for logs (empty when clean). Each line names
+    /// at most [`RECORDS_LISTED`] records, so a file with a million repairs still gives
+    /// three short lines.
     pub fn summary(&self) -> Vec<String> {
         let mut out = Vec::new();
-        let few = |v: &[usize]| {
-            let shown: Vec<String> = v.iter().take(8).map(|r| r.to_string()).collect();
-            let more = if v.len() > 8 {
-                format!(", … ({} in all)", v.len())
-            } else {
-                String::new()
-            };
-            format!("{}{more}", shown.join(", "))
-        };
         if !self.degenerate_removed.is_empty() {
             out.push(format!(
                 "removed {} degenerate (zero-area) triangles: records {}",
                 self.degenerate_removed.len(),
-                few(&self.degenerate_removed)
+                list_records(&self.degenerate_removed)
             ));
         }
         if !self.duplicates_removed.is_empty() {
@@ -78,14 +90,14 @@ impl RepairReport {
             out.push(format!(
                 "removed {} duplicate triangles: records {}",
                 recs.len(),
-                few(&recs)
+                list_records(&recs)
             ));
         }
         if !self.flipped.is_empty() {
             out.push(format!(
                 "flipped {} triangles to make the orientation consistent: records {}",
                 self.flipped.len(),
-                few(&self.flipped)
+                list_records(&self.flipped)
             ));
         }
         out
@@ -219,7 +231,6 @@ pub fn check_and_repair(
                 let (a, b) = (edges[i].0, edges[i].1);
                 let mut recs: Vec<usize> = edges[i..j].iter().map(|e| keep[e.2 as usize]).collect();
                 recs.sort_unstable();
-                let records: Vec<String> = recs.iter().map(|r| r.to_string()).collect();
                 return Err(ImportError::NonManifoldEdge {
                     path: path.to_path_buf(),
                     a,
@@ -227,7 +238,7 @@ pub fn check_and_repair(
                     a_xyz_m: mesh.vertices[a as usize].to_array(),
                     b_xyz_m: mesh.vertices[b as usize].to_array(),
                     count: n,
-                    records: records.join(", "),
+                    records: list_records(&recs),
                 });
             }
         }

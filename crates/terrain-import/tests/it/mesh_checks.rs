@@ -153,24 +153,74 @@ mod properties {
     }
 }
 
-#[test]
-fn a_triangle_repeated_a_hundred_thousand_times_leaves_one_and_names_the_rest() {
-    // Alternate orientations: a copy in either winding is the same triangle.
-    let n = 100_000;
-    let mut m = TriMesh {
-        vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
-        ..TriMesh::default()
-    };
-    for k in 0..n {
-        m.triangles
-            .push(if k % 2 == 0 { [0, 1, 2] } else { [0, 2, 1] });
+/// Binary STL bytes laid out by hand: an 80-byte header, the `u32` facet count, then
+/// per facet a zero normal, the three corners as nine little-endian `f32` and a zero
+/// attribute word.
+fn binary_stl(facets: &[[[f32; 3]; 3]]) -> Vec<u8> {
+    let mut b = vec![b' '; 80];
+    b.extend_from_slice(&(facets.len() as u32).to_le_bytes());
+    for corners in facets {
+        b.extend_from_slice(&[0; 12]);
+        for c in corners.iter().flatten() {
+            b.extend_from_slice(&c.to_le_bytes());
+        }
+        b.extend_from_slice(&[0; 2]);
     }
-    let (fixed, report) = check_and_repair(m, Path::new("repeated")).unwrap();
-    assert_eq!(fixed.triangles.len(), 1);
+    b
+}
+
+#[test]
+fn a_triangle_repeated_two_hundred_thousand_times_leaves_one_and_says_how_many() {
+    // Alternate orientations: a copy in either winding is the same triangle.
+    let n = 200_000;
+    let (a, b, c) = ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+    let facets: Vec<[[f32; 3]; 3]> = (0..n)
+        .map(|k| if k % 2 == 0 { [a, b, c] } else { [a, c, b] })
+        .collect();
+    let imported = import_bytes(
+        &binary_stl(&facets),
+        MeshFormat::Stl,
+        Path::new("repeated.stl"),
+        &ImportOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(imported.mesh.vertices.len(), 3);
+    assert_eq!(imported.mesh.triangles, vec![[0, 1, 2]]);
+    let report = &imported.report;
     assert_eq!(report.duplicates_removed.len(), n - 1);
     assert!(report
         .duplicates_removed
         .iter()
         .enumerate()
         .all(|(k, &(removed, kept))| removed == k + 1 && kept == 0));
+    assert_eq!(
+        report.summary(),
+        vec![
+            "removed 199999 duplicate triangles: records 1, 2, 3, 4, 5, 6, 7, 8, … (199999 in all)"
+        ]
+    );
+}
+
+#[test]
+fn an_edge_shared_by_a_hundred_thousand_triangles_is_refused_in_one_short_line() {
+    // A fan of distinct triangles around the edge from (0, 0, 0) to (1, 0, 0).
+    let n = 100_000;
+    let mut m = TriMesh {
+        vertices: vec![DVec3::ZERO, DVec3::X],
+        ..TriMesh::default()
+    };
+    for k in 0..n {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        m.vertices.push(DVec3::new(0.5, a.cos(), a.sin()));
+        m.triangles.push([0, 1, k as u32 + 2]);
+    }
+    let e = check_and_repair(m, Path::new("fan"))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "fan: non-manifold edge between vertices 0 and 1 ([0.0, 0.0, 0.0] -> [1.0, 0.0, 0.0] m) \
+         is shared by 100000 triangles (records 0, 1, 2, 3, 4, 5, 6, 7, … (100000 in all)); \
+         remove the extra sheet in the mesh editor"
+    );
 }
