@@ -3,14 +3,19 @@
 //! what it holds, and writes it in the project's mesh format: binary STL with each
 //! facet's group in its attribute word (read it back with `stl_groups: true`).
 //!
-//! Printed: the size (x, y, z extent), the relief (z range), the facet count and groups,
+//! Printed: the size (x, y, z extent), the relief (z range), the facet count and groups
+//! (the first eight, with their number),
 //! the plan and surface areas, the gradient range (per facet, 0° flat to 90°
 //! vertical, and the area-weighted mean), and every repair made.
 
 use crate::failure::Failure;
 use crate::shown;
 use std::path::{Path, PathBuf};
+use terrain_import::terrain_source::facet_groups_of;
 use terrain_import::{import as import_mesh, ImportOptions, MeshFormat, TriMesh, UpAxis};
+
+/// How many facet groups the summary lists before it gives their number.
+const GROUPS_LISTED: usize = 8;
 
 /// Examples and exit codes for `raindem import --help`.
 pub const AFTER_HELP: &str = concat!(
@@ -158,20 +163,18 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
     let (lo, hi, mean) = gradient_range_deg(mesh);
     println!("gradient: {lo:.1}° .. {hi:.1}°, area-weighted mean {mean:.1}°");
     if mesh.groups.is_some() {
-        let mut groups: Vec<(u32, usize)> = Vec::new();
-        for t in 0..mesh.triangles.len() {
-            let g = mesh.group(t);
-            match groups.iter_mut().find(|(k, _)| *k == g) {
-                Some((_, n)) => *n += 1,
-                None => groups.push((g, 1)),
-            }
-        }
-        groups.sort_unstable();
+        let groups = facet_groups_of(mesh, |_| None);
         let list: Vec<String> = groups
             .iter()
-            .map(|(g, n)| format!("{g}: {n} facets"))
+            .take(GROUPS_LISTED)
+            .map(|g| format!("{}: {} facets", g.id, g.facets))
             .collect();
-        println!("facet groups: {}", list.join(", "));
+        let more = if groups.len() > GROUPS_LISTED {
+            format!(", … ({} groups in all)", groups.len())
+        } else {
+            String::new()
+        };
+        println!("facet groups: {}{more}", list.join(", "));
     }
     println!(
         "topology: {} piece(s), {} boundary edges",

@@ -144,3 +144,32 @@ fn stl_groups_on_a_mesh_that_is_not_stl_exits_2_before_reading() {
     assert!(err.contains("is not an STL file"), "{err}");
     assert!(!dir.join("bed.stl").exists(), "nothing written");
 }
+
+#[test]
+fn a_mesh_with_many_facet_groups_lists_the_first_eight_and_their_number() {
+    // An ASCII PLY strip of 20 unit squares, one triangle each in its own group.
+    let dir = scratch("import-many-groups");
+    let n = 20;
+    let mut ply = format!(
+        "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\n\
+         property float z\nelement face {n}\nproperty list uchar int vertex_indices\n\
+         property int group\nend_header\n",
+        2 * (n + 1)
+    );
+    for i in 0..=n {
+        ply.push_str(&format!("{i} 0 0\n{i} 1 0\n"));
+    }
+    for i in 0..n {
+        ply.push_str(&format!("3 {} {} {} {i}\n", 2 * i, 2 * i + 2, 2 * i + 3));
+    }
+    let mesh = dir.join("strip.ply");
+    std::fs::write(&mesh, ply).unwrap();
+    let (out, _) = assert_code(&raindem([Path::new("import"), &mesh]), 0);
+    assert!(
+        out.contains(
+            "facet groups: 0: 1 facets, 1: 1 facets, 2: 1 facets, 3: 1 facets, 4: 1 facets, \
+             5: 1 facets, 6: 1 facets, 7: 1 facets, … (20 groups in all)\n"
+        ),
+        "{out}"
+    );
+}
