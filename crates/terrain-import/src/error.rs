@@ -7,16 +7,26 @@
 
 use std::path::PathBuf;
 
+use crate::file_problem::FileProblem;
+
 /// Why a terrain file could not be imported, or why an operation on terrain geometry
 /// was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum ImportError {
-    /// The file could not be opened or read from disk.
-    #[error("{path}: cannot read the file: {source}; check that the path exists and is readable")]
-    Io {
-        /// The file.
+    /// The path does not name a file that can be read: missing, a directory, a symbolic
+    /// link that leads nowhere, a device or pipe, or unreadable.
+    #[error("{path}: {problem}")]
+    File {
+        /// The path as given.
         path: PathBuf,
-        /// The operating-system error.
+        /// What is wrong with it.
+        problem: FileProblem,
+    },
+
+    /// Writing the binary STL failed.
+    #[error("cannot write the binary STL: {source}")]
+    Write {
+        /// The error of the writer.
         source: std::io::Error,
     },
 

@@ -21,6 +21,7 @@
 
 pub mod error;
 pub mod esri_grid;
+pub mod file_problem;
 pub mod height_field;
 pub mod mesh;
 pub mod mesh_check;
@@ -33,6 +34,7 @@ pub mod stl;
 pub mod terrain_source;
 
 pub use error::ImportError;
+pub use file_problem::FileProblem;
 pub use mesh::{import, import_bytes, ImportOptions, Imported, MeshFormat, TriMesh, UpAxis};
 pub use mesh_check::RepairReport;
 pub use terrain_source::{FacetGroup, TerrainFiles, TerrainSource};

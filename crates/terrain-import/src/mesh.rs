@@ -19,6 +19,7 @@ use std::path::Path;
 use glam::DVec3;
 
 use crate::error::ImportError;
+use crate::file_problem::FileProblem;
 use crate::mesh_check::{check_and_repair, RepairReport};
 
 /// Facet group of the sliding bed (the surface particles rest on) in generated and
@@ -258,8 +259,17 @@ pub struct Imported {
 }
 
 /// Reads, converts and checks the terrain file at `path`; the format comes from the
-/// extension (`.stl`, `.obj`, `.ply`, `.asc`).
+/// extension (`.stl`, `.obj`, `.ply`, `.asc`). A path that is not a regular file (a
+/// directory, a link that leads nowhere, a device) is refused before it is read, with
+/// what it is ([`crate::file_problem`]).
 pub fn import(path: &Path, options: &ImportOptions) -> Result<Imported, ImportError> {
+    let unreadable = |problem| ImportError::File {
+        path: path.to_path_buf(),
+        problem,
+    };
+    if let Some(problem) = FileProblem::of(path) {
+        return Err(unreadable(problem));
+    }
     let format = MeshFormat::from_path(path).ok_or_else(|| ImportError::UnknownFormat {
         path: path.to_path_buf(),
         extension: path
@@ -267,10 +277,7 @@ pub fn import(path: &Path, options: &ImportOptions) -> Result<Imported, ImportEr
             .map(|e| e.to_string_lossy().into_owned())
             .unwrap_or_default(),
     })?;
-    let bytes = std::fs::read(path).map_err(|source| ImportError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = std::fs::read(path).map_err(|source| unreadable(FileProblem::Io { source }))?;
     import_bytes(&bytes, format, path, options)
 }
 

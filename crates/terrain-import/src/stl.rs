@@ -240,8 +240,6 @@ pub fn write_binary_stl<W: Write>(
         })?;
         buf.extend_from_slice(&g.to_le_bytes());
     }
-    out.write_all(&buf).map_err(|source| ImportError::Io {
-        path: "<binary STL output>".into(),
-        source,
-    })
+    out.write_all(&buf)
+        .map_err(|source| ImportError::Write { source })
 }

@@ -285,7 +285,13 @@ mod tests {
             &ImportOptions::default(),
         )
         .unwrap_err();
-        assert!(matches!(&e, ImportError::Io { path, .. } if path == &dir.join("nope.asc")));
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "{}: no such file; check the path and its spelling",
+                dir.join("nope.asc").display()
+            )
+        );
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

@@ -173,3 +173,37 @@ fn a_mesh_with_many_facet_groups_lists_the_first_eight_and_their_number() {
         "{out}"
     );
 }
+
+#[test]
+fn a_terrain_that_is_a_directory_or_a_link_loop_exits_2_saying_so() {
+    let dir = scratch("import-not-a-file");
+    let folder = dir.join("survey.ply");
+    std::fs::create_dir(&folder).unwrap();
+    let (_, err) = assert_code(&raindem([Path::new("import"), &folder]), 2);
+    assert!(
+        err.contains(&format!(
+            "{}: is a directory, not a terrain file; name the .stl, .obj, .ply or .asc file in it",
+            folder.display()
+        )),
+        "{err}"
+    );
+    #[cfg(unix)]
+    {
+        let (a, b) = (dir.join("a.stl"), dir.join("b.stl"));
+        std::os::unix::fs::symlink(&b, &a).unwrap();
+        std::os::unix::fs::symlink(&a, &b).unwrap();
+        let (_, err) = assert_code(&raindem([Path::new("import"), &a]), 2);
+        assert!(
+            err.contains(&format!(
+                "{}: is a symbolic link that cannot be resolved (",
+                a.display()
+            )) && err.contains("the links lead back to themselves"),
+            "{err}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        3,
+        "nothing written"
+    );
+}

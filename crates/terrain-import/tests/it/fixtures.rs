@@ -154,17 +154,3 @@ fn bad_files_fail_with_the_exact_message() {
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
-
-#[test]
-fn a_missing_file_names_the_path() {
-    let e = import(
-        &fixture("good/does_not_exist.stl"),
-        &ImportOptions::default(),
-    )
-    .unwrap_err();
-    let msg = e.to_string();
-    assert!(
-        msg.contains("does_not_exist.stl: cannot read the file:"),
-        "{msg}"
-    );
-}

@@ -1,5 +1,6 @@
 //! The terrain-import integration tests: one binary, one module per subject.
 
+mod file_paths;
 mod fill;
 mod fixtures;
 mod fuzz;
@@ -21,4 +22,14 @@ pub fn workspace(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../..")
         .join(rel)
+}
+
+/// A fresh, empty folder for one test.
+pub fn scratch(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("terrain-import-it")
+        .join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
 }
