@@ -12,7 +12,9 @@ use crate::failure::Failure;
 use crate::shown;
 use std::path::{Path, PathBuf};
 use terrain_import::terrain_source::facet_groups_of;
-use terrain_import::{import as import_mesh, ImportOptions, MeshFormat, TriMesh, UpAxis};
+use terrain_import::{
+    import as import_mesh, ImportError, ImportOptions, MeshFormat, TriMesh, UpAxis,
+};
 
 /// How many facet groups the summary lists before it gives their number.
 const GROUPS_LISTED: usize = 8;
@@ -130,7 +132,13 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
             a.unit_scale
         )));
     }
-    let imported = import_mesh(&a.mesh, &opts).map_err(|e| Failure::bad(e.to_string()))?;
+    let imported = import_mesh(&a.mesh, &opts).map_err(|e| match e {
+        // A coordinate far out of range after a scale the user chose: name the option.
+        ImportError::OutOfRange { .. } if a.unit_scale != 1.0 => {
+            Failure::bad(format!("--unit-scale {:?}: {e}", a.unit_scale))
+        }
+        e => Failure::bad(e.to_string()),
+    })?;
     let mesh = &imported.mesh;
     let report = &imported.report;
     let format = match format {

@@ -67,6 +67,25 @@ pub enum ImportError {
         value: f64,
     },
 
+    /// A coordinate, once scaled to metres, lies beyond ±[`crate::mesh::MAX_COORDINATE_M`].
+    #[error(
+        "{path}: {location}: {file_value:?} file units × {unit_scale_m:?} m per unit = {metres:?} m, \
+         beyond the ±{max:e} m any terrain lies within; check the unit scale and the file's numbers",
+        max = crate::mesh::MAX_COORDINATE_M
+    )]
+    OutOfRange {
+        /// The file.
+        path: PathBuf,
+        /// Which vertex and which of the file's axes.
+        location: String,
+        /// The coordinate as read, in file units.
+        file_value: f64,
+        /// The unit scale applied.
+        unit_scale_m: f64,
+        /// The scaled coordinate (may be infinite).
+        metres: f64,
+    },
+
     /// After removing degenerate and duplicate triangles nothing is left.
     #[error("{path}: the file holds no usable triangle ({detail}); export the surface as a triangle mesh")]
     Empty {

@@ -9,7 +9,8 @@
 //! Import pipeline ([`import`], [`import_bytes`]):
 //! 1. the format reader parses the bytes into vertices and triangles, reporting
 //!    unreadable, truncated or non-finite records with their line or record;
-//! 2. the unit scale and the up-axis rotation are applied;
+//! 2. the unit scale and the up-axis rotation are applied, and a coordinate beyond
+//!    ±[`MAX_COORDINATE_M`] is refused;
 //! 3. [`crate::mesh_check::check_and_repair`] removes degenerate and duplicate
 //!    triangles, refuses non-manifold edges and makes the orientation consistent,
 //!    listing every repair in the returned [`RepairReport`].
@@ -21,6 +22,12 @@ use glam::DVec3;
 use crate::error::ImportError;
 use crate::file_problem::FileProblem;
 use crate::mesh_check::{check_and_repair, RepairReport};
+
+/// The largest coordinate magnitude an imported mesh may have, in metres: 10⁶ km, far
+/// beyond any terrain (the Earth is 1.3 × 10⁷ m across, UTM northings stay below 10⁷ m),
+/// so a coordinate past it is a wrong unit scale or a garbled file. It also keeps every
+/// product the checks form (squared edge lengths, cross products) finite.
+pub const MAX_COORDINATE_M: f64 = 1e9;
 
 /// Facet group of the sliding bed (the surface particles rest on) in generated and
 /// grouped meshes.
@@ -312,21 +319,24 @@ fn finish(raw: RawMesh, path: &Path, options: &ImportOptions) -> Result<Imported
     let s = options.unit_scale_m;
     let mut vertices = Vec::with_capacity(raw.vertices.len());
     for (i, v) in raw.vertices.iter().enumerate() {
-        let v = match options.up_axis {
-            UpAxis::Z => *v * s,
-            UpAxis::Y => DVec3::new(v.x, -v.z, v.y) * s,
-        };
-        // Scaling a finite file value can still overflow to infinity.
-        for c in v.to_array() {
-            if !c.is_finite() {
-                return Err(ImportError::NonFinite {
+        // A finite file value times the scale can overflow, or land far outside any
+        // terrain (a wrong unit scale): refused before any arithmetic on the mesh.
+        for (axis, file_value) in v.to_array().into_iter().enumerate() {
+            let metres = file_value * s;
+            if metres.is_nan() || metres.abs() > MAX_COORDINATE_M {
+                return Err(ImportError::OutOfRange {
                     path: path.to_path_buf(),
-                    location: format!("vertex {i} after scaling by {s} m per unit"),
-                    value: c,
+                    location: format!("vertex {i}, file {}", ["x", "y", "z"][axis]),
+                    file_value,
+                    unit_scale_m: s,
+                    metres,
                 });
             }
         }
-        vertices.push(v);
+        vertices.push(match options.up_axis {
+            UpAxis::Z => *v * s,
+            UpAxis::Y => DVec3::new(v.x, -v.z, v.y) * s,
+        });
     }
     let mesh = TriMesh {
         vertices,

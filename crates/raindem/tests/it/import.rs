@@ -207,3 +207,27 @@ fn a_terrain_that_is_a_directory_or_a_link_loop_exits_2_saying_so() {
         "nothing written"
     );
 }
+
+#[test]
+fn a_unit_scale_that_throws_the_terrain_out_of_range_exits_2_naming_the_option() {
+    let dir = example("import-unit-scale-1e40");
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("import"),
+            &dir.join("ground.asc"),
+            Path::new("--unit-scale"),
+            Path::new("1e40"),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains(&format!(
+            "error: --unit-scale 1e40: {}: vertex 0, file z: 1.2 file units × 1e40 m per unit = \
+             1.2e40 m, beyond the ±1e9 m any terrain lies within; check the unit scale and the \
+             file's numbers",
+            dir.join("ground.asc").display()
+        )),
+        "{err}"
+    );
+    assert!(!dir.join("ground.stl").exists(), "nothing written");
+}

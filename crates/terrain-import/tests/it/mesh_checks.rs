@@ -4,7 +4,7 @@ use std::path::Path;
 
 use glam::DVec3;
 use terrain_import::mesh_check::check_and_repair;
-use terrain_import::{import_bytes, ImportError, ImportOptions, MeshFormat, TriMesh};
+use terrain_import::{import_bytes, ImportError, ImportOptions, MeshFormat, TriMesh, UpAxis};
 
 fn grid_square(n: usize) -> TriMesh {
     // An n x n unit-cell grid, two triangles per cell, all counter-clockwise from above.
@@ -102,6 +102,38 @@ fn unit_scale_must_be_positive() {
     assert_eq!(
         e,
         "invalid parameter unit_scale_m = 0: metres per file unit must be finite and > 0 (1 for metres, 0.001 for millimetres)"
+    );
+}
+
+#[test]
+fn a_coordinate_scaled_beyond_a_million_km_or_to_infinity_is_refused() {
+    let utm = b"v 0 0 0\nv 1 0 0\nv 500000 3000000 100\nf 1 2 3\n";
+    let opts = ImportOptions {
+        unit_scale_m: 1e40,
+        ..Default::default()
+    };
+    let e = import_bytes(utm, MeshFormat::Obj, Path::new("utm.obj"), &opts)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "utm.obj: vertex 1, file x: 1.0 file units × 1e40 m per unit = 1e40 m, beyond the \
+         ±1e9 m any terrain lies within; check the unit scale and the file's numbers"
+    );
+    let huge = b"v 0 0 0\nv 0 1e-12 0\nv 0 0 1e300\nf 1 2 3\n";
+    let opts = ImportOptions {
+        unit_scale_m: 1e10,
+        up_axis: UpAxis::Y,
+        ..Default::default()
+    };
+    let e = import_bytes(huge, MeshFormat::Obj, Path::new("huge.obj"), &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(
+            "huge.obj: vertex 2, file z: 1e300 file units × 10000000000.0 m per unit = inf m"
+        ),
+        "{e}"
     );
 }
 
