@@ -1,19 +1,40 @@
-//! `raindem import MESH|GRID [--out FILE.stl] [--unit-scale S] [--y-up] [--stl-groups]`:
-//! reads a terrain through terrain-import (the same reader a scenario uses), prints
-//! what it holds, and writes it in the project's mesh format: binary STL with each
-//! facet's group in its attribute word (read it back with `stl_groups: true`).
+//! `raindem import MESH|GRID [--out FILE.stl] [--unit-scale S] [--y-up] [--stl-groups]
+//! [--offset X,Y,Z]`: reads a terrain through terrain-import (the same reader a scenario
+//! uses), prints what it holds, and writes it in the project's mesh format: binary STL
+//! with each facet's group in its attribute word (read it back with `stl_groups: true`).
 //!
 //! Printed: the size (x, y, z extent), the relief (z range), the facet count and groups
-//! (the first eight, with their number),
-//! the plan and surface areas, the gradient range (per facet, 0° flat to 90°
-//! vertical, and the area-weighted mean), and every repair made.
+//! (the first eight, with their number), the plan and surface areas, the gradient range
+//! (per facet, 0° flat to 90° vertical, and the area-weighted mean), and every repair
+//! made.
+//!
+//! Binary STL stores coordinates as `f32`. When that would move a vertex by more than
+//! 1 mm, weld two vertices or flatten a triangle (georeferenced data: at a UTM northing
+//! of 3 × 10⁶ m one `f32` step is 0.25 m), the mesh is written with an offset
+//! subtracted, its minimum corner rounded down to whole kilometres
+//! (`terrain_import::stl::f32_offset`), or the one given with `--offset`. The offset is
+//! printed and written beside the STL as `NAME.offset.txt`, three `key value` lines in
+//! metres after two `#` comment lines:
+//!
+//! ```text
+//! # raindem import: bed.stl holds every coordinate minus this offset, in metres
+//! # (x east, y north, z up): original = stored + offset.
+//! x_m 500000
+//! y_m 3000000
+//! z_m 0
+//! ```
+//!
+//! A mesh that no offset fits into `f32` to 1 mm (wider than about 7 km) is refused
+//! (exit 2) and nothing is written.
 
 use crate::failure::Failure;
 use crate::shown;
+use glam::DVec3;
 use std::path::{Path, PathBuf};
+use terrain_import::stl::{f32_offset, write_binary_stl};
 use terrain_import::terrain_source::facet_groups_of;
 use terrain_import::{
-    import as import_mesh, ImportError, ImportOptions, MeshFormat, TriMesh, UpAxis,
+    import as import_mesh, ImportError, ImportOptions, Imported, MeshFormat, TriMesh, UpAxis,
 };
 
 /// How many facet groups the summary lists before it gives their number.
@@ -32,6 +53,18 @@ pub const AFTER_HELP: &str = concat!(
 Formats: .stl (binary or ASCII), .obj, .ply, .asc (ESRI ASCII grid). The output is
 binary STL in metres, Z up, with facet groups in the attribute word: name it in a
 scenario as Files(bed: \"bed.stl\", ground: …, stl_groups: true).
+
+Georeferenced coordinates: binary STL stores f32, about 7 significant digits. When
+that would move a vertex by more than 1 mm (UTM eastings and northings), the mesh's
+minimum corner rounded down to whole km is subtracted from every coordinate, printed,
+and written beside the output as NAME.offset.txt:
+  x_m 500000
+  y_m 3000000
+  z_m 0
+(original = stored + offset, after two # comment lines). Import the scenario's other
+surface with the same --offset X,Y,Z so bed and ground still meet; --offset 0,0,0
+keeps the coordinates as they are. A mesh f32 cannot hold to 1 mm whatever the offset
+(wider than about 7 km) is refused.
 
 ",
     exit_codes!()
@@ -55,6 +88,10 @@ pub struct ImportArgs {
     /// Binary STL input: read each facet's attribute word as its facet group.
     #[arg(long)]
     pub stl_groups: bool,
+    /// Subtract this offset (metres) from every coordinate instead of the one chosen
+    /// for f32; 0,0,0 keeps the coordinates as they are.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_offset, allow_hyphen_values = true)]
+    pub offset: Option<[f64; 3]>,
 }
 
 /// The default output path for `input`.
@@ -139,6 +176,13 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
         }
         e => Failure::bad(e.to_string()),
     })?;
+    print_summary(&a.mesh, format, &imported);
+    let out = a.out.clone().unwrap_or_else(|| default_out(&a.mesh));
+    write_stl(a, &imported.mesh, &out)
+}
+
+/// What the terrain holds, as the module doc lists it.
+fn print_summary(input: &Path, format: Option<MeshFormat>, imported: &Imported) {
     let mesh = &imported.mesh;
     let report = &imported.report;
     let format = match format {
@@ -150,7 +194,7 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
     };
     println!(
         "{}: {format}, {} vertices, {} facets",
-        shown(&a.mesh),
+        shown(input),
         mesh.vertices.len(),
         mesh.triangles.len()
     );
@@ -195,12 +239,43 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
     for r in repairs {
         println!("repaired: {r}");
     }
-    let out = a.out.clone().unwrap_or_else(|| default_out(&a.mesh));
+}
+
+/// Writes the binary STL to `out`, offset where f32 needs it, and the offset file
+/// beside it.
+fn write_stl(a: &ImportArgs, mesh: &TriMesh, out: &Path) -> Result<(), Failure> {
+    let cannot = |e: ImportError| match a.offset {
+        Some(o) => Failure::bad(format!(
+            "--offset {}: {e}, or drop --offset and one that fits is chosen",
+            offset_text(o)
+        )),
+        None => Failure::bad(format!(
+            "{}: cannot be written as binary STL: {e}",
+            shown(&a.mesh)
+        )),
+    };
+    let offset_m = match a.offset {
+        Some(o) => DVec3::from_array(o),
+        None => f32_offset(mesh).map_err(cannot)?,
+    };
     let mut bytes = Vec::new();
     let header = format!("raindem import of {}", shown(&a.mesh));
-    terrain_import::stl::write_binary_stl(mesh, &header, &mut bytes)
-        .map_err(|e| Failure::bad(format!("{}: {e}", shown(&a.mesh))))?;
-    crate::outputs::write_atomically_bytes(&out, &bytes)?;
+    write_binary_stl(mesh, &header, offset_m, &mut bytes).map_err(|e| match e {
+        ImportError::SinglePrecision { .. } => cannot(e),
+        e => Failure::bad(format!("{}: {e}", shown(&a.mesh))),
+    })?;
+    if offset_m != DVec3::ZERO {
+        let o = offset_m.to_array();
+        let path = offset_path(out);
+        crate::outputs::write_atomically(&path, &offset_file_text(out, o))?;
+        println!(
+            "offset: subtracted {} m from every coordinate (f32 keeps them to 1 mm that way); \
+             wrote {}. Import the scenario's other surface with --offset {0} so the two meet",
+            offset_text(o),
+            path.display()
+        );
+    }
+    crate::outputs::write_atomically_bytes(out, &bytes)?;
     println!(
         "wrote {} (binary STL, metres, Z up{})",
         out.display(),
@@ -211,4 +286,40 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
         }
     );
     Ok(())
+}
+
+/// Where the offset of the STL `out` is written: `NAME.offset.txt` beside `NAME.stl`.
+fn offset_path(out: &Path) -> PathBuf {
+    out.with_extension("offset.txt")
+}
+
+/// An offset as `--offset` takes it: `X,Y,Z` in metres.
+fn offset_text([x, y, z]: [f64; 3]) -> String {
+    format!("{x},{y},{z}")
+}
+
+/// The offset file (its format is in the module doc).
+fn offset_file_text(out: &Path, [x, y, z]: [f64; 3]) -> String {
+    let name = out.file_name().map_or_else(
+        || out.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    format!(
+        "# raindem import: {name} holds every coordinate minus this offset, in metres\n\
+         # (x east, y north, z up): original = stored + offset.\n\
+         x_m {x}\ny_m {y}\nz_m {z}\n"
+    )
+}
+
+/// Parses `--offset X,Y,Z`: three finite numbers of metres.
+fn parse_offset(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let values: Vec<f64> = parts
+        .iter()
+        .filter_map(|p| p.parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect();
+    match (parts.len(), values.as_slice()) {
+        (3, &[x, y, z]) => Ok([x, y, z]),
+        _ => Err("give three finite numbers of metres, X,Y,Z (e.g. 500000,3000000,0)".into()),
+    }
 }

@@ -86,6 +86,26 @@ pub enum ImportError {
         metres: f64,
     },
 
+    /// Binary STL's `f32` coordinates cannot hold the mesh, with the offset tried.
+    #[error(
+        "binary STL stores coordinates as f32, about 7 significant digits: with the offset \
+         {offset_m:?} m subtracted, {loss}; {}",
+        if *no_offset_fits {
+            "no offset fits: a mesh up to about 7 km across keeps 1 mm in f32 once offset, cut a \
+             larger one into pieces"
+        } else {
+            "subtract an offset near the mesh's minimum corner"
+        }
+    )]
+    SinglePrecision {
+        /// The offset subtracted, metres.
+        offset_m: [f64; 3],
+        /// What would be lost.
+        loss: crate::stl::F32Loss,
+        /// True when the offset was [`crate::stl::f32_offset`]'s, so no other would do.
+        no_offset_fits: bool,
+    },
+
     /// After removing degenerate and duplicate triangles nothing is left.
     #[error("{path}: the file holds no usable triangle ({detail}); export the surface as a triangle mesh")]
     Empty {

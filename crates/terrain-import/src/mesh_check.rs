@@ -25,11 +25,23 @@
 use std::collections::VecDeque;
 use std::path::Path;
 
+use glam::DVec3;
+
 use crate::error::ImportError;
 use crate::mesh::TriMesh;
 
 /// Relative height below which a triangle counts as degenerate (see the module doc).
 pub const DEGENERATE_RELATIVE_HEIGHT: f64 = 1e-10;
+
+/// True when the triangle with corners `[p, q, r]` has no area to speak of: its height
+/// is at most [`DEGENERATE_RELATIVE_HEIGHT`] times its longest edge (see the module doc).
+pub fn is_flat([p, q, r]: [DVec3; 3]) -> bool {
+    let l2 = (q - p)
+        .length_squared()
+        .max((r - q).length_squared())
+        .max((p - r).length_squared());
+    (q - p).cross(r - p).length() <= DEGENERATE_RELATIVE_HEIGHT * l2
+}
 
 /// How many records a message lists before it says how many there are in all.
 pub const RECORDS_LISTED: usize = 8;
@@ -150,14 +162,7 @@ pub fn check_and_repair(
     let mut keep: Vec<usize> = Vec::with_capacity(mesh.triangles.len());
     for t in 0..mesh.triangles.len() {
         let [a, b, c] = mesh.triangles[t];
-        let degenerate = a == b || b == c || a == c || {
-            let [p, q, r] = mesh.corners(t);
-            let l2 = (q - p)
-                .length_squared()
-                .max((r - q).length_squared())
-                .max((p - r).length_squared());
-            (q - p).cross(r - p).length() <= DEGENERATE_RELATIVE_HEIGHT * l2
-        };
+        let degenerate = a == b || b == c || a == c || is_flat(mesh.corners(t));
         if degenerate {
             report.degenerate_removed.push(t);
         } else {

@@ -554,6 +554,7 @@ impl NanpingSlope {
         crate::stl::write_binary_stl(
             &self.bed,
             "raindem reconstructed Nanping sliding bed, wall, road; attribute = facet group",
+            DVec3::ZERO,
             &mut stl,
         )
         .map_err(|e| std::io::Error::other(e.to_string()))?;

@@ -14,6 +14,21 @@
 //!
 //! STL is a triangle soup: vertices are welded when their coordinates are bit-for-bit
 //! equal, which is what every exporter writes for a shared corner.
+//!
+//! Writing: `f32` holds about seven significant digits, so georeferenced coordinates
+//! lose what a slope needs (at a UTM northing of 3 × 10⁶ m one `f32` step is 0.25 m).
+//! [`write_binary_stl`] subtracts an offset from every vertex and first checks that the
+//! `f32` round trip keeps the mesh ([`check_f32_round_trip`]): every coordinate finite
+//! in `f32`, every vertex within [`F32_TOLERANCE_M`] (1 mm) of where it was, no two
+//! vertices welded into one that were apart, no triangle made degenerate (as
+//! [`crate::mesh_check`] judges it). It refuses to write a mesh that fails.
+//! [`f32_offset`] chooses the offset: none when the coordinates fit as they are, else
+//! the mesh's minimum corner rounded down to whole kilometres on each axis, so the
+//! stored coordinates start within 1 km of zero and the offset is a round number to
+//! write beside the file. Below 8 192 m an `f32` step is at most 2⁻¹⁰ m, so a
+//! coordinate is stored to within 0.5 mm and a vertex to within 0.85 mm: a mesh up to
+//! about 7 km across always fits once offset. A larger one fits only where its vertices
+//! happen to round well, and is refused where one moves by more than 1 mm.
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -23,6 +38,7 @@ use glam::DVec3;
 
 use crate::error::ImportError;
 use crate::mesh::{ImportOptions, RawMesh, TriMesh};
+use crate::mesh_check::is_flat;
 
 const HEADER_LEN: usize = 80;
 const FACET_LEN: usize = 50;
@@ -194,14 +210,177 @@ fn read_ascii(text: &[u8], path: &Path) -> Result<RawMesh, ImportError> {
     })
 }
 
-/// Writes `mesh` as binary STL. Each facet's attribute word holds its facet group
-/// (read it back with [`ImportOptions::stl_attribute_is_group`]); groups above
-/// `u16::MAX` are refused. Coordinates are stored as `f32`, as the format demands.
+/// The most the `f32` of binary STL may move a vertex (the distance between where it
+/// was and where it is read back), in metres: 1 mm, far below a particle's radius and a
+/// survey's accuracy.
+pub const F32_TOLERANCE_M: f64 = 1e-3;
+
+/// The offsets [`f32_offset`] chooses are whole multiples of this, in metres: 1 km.
+pub const OFFSET_STEP_M: f64 = 1000.0;
+
+/// What storing a mesh's coordinates as `f32` would break (see the module doc).
+/// Vertex and triangle numbers are indices into the mesh written.
+#[derive(Clone, Debug, PartialEq)]
+pub enum F32Loss {
+    /// A coordinate, offset subtracted, is too large for `f32`.
+    NotFinite {
+        /// The vertex.
+        vertex: u32,
+        /// Its position minus the offset, metres.
+        stored_m: [f64; 3],
+    },
+    /// A vertex moves by more than [`F32_TOLERANCE_M`].
+    Moved {
+        /// The vertex.
+        vertex: u32,
+        /// Its position minus the offset, metres.
+        stored_m: [f64; 3],
+        /// How far the `f32` moves it, metres.
+        by_m: f64,
+    },
+    /// Two vertices at different positions get the same `f32` position, and a reader
+    /// would weld them into one.
+    Merged {
+        /// One vertex.
+        a: u32,
+        /// The other.
+        b: u32,
+        /// Their distance apart, metres.
+        apart_m: f64,
+    },
+    /// A triangle's `f32` corners are degenerate.
+    Degenerate {
+        /// The triangle.
+        triangle: usize,
+    },
+}
+
+impl std::fmt::Display for F32Loss {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            F32Loss::NotFinite { vertex, stored_m } => write!(
+                f,
+                "vertex {vertex} at {stored_m:?} m is beyond the range of f32"
+            ),
+            F32Loss::Moved {
+                vertex,
+                stored_m,
+                by_m,
+            } => write!(
+                f,
+                "vertex {vertex} at {stored_m:?} m would move by {by_m:.4} m, more than the \
+                 {F32_TOLERANCE_M} m allowed"
+            ),
+            F32Loss::Merged { a, b, apart_m } => write!(
+                f,
+                "vertices {a} and {b}, {apart_m:.2e} m apart, would become one"
+            ),
+            F32Loss::Degenerate { triangle } => write!(
+                f,
+                "triangle {triangle} would become degenerate (its corners too close together \
+                 for f32 at that distance from the origin)"
+            ),
+        }
+    }
+}
+
+/// Checks what storing `mesh` as binary STL, with `offset_m` subtracted from every
+/// vertex, would do to it: `Ok` when the file read back (offset added again) is the
+/// same mesh to within [`F32_TOLERANCE_M`], the first loss found otherwise. Only
+/// vertices that triangles use are written, so only they are checked.
+pub fn check_f32_round_trip(mesh: &TriMesh, offset_m: DVec3) -> Result<(), F32Loss> {
+    let mut used = vec![false; mesh.vertices.len()];
+    for &i in mesh.triangles.iter().flatten() {
+        used[i as usize] = true;
+    }
+    let stored = |v: DVec3| {
+        let w = v - offset_m;
+        let r = w.to_array().map(|c| c as f32);
+        (w, r)
+    };
+    let mut keys: Vec<([u32; 3], u32)> = Vec::new();
+    for (i, &v) in mesh.vertices.iter().enumerate() {
+        if !used[i] {
+            continue;
+        }
+        let (w, r) = stored(v);
+        let vertex = i as u32;
+        if r.iter().any(|c| !c.is_finite()) {
+            return Err(F32Loss::NotFinite {
+                vertex,
+                stored_m: w.to_array(),
+            });
+        }
+        let by_m = (DVec3::from_array(r.map(f64::from)) - w).length();
+        if by_m > F32_TOLERANCE_M {
+            return Err(F32Loss::Moved {
+                vertex,
+                stored_m: w.to_array(),
+                by_m,
+            });
+        }
+        // As the reader welds: bit-equal coordinates, -0 and 0 alike.
+        keys.push((r.map(|c| (c + 0.0).to_bits()), vertex));
+    }
+    keys.sort_unstable();
+    for pair in keys.windows(2) {
+        let ((ka, a), (kb, b)) = (pair[0], pair[1]);
+        let apart_m = mesh.vertices[a as usize].distance(mesh.vertices[b as usize]);
+        if ka == kb && apart_m > 0.0 {
+            return Err(F32Loss::Merged { a, b, apart_m });
+        }
+    }
+    let rounded = |v: DVec3| DVec3::from_array(stored(v).1.map(f64::from));
+    for t in 0..mesh.triangles.len() {
+        let corners = mesh.corners(t);
+        if !is_flat(corners) && is_flat(corners.map(rounded)) {
+            return Err(F32Loss::Degenerate { triangle: t });
+        }
+    }
+    Ok(())
+}
+
+/// The offset to subtract when writing `mesh` as binary STL: zero when its coordinates
+/// survive `f32` as they are, else its minimum corner (over the vertices triangles use)
+/// rounded down to whole multiples of [`OFFSET_STEP_M`] on each axis. Refused, with
+/// what would be lost, when even that offset leaves the mesh too large for `f32`.
+pub fn f32_offset(mesh: &TriMesh) -> Result<DVec3, ImportError> {
+    if check_f32_round_trip(mesh, DVec3::ZERO).is_ok() {
+        return Ok(DVec3::ZERO);
+    }
+    let lo = mesh
+        .triangles
+        .iter()
+        .flatten()
+        .map(|&i| mesh.vertices[i as usize])
+        .reduce(DVec3::min)
+        .unwrap_or(DVec3::ZERO);
+    let offset_m = (lo / OFFSET_STEP_M).floor() * OFFSET_STEP_M;
+    check_f32_round_trip(mesh, offset_m).map_err(|loss| ImportError::SinglePrecision {
+        offset_m: offset_m.to_array(),
+        loss,
+        no_offset_fits: true,
+    })?;
+    Ok(offset_m)
+}
+
+/// Writes `mesh` as binary STL with `offset_m` subtracted from every vertex (zero to
+/// keep the coordinates as they are; [`f32_offset`] chooses one). Refused, before
+/// anything is written, when the `f32` coordinates would not keep the mesh
+/// ([`check_f32_round_trip`]). Each facet's attribute word holds its facet group (read
+/// it back with [`ImportOptions::stl_attribute_is_group`]); groups above `u16::MAX`
+/// are refused.
 pub fn write_binary_stl<W: Write>(
     mesh: &TriMesh,
     header_text: &str,
+    offset_m: DVec3,
     out: &mut W,
 ) -> Result<(), ImportError> {
+    check_f32_round_trip(mesh, offset_m).map_err(|loss| ImportError::SinglePrecision {
+        offset_m: offset_m.to_array(),
+        loss,
+        no_offset_fits: false,
+    })?;
     let mut buf = Vec::with_capacity(84 + 50 * mesh.triangles.len());
     let mut header = [b' '; HEADER_LEN];
     for (h, b) in header.iter_mut().zip(header_text.bytes()) {
@@ -226,7 +405,7 @@ pub fn write_binary_stl<W: Write>(
             buf.extend_from_slice(&(c as f32).to_le_bytes());
         }
         for v in mesh.corners(t) {
-            for c in v.to_array() {
+            for c in (v - offset_m).to_array() {
                 buf.extend_from_slice(&(c as f32).to_le_bytes());
             }
         }

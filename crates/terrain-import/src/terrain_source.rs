@@ -243,7 +243,7 @@ mod tests {
             ]),
         };
         let mut stl = Vec::new();
-        crate::stl::write_binary_stl(&bed, "test bed", &mut stl).unwrap();
+        crate::stl::write_binary_stl(&bed, "test bed", DVec3::ZERO, &mut stl).unwrap();
         std::fs::write(dir.join("bed.stl"), stl).unwrap();
         std::fs::write(dir.join("ground.asc"), ramp_asc(2, 2, 1.0)).unwrap();
         let options = ImportOptions {

@@ -231,3 +231,94 @@ fn a_unit_scale_that_throws_the_terrain_out_of_range_exits_2_naming_the_option()
     );
     assert!(!dir.join("ground.stl").exists(), "nothing written");
 }
+
+/// A 5 × 5 ESRI grid of 3 cm cells at UTM (500 000 m E, 3 000 000 m N): its minimum
+/// corner is the south-west cell centre, (500 000.015, 3 000 000.015, 100) m, and it
+/// rises to 100.12 m in the north-east.
+fn utm_grid(dir: &Path) -> PathBuf {
+    let mut s =
+        String::from("ncols 5\nnrows 5\nxllcorner 500000\nyllcorner 3000000\ncellsize 0.03\n");
+    for r in (0..5).rev() {
+        let row: Vec<String> = (0..5)
+            .map(|c| format!("{}", 100.0 + 0.01 * c as f64 + 0.02 * r as f64))
+            .collect();
+        s.push_str(&row.join(" "));
+        s.push('\n');
+    }
+    let path = dir.join("utm.asc");
+    std::fs::write(&path, s).unwrap();
+    path
+}
+
+#[test]
+fn utm_coordinates_are_written_offset_and_read_back_clean() {
+    let dir = scratch("import-utm");
+    let grid = utm_grid(&dir);
+    let (out, _) = assert_code(&raindem([Path::new("import"), &grid]), 0);
+    let offset_file = dir.join("utm.offset.txt");
+    assert!(
+        out.contains(&format!(
+            "offset: subtracted 500000,3000000,0 m from every coordinate (f32 keeps them to 1 mm \
+             that way); wrote {}. Import the scenario's other surface with --offset \
+             500000,3000000,0 so the two meet",
+            offset_file.display()
+        )),
+        "{out}"
+    );
+    // The minimum corner rounded down to whole kilometres.
+    assert_eq!(
+        std::fs::read_to_string(&offset_file).unwrap(),
+        "# raindem import: utm.stl holds every coordinate minus this offset, in metres\n\
+         # (x east, y north, z up): original = stored + offset.\n\
+         x_m 500000\ny_m 3000000\nz_m 0\n"
+    );
+    let (again, _) = assert_code(&raindem([Path::new("import"), &dir.join("utm.stl")]), 0);
+    for needle in [
+        "STL, 25 vertices, 32 facets",
+        "from (0.015, 0.015, 100.000) to (0.135, 0.135, 100.120) m",
+        "repairs: none (the file was clean)",
+    ] {
+        assert!(again.contains(needle), "`{needle}` not in\n{again}");
+    }
+}
+
+#[test]
+fn an_offset_f32_cannot_hold_exits_2_naming_the_option_and_writes_nothing() {
+    let dir = scratch("import-utm-no-offset");
+    let grid = utm_grid(&dir);
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("import"),
+            &grid,
+            Path::new("--offset"),
+            Path::new("0,0,0"),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains(
+            "error: --offset 0,0,0: binary STL stores coordinates as f32, about 7 significant \
+             digits: with the offset [0.0, 0.0, 0.0] m subtracted, vertex 0 at"
+        ) && err.contains(
+            "more than the 0.001 m allowed; subtract an offset near the mesh's minimum corner, \
+             or drop --offset and one that fits is chosen"
+        ),
+        "{err}"
+    );
+    assert!(!dir.join("utm.stl").exists() && !dir.join("utm.offset.txt").exists());
+    let (_, err) = assert_code(
+        &raindem([
+            Path::new("import"),
+            &grid,
+            Path::new("--offset"),
+            Path::new("1,2"),
+        ]),
+        2,
+    );
+    assert!(
+        err.contains(
+            "invalid value '1,2' for '--offset <X,Y,Z>': give three finite numbers of metres"
+        ),
+        "{err}"
+    );
+}

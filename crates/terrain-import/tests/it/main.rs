@@ -7,6 +7,7 @@ mod fuzz;
 mod mesh_checks;
 mod nanping_data;
 mod rain;
+mod stl_f32;
 
 use std::path::{Path, PathBuf};
 
