@@ -26,6 +26,10 @@
 //!
 //! A mesh that no offset fits into `f32` to 1 mm (wider than about 7 km) is refused
 //! (exit 2) and nothing is written.
+//!
+//! An existing output STL or offset file is not overwritten without `--force` (with it,
+//! an offset file the new STL does not need is removed); the terrain being imported is
+//! never overwritten. Both are refused before the terrain is read.
 
 use crate::failure::Failure;
 use crate::shown;
@@ -52,7 +56,9 @@ pub const AFTER_HELP: &str = concat!(
 
 Formats: .stl (binary or ASCII), .obj, .ply, .asc (ESRI ASCII grid). The output is
 binary STL in metres, Z up, with facet groups in the attribute word: name it in a
-scenario as Files(bed: \"bed.stl\", ground: …, stl_groups: true).
+scenario as Files(bed: \"bed.stl\", ground: …, stl_groups: true). An existing
+output (or its offset file) is kept unless --force; the terrain being imported is
+never overwritten.
 
 Georeferenced coordinates: binary STL stores f32, about 7 significant digits. When
 that would move a vertex by more than 1 mm (UTM eastings and northings), the mesh's
@@ -76,7 +82,8 @@ pub struct ImportArgs {
     /// The terrain file: .stl, .obj, .ply or .asc.
     pub mesh: PathBuf,
     /// Where to write the binary STL [default: MESH with extension .stl beside it, or
-    /// MESH-imported.stl when MESH is already that file].
+    /// MESH-imported.stl when MESH is already that file]; an existing file is kept
+    /// unless --force.
     #[arg(long, short, value_name = "FILE.stl")]
     pub out: Option<PathBuf>,
     /// Metres per file unit (0.001 for a file in millimetres).
@@ -88,6 +95,9 @@ pub struct ImportArgs {
     /// Binary STL input: read each facet's attribute word as its facet group.
     #[arg(long)]
     pub stl_groups: bool,
+    /// Overwrite the output STL and its offset file if they exist.
+    #[arg(long)]
+    pub force: bool,
     /// Subtract this offset (metres) from every coordinate instead of the one chosen
     /// for f32; 0,0,0 keeps the coordinates as they are.
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_offset, allow_hyphen_values = true)]
@@ -129,6 +139,34 @@ fn check_out_file(out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Refuses, before any work, to write over the terrain being imported (even with
+/// `--force`: it would be lost if the import went wrong), and over an existing output
+/// STL or its offset file without `--force` (bad input, exit 2).
+fn check_overwrite(a: &ImportArgs, out: &Path) -> Result<(), Failure> {
+    let canonical = |p: &Path| std::fs::canonicalize(p).ok();
+    if canonical(out).is_some_and(|o| canonical(&a.mesh) == Some(o)) {
+        return Err(Failure::bad(format!(
+            "--out {}: is the terrain being imported; write the STL to another file",
+            out.display()
+        )));
+    }
+    if a.force {
+        return Ok(());
+    }
+    let existing: Vec<String> = [out.to_path_buf(), offset_path(out)]
+        .iter()
+        .filter(|p| p.symlink_metadata().is_ok())
+        .map(|p| p.display().to_string())
+        .collect();
+    if existing.is_empty() {
+        return Ok(());
+    }
+    Err(Failure::bad(format!(
+        "{} already exist(s); choose another --out, or pass --force to overwrite",
+        existing.join(", ")
+    )))
+}
+
 /// (min, max, area-weighted mean) gradient in degrees.
 fn gradient_range_deg(mesh: &TriMesh) -> (f64, f64, f64) {
     let (mut lo, mut hi, mut sum, mut area) = (f64::INFINITY, 0.0_f64, 0.0, 0.0);
@@ -153,6 +191,8 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
     if let Some(out) = &a.out {
         check_out_file(out)?;
     }
+    let out = a.out.clone().unwrap_or_else(|| default_out(&a.mesh));
+    check_overwrite(a, &out)?;
     let format = MeshFormat::from_path(&a.mesh);
     if a.stl_groups && !matches!(format, Some(MeshFormat::Stl) | None) {
         return Err(Failure::bad(format!(
@@ -177,7 +217,6 @@ pub fn import(a: &ImportArgs) -> Result<(), Failure> {
         e => Failure::bad(e.to_string()),
     })?;
     print_summary(&a.mesh, format, &imported);
-    let out = a.out.clone().unwrap_or_else(|| default_out(&a.mesh));
     write_stl(a, &imported.mesh, &out)
 }
 
@@ -264,9 +303,18 @@ fn write_stl(a: &ImportArgs, mesh: &TriMesh, out: &Path) -> Result<(), Failure> 
         ImportError::SinglePrecision { .. } => cannot(e),
         e => Failure::bad(format!("{}: {e}", shown(&a.mesh))),
     })?;
-    if offset_m != DVec3::ZERO {
+    let path = offset_path(out);
+    if offset_m == DVec3::ZERO {
+        // Only there with --force: an offset left by an earlier import would be wrong.
+        if path.symlink_metadata().is_ok() {
+            std::fs::remove_file(&path).map_err(|e| Failure::write(&path, e))?;
+            println!(
+                "removed {} (an earlier import's offset; this STL has none)",
+                path.display()
+            );
+        }
+    } else {
         let o = offset_m.to_array();
-        let path = offset_path(out);
         crate::outputs::write_atomically(&path, &offset_file_text(out, o))?;
         println!(
             "offset: subtracted {} m from every coordinate (f32 keeps them to 1 mm that way); \

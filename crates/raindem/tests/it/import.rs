@@ -122,7 +122,11 @@ fn facet_groups_survive_the_round_trip_through_binary_stl() {
         "{again}"
     );
     // Without --stl-groups the attribute words are ignored.
-    let (plain, _) = assert_code(&raindem([Path::new("import"), &stl]), 0);
+    let plain_out = dir.join("plain.stl");
+    let (plain, _) = assert_code(
+        &raindem([Path::new("import"), &stl, Path::new("--out"), &plain_out]),
+        0,
+    );
     assert!(!plain.contains("facet groups"), "{plain}");
 }
 
@@ -321,4 +325,85 @@ fn an_offset_f32_cannot_hold_exits_2_naming_the_option_and_writes_nothing() {
         ),
         "{err}"
     );
+}
+
+/// `raindem import MESH --out OUT`, with `--force` when `force`.
+fn import_to(mesh: &Path, out: &Path, force: bool) -> std::process::Output {
+    let mut args = vec![Path::new("import"), mesh, Path::new("--out"), out];
+    if force {
+        args.push(Path::new("--force"));
+    }
+    raindem(args)
+}
+
+#[test]
+fn an_existing_output_is_kept_unless_force_and_the_input_is_never_overwritten() {
+    let dir = example("import-overwrite");
+    let grid = dir.join("ground.asc");
+    let stl = dir.join("ground.stl");
+    std::fs::write(&stl, "the user's own file").unwrap();
+    let (_, err) = assert_code(&raindem([Path::new("import"), &grid]), 2);
+    assert!(
+        err.contains(&format!(
+            "error: {} already exist(s); choose another --out, or pass --force to overwrite",
+            stl.display()
+        )),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&stl).unwrap(),
+        "the user's own file"
+    );
+    let named = dir.join("bed-copy.stl");
+    std::fs::write(&named, "another").unwrap();
+    let (_, err) = assert_code(&import_to(&grid, &named, false), 2);
+    assert!(err.contains("bed-copy.stl already exist(s)"), "{err}");
+    assert_eq!(std::fs::read_to_string(&named).unwrap(), "another");
+
+    assert_code(
+        &raindem([Path::new("import"), &grid, Path::new("--force")]),
+        0,
+    );
+    assert_eq!(std::fs::metadata(&stl).unwrap().len(), 84 + 50 * 128);
+
+    // Not even --force writes over the terrain being read.
+    let (_, err) = assert_code(&import_to(&stl, &stl, true), 2);
+    assert!(
+        err.contains(&format!(
+            "--out {}: is the terrain being imported; write the STL to another file",
+            stl.display()
+        )),
+        "{err}"
+    );
+    assert_eq!(std::fs::metadata(&stl).unwrap().len(), 84 + 50 * 128);
+}
+
+#[test]
+fn an_offset_file_left_by_an_earlier_import_is_kept_unless_force_then_removed() {
+    let dir = example("import-stale-offset");
+    let out = dir.join("utm.stl");
+    assert_code(&raindem([Path::new("import"), &utm_grid(&dir)]), 0);
+    let offset = dir.join("utm.offset.txt");
+    assert!(offset.is_file());
+    // The init example's ground needs no offset: written over utm.stl, the offset
+    // beside it would be wrong.
+    let grid = dir.join("ground.asc");
+    let (_, err) = assert_code(&import_to(&grid, &out, false), 2);
+    assert!(
+        err.contains(&format!(
+            "{}, {} already exist(s); choose another --out, or pass --force to overwrite",
+            out.display(),
+            offset.display()
+        )),
+        "{err}"
+    );
+    let (stdout, _) = assert_code(&import_to(&grid, &out, true), 0);
+    assert!(
+        stdout.contains(&format!(
+            "removed {} (an earlier import's offset; this STL has none)",
+            offset.display()
+        )),
+        "{stdout}"
+    );
+    assert!(!offset.exists());
 }
