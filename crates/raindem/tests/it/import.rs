@@ -133,20 +133,34 @@ fn facet_groups_survive_the_round_trip_through_binary_stl() {
 #[test]
 fn stl_groups_on_a_mesh_that_is_not_stl_exits_2_before_reading() {
     let dir = example("import-stl-groups-on-obj");
-    let (_, err) = assert_code(
-        &raindem([
-            Path::new("import"),
-            &dir.join("bed.obj"),
-            Path::new("--stl-groups"),
-        ]),
-        2,
-    );
+    let ply = dir.join("square.ply");
+    std::fs::write(
+        &ply,
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+         property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
+         0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+    )
+    .unwrap();
+    for mesh in [dir.join("bed.obj"), ply, dir.join("ground.asc")] {
+        let (_, err) = assert_code(
+            &raindem([Path::new("import"), &mesh, Path::new("--stl-groups")]),
+            2,
+        );
+        assert!(
+            err.contains(&format!(
+                "error: --stl-groups: {} is not an STL file; the flag reads the facet groups a \
+                 binary STL keeps in its attribute words, and other formats carry their own \
+                 (OBJ groups) or none: drop the flag",
+                mesh.display()
+            )),
+            "{err}"
+        );
+    }
+    let written = ["bed.stl", "square.stl", "ground.stl"];
     assert!(
-        err.contains("--stl-groups") && err.contains("bed.obj"),
-        "{err}"
+        written.iter().all(|f| !dir.join(f).exists()),
+        "nothing written"
     );
-    assert!(err.contains("is not an STL file"), "{err}");
-    assert!(!dir.join("bed.stl").exists(), "nothing written");
 }
 
 #[test]
