@@ -3,7 +3,9 @@
 //! Every variant names the file (or the in-memory source name given to
 //! [`crate::import_bytes`]), the record or line where the problem is, what is wrong and
 //! what to do about it. Readers never panic on malformed input: anything they cannot
-//! make sense of ends up here.
+//! make sense of ends up here. What a message quotes from the file (a bad token, a
+//! reader's own complaint) is cut to a few dozen characters, so one garbled line of a
+//! megabyte does not come back as a megabyte of message.
 
 use std::path::PathBuf;
 
@@ -190,4 +192,28 @@ impl ImportError {
             message: message.into(),
         }
     }
+}
+
+/// How many characters of a token from the file a message quotes.
+const QUOTED_CHARS: usize = 40;
+
+/// How many characters of a third-party reader's message are passed on.
+const PASSED_ON_CHARS: usize = 200;
+
+/// The first `max` characters of `s`, with `…` when it was longer.
+fn clip(s: &str, max: usize) -> String {
+    match s.char_indices().nth(max) {
+        Some((end, _)) => format!("{}…", &s[..end]),
+        None => s.to_string(),
+    }
+}
+
+/// A token from the file, quoted for a message (at most [`QUOTED_CHARS`] characters).
+pub(crate) fn quoted(token: &str) -> String {
+    format!("{:?}", clip(token, QUOTED_CHARS))
+}
+
+/// A third-party reader's message, cut to [`PASSED_ON_CHARS`] characters.
+pub(crate) fn passed_on(message: &dyn std::fmt::Display) -> String {
+    clip(&message.to_string(), PASSED_ON_CHARS)
 }

@@ -21,7 +21,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use crate::error::ImportError;
+use crate::error::{quoted, ImportError};
 use crate::mesh::RawMesh;
 
 /// An ESRI ASCII grid in its file units.
@@ -101,7 +101,7 @@ impl EsriGrid {
                 ImportError::parse(
                     path,
                     format!("line {line}"),
-                    format!("header key {word:?} has no value"),
+                    format!("header key {} has no value", quoted(word)),
                 )
             })?;
             let number = |what: &str| -> Result<f64, ImportError> {
@@ -109,7 +109,7 @@ impl EsriGrid {
                     ImportError::parse(
                         path,
                         format!("line {line}"),
-                        format!("{what} value {value:?} is not a number"),
+                        format!("{what} value {} is not a number", quoted(value)),
                     )
                 })?;
                 if !v.is_finite() {
@@ -130,7 +130,7 @@ impl EsriGrid {
                         ImportError::parse(
                             path,
                             format!("line {line}"),
-                            format!("{what} must be a positive integer, got {value:?}"),
+                            format!("{what} must be a positive integer, got {}", quoted(value)),
                         )
                     })
             };
@@ -164,9 +164,10 @@ impl EsriGrid {
                         path,
                         format!("line {line}"),
                         format!(
-                        "unknown header key {word:?}; an ESRI ASCII grid header has ncols, nrows, \
-                             xllcorner|xllcenter, yllcorner|yllcenter, cellsize, NODATA_value"
-                    ),
+                            "unknown header key {}; an ESRI ASCII grid header has ncols, nrows, \
+                             xllcorner|xllcenter, yllcorner|yllcenter, cellsize, NODATA_value",
+                            quoted(word)
+                        ),
                     ))
                 }
             }
@@ -191,7 +192,7 @@ impl EsriGrid {
                 ImportError::parse(
                     path,
                     format!("line {line}"),
-                    format!("grid value {word:?} is not a number"),
+                    format!("grid value {} is not a number", quoted(word)),
                 )
             })?;
             if !v.is_finite() {

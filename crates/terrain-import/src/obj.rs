@@ -16,7 +16,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use crate::error::ImportError;
+use crate::error::{passed_on, quoted, ImportError};
 use crate::mesh::RawMesh;
 use crate::stl::Welder;
 
@@ -46,7 +46,10 @@ pub(crate) fn read_obj(bytes: &[u8], path: &Path) -> Result<RawMesh, ImportError
         ImportError::parse(
             path,
             "file",
-            format!("OBJ reader (tobj) failed: {e}; check the file in a mesh editor"),
+            format!(
+                "OBJ reader (tobj) failed: {}; check the file in a mesh editor",
+                passed_on(&e)
+            ),
         )
     })?;
     let mut welder = Welder::default();
@@ -92,7 +95,14 @@ fn prescan(text: &str, path: &Path) -> Result<(), ImportError> {
                 let mut count = 0;
                 for w in words.by_ref().take(3) {
                     let value: f64 = w.parse().map_err(|_| {
-                        ImportError::parse(path, at(), format!("vertex coordinate {w:?} is not a number; a `v` line reads `v x y z`"))
+                        ImportError::parse(
+                            path,
+                            at(),
+                            format!(
+                                "vertex coordinate {} is not a number; a `v` line reads `v x y z`",
+                                quoted(w)
+                            ),
+                        )
                     })?;
                     if !value.is_finite() {
                         return Err(ImportError::NonFinite {
@@ -120,7 +130,10 @@ fn prescan(text: &str, path: &Path) -> Result<(), ImportError> {
                         ImportError::parse(
                             path,
                             at(),
-                            format!("face vertex reference {w:?} is not an integer index"),
+                            format!(
+                                "face vertex reference {} is not an integer index",
+                                quoted(w)
+                            ),
                         )
                     })?;
                     let ok = (idx >= 1 && idx <= n_vertices) || (idx < 0 && idx >= -n_vertices);
@@ -144,7 +157,7 @@ fn prescan(text: &str, path: &Path) -> Result<(), ImportError> {
                             return Err(ImportError::parse(
                                 path,
                                 at(),
-                                format!("face reference {w:?} has a texture/normal index {part:?} that is not a usable integer"),
+                                format!("face reference {} has a texture/normal index {} that is not a usable integer", quoted(w), quoted(part)),
                             ));
                         }
                     }
@@ -170,7 +183,7 @@ fn prescan(text: &str, path: &Path) -> Result<(), ImportError> {
                             return Err(ImportError::parse(
                                 path,
                                 at(),
-                                format!("index {part:?} is not a usable integer"),
+                                format!("index {} is not a usable integer", quoted(part)),
                             ));
                         }
                     }

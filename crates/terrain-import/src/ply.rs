@@ -15,7 +15,7 @@ use glam::DVec3;
 use ply_rs_bw::parser::{Parser, Reader};
 use ply_rs_bw::ply::{DefaultElement, Encoding, Property, PropertyType, ScalarType};
 
-use crate::error::ImportError;
+use crate::error::{passed_on, ImportError};
 use crate::mesh::RawMesh;
 
 fn scalar_size(t: &ScalarType) -> u64 {
@@ -56,13 +56,14 @@ fn as_index_list(p: &Property) -> Option<Vec<i64>> {
 /// The first line of a ply-rs error (the rest is parser internals: token sets and
 /// nested I/O errors).
 fn first_line(e: &dyn std::fmt::Display) -> String {
-    e.to_string()
+    let text = e.to_string();
+    let line = text
         .lines()
         .next()
         .unwrap_or("")
         .trim_end()
-        .trim_end_matches('.')
-        .to_string()
+        .trim_end_matches('.');
+    passed_on(&line)
 }
 
 /// Reads a PLY held in `bytes`.

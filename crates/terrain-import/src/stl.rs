@@ -36,7 +36,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use crate::error::ImportError;
+use crate::error::{passed_on, ImportError};
 use crate::mesh::{ImportOptions, RawMesh, TriMesh};
 use crate::mesh_check::is_flat;
 
@@ -166,22 +166,26 @@ fn read_binary(
 }
 
 fn read_ascii(text: &[u8], path: &Path) -> Result<RawMesh, ImportError> {
-    // stl_io wants `solid ` followed by a name; `solid` alone on its line is valid STL
-    // too, so give it a name before handing it over.
-    let line_end = text.iter().position(|&b| b == b'\n').unwrap_or(text.len());
-    let first = &text[..line_end];
+    // The first line is `solid` and an optional name. stl_io takes only `solid ` and
+    // reads anything else as binary, so another first line (`solid` alone, a tab after
+    // it) is replaced by one it takes.
     let owned;
-    let input: &[u8] = if first.trim_ascii_end() == b"solid" {
+    let input: &[u8] = if text.starts_with(b"solid ") {
+        text
+    } else {
+        let line_end = text.iter().position(|&b| b == b'\n').unwrap_or(text.len());
         let mut v = b"solid unnamed".to_vec();
         v.extend_from_slice(&text[line_end..]);
         owned = v;
         &owned
-    } else {
-        text
     };
     let mut cursor = std::io::Cursor::new(input);
     let reader = stl_io::create_stl_reader(&mut cursor).map_err(|e| {
-        ImportError::parse(path, "line 1", format!("not a readable ASCII STL: {e}"))
+        ImportError::parse(
+            path,
+            "line 1",
+            format!("not a readable ASCII STL: {}", passed_on(&e)),
+        )
     })?;
     let mut welder = Welder::default();
     let mut triangles = Vec::new();
@@ -191,8 +195,9 @@ fn read_ascii(text: &[u8], path: &Path) -> Result<RawMesh, ImportError> {
                 path,
                 format!("ASCII facet {facet} (after {facet} complete facets)"),
                 format!(
-                    "{e}; each facet must read `facet normal nx ny nz`, `outer loop`, three \
-                     `vertex x y z` lines, `endloop`, `endfacet`, and the file must end with `endsolid`"
+                    "{}; each facet must read `facet normal nx ny nz`, `outer loop`, three \
+                     `vertex x y z` lines, `endloop`, `endfacet`, and the file must end with `endsolid`",
+                    passed_on(&e)
                 ),
             )
         })?;

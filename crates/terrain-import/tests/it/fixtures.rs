@@ -2,9 +2,11 @@
 //! exact message a user would see.
 
 use glam::DVec3;
-use terrain_import::{import, ImportOptions, UpAxis};
+use std::path::Path;
 
-use crate::fixture;
+use terrain_import::{import, import_bytes, ImportOptions, MeshFormat, UpAxis};
+
+use crate::{fixture, import_error};
 
 fn load(rel: &str) -> terrain_import::Imported {
     import(&fixture(rel), &ImportOptions::default()).unwrap_or_else(|e| panic!("{rel}: {e}"))
@@ -153,4 +155,52 @@ fn bad_files_fail_with_the_exact_message() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+#[test]
+fn an_ascii_stl_whose_first_line_is_not_solid_space_name_is_still_read_as_ascii() {
+    let text = std::fs::read_to_string(fixture("good/tetra_ascii.stl")).unwrap();
+    let rest = text.strip_prefix("solid tetra").unwrap();
+    let want = load("good/tetra_ascii.stl").mesh;
+    for first in ["solid", "solid\ttetra", "solidtetra"] {
+        let bytes = format!("{first}{rest}");
+        let got = import_bytes(
+            bytes.as_bytes(),
+            MeshFormat::Stl,
+            Path::new("t.stl"),
+            &ImportOptions::default(),
+        )
+        .unwrap_or_else(|e| panic!("{first:?}: {e}"));
+        assert_eq!(got.mesh, want, "{first:?}");
+    }
+}
+
+#[test]
+fn a_bad_token_is_quoted_in_forty_characters_however_long_it_is() {
+    let long = "x".repeat(100_000);
+    let forty = "x".repeat(40);
+    let cases = [
+        (
+            format!("v 0 0 {long}\n"),
+            MeshFormat::Obj,
+            "long.obj",
+            format!("line 1: vertex coordinate \"{forty}…\" is not a number; a `v` line reads `v x y z`"),
+        ),
+        (
+            format!("ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 {long}\n"),
+            MeshFormat::EsriAsciiGrid,
+            "long.asc",
+            format!("line 6: grid value \"{forty}…\" is not a number"),
+        ),
+    ];
+    for (text, format, name, want) in cases {
+        assert_eq!(
+            import_error(text.as_bytes(), format, name),
+            format!("{name}: {want}")
+        );
+    }
+    // A third-party reader's message is cut too: stl_io quotes the whole facet line.
+    let stl = format!("solid x\n facet normal 0 0 1 {long}\n");
+    let e = import_error(stl.as_bytes(), MeshFormat::Stl, "long.stl");
+    assert!(e.len() < 600, "{} bytes: {e:.600}…", e.len());
 }

@@ -34,3 +34,12 @@ pub fn scratch(test: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// The message of the error importing `bytes` as `format` from a source named `name`
+/// with the default options; panics if the import succeeds.
+pub fn import_error(bytes: &[u8], format: terrain_import::MeshFormat, name: &str) -> String {
+    match terrain_import::import_bytes(bytes, format, Path::new(name), &Default::default()) {
+        Ok(_) => panic!("{name} imported, an error was expected"),
+        Err(e) => e.to_string(),
+    }
+}
