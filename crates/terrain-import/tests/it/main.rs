@@ -43,3 +43,19 @@ pub fn import_error(bytes: &[u8], format: terrain_import::MeshFormat, name: &str
         Err(e) => e.to_string(),
     }
 }
+
+/// Binary STL bytes laid out by hand: an 80-byte header, the `u32` facet count, then
+/// per facet a zero normal, the three corners as nine little-endian `f32` and a zero
+/// attribute word.
+pub fn binary_stl(facets: &[[[f32; 3]; 3]]) -> Vec<u8> {
+    let mut b = vec![b' '; 80];
+    b.extend_from_slice(&(facets.len() as u32).to_le_bytes());
+    for corners in facets {
+        b.extend_from_slice(&[0; 12]);
+        for c in corners.iter().flatten() {
+            b.extend_from_slice(&c.to_le_bytes());
+        }
+        b.extend_from_slice(&[0; 2]);
+    }
+    b
+}

@@ -6,6 +6,8 @@ use glam::DVec3;
 use terrain_import::mesh_check::check_and_repair;
 use terrain_import::{import_bytes, ImportError, ImportOptions, MeshFormat, TriMesh, UpAxis};
 
+use crate::binary_stl;
+
 fn grid_square(n: usize) -> TriMesh {
     // An n x n unit-cell grid, two triangles per cell, all counter-clockwise from above.
     let mut m = TriMesh::default();
@@ -183,22 +185,6 @@ mod properties {
             }
         }
     }
-}
-
-/// Binary STL bytes laid out by hand: an 80-byte header, the `u32` facet count, then
-/// per facet a zero normal, the three corners as nine little-endian `f32` and a zero
-/// attribute word.
-fn binary_stl(facets: &[[[f32; 3]; 3]]) -> Vec<u8> {
-    let mut b = vec![b' '; 80];
-    b.extend_from_slice(&(facets.len() as u32).to_le_bytes());
-    for corners in facets {
-        b.extend_from_slice(&[0; 12]);
-        for c in corners.iter().flatten() {
-            b.extend_from_slice(&c.to_le_bytes());
-        }
-        b.extend_from_slice(&[0; 2]);
-    }
-    b
 }
 
 #[test]
