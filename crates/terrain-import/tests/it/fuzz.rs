@@ -20,7 +20,7 @@
 //! Case counts are fixed: [`CASES`] per property, 13 properties, 6 912 imports in all
 //! (the random-bytes property tries each case on all four formats, the random-text one
 //! on all six readers, and STL inputs are read with and without `stl_groups`); the
-//! suite takes a few seconds in the dev profile.
+//! suite takes well under a second in the dev profile.
 
 use std::path::Path;
 use std::sync::mpsc;
