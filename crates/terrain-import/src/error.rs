@@ -3,20 +3,32 @@
 //! Every variant names the file (or the in-memory source name given to
 //! [`crate::import_bytes`]), the record or line where the problem is, what is wrong and
 //! what to do about it. Readers never panic on malformed input: anything they cannot
-//! make sense of ends up here.
+//! make sense of ends up here. What a message quotes from the file (a bad token, a
+//! reader's own complaint) is cut to a few dozen characters, so one garbled line of a
+//! megabyte does not come back as a megabyte of message.
 
 use std::path::PathBuf;
+
+use crate::file_problem::FileProblem;
 
 /// Why a terrain file could not be imported, or why an operation on terrain geometry
 /// was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum ImportError {
-    /// The file could not be opened or read from disk.
-    #[error("{path}: cannot read the file: {source}; check that the path exists and is readable")]
-    Io {
-        /// The file.
+    /// The path does not name a file that can be read: missing, a directory, a symbolic
+    /// link that leads nowhere, a device or pipe, or unreadable.
+    #[error("{path}: {problem}")]
+    File {
+        /// The path as given.
         path: PathBuf,
-        /// The operating-system error.
+        /// What is wrong with it.
+        problem: FileProblem,
+    },
+
+    /// Writing the binary STL failed.
+    #[error("cannot write the binary STL: {source}")]
+    Write {
+        /// The error of the writer.
         source: std::io::Error,
     },
 
@@ -57,6 +69,45 @@ pub enum ImportError {
         value: f64,
     },
 
+    /// A coordinate, once scaled to metres, lies beyond ±[`crate::mesh::MAX_COORDINATE_M`].
+    #[error(
+        "{path}: {location}: {file_value:?} file units × {unit_scale_m:?} m per unit = {metres:?} m, \
+         beyond the ±{max:e} m any terrain lies within; check the unit scale and the file's numbers",
+        max = crate::mesh::MAX_COORDINATE_M
+    )]
+    OutOfRange {
+        /// The file.
+        path: PathBuf,
+        /// Which vertex and which of the file's axes.
+        location: String,
+        /// The coordinate as read, in file units.
+        file_value: f64,
+        /// The unit scale applied.
+        unit_scale_m: f64,
+        /// The scaled coordinate (may be infinite).
+        metres: f64,
+    },
+
+    /// Binary STL's `f32` coordinates cannot hold the mesh, with the offset tried.
+    #[error(
+        "binary STL stores coordinates as f32, about 7 significant digits: with the offset \
+         {offset_m:?} m subtracted, {loss}; {}",
+        if *no_offset_fits {
+            "no offset fits: a mesh up to about 7 km across keeps 1 mm in f32 once offset, cut a \
+             larger one into pieces"
+        } else {
+            "subtract an offset near the mesh's minimum corner"
+        }
+    )]
+    SinglePrecision {
+        /// The offset subtracted, metres.
+        offset_m: [f64; 3],
+        /// What would be lost.
+        loss: crate::stl::F32Loss,
+        /// True when the offset was [`crate::stl::f32_offset`]'s, so no other would do.
+        no_offset_fits: bool,
+    },
+
     /// After removing degenerate and duplicate triangles nothing is left.
     #[error("{path}: the file holds no usable triangle ({detail}); export the surface as a triangle mesh")]
     Empty {
@@ -85,7 +136,8 @@ pub enum ImportError {
         b_xyz_m: [f64; 3],
         /// How many triangles share the edge.
         count: usize,
-        /// The triangle records (0-based, in file order) sharing the edge, comma separated.
+        /// The triangle records (0-based, in file order) sharing the edge, comma separated:
+        /// the first few and the count, as [`crate::mesh_check::list_records`] gives them.
         records: String,
     },
 
@@ -140,4 +192,28 @@ impl ImportError {
             message: message.into(),
         }
     }
+}
+
+/// How many characters of a token from the file a message quotes.
+const QUOTED_CHARS: usize = 40;
+
+/// How many characters of a third-party reader's message are passed on.
+const PASSED_ON_CHARS: usize = 200;
+
+/// The first `max` characters of `s`, with `…` when it was longer.
+fn clip(s: &str, max: usize) -> String {
+    match s.char_indices().nth(max) {
+        Some((end, _)) => format!("{}…", &s[..end]),
+        None => s.to_string(),
+    }
+}
+
+/// A token from the file, quoted for a message (at most [`QUOTED_CHARS`] characters).
+pub(crate) fn quoted(token: &str) -> String {
+    format!("{:?}", clip(token, QUOTED_CHARS))
+}
+
+/// A third-party reader's message, cut to [`PASSED_ON_CHARS`] characters.
+pub(crate) fn passed_on(message: &dyn std::fmt::Display) -> String {
+    clip(&message.to_string(), PASSED_ON_CHARS)
 }

@@ -25,11 +25,42 @@
 use std::collections::VecDeque;
 use std::path::Path;
 
+use glam::DVec3;
+
 use crate::error::ImportError;
 use crate::mesh::TriMesh;
 
 /// Relative height below which a triangle counts as degenerate (see the module doc).
 pub const DEGENERATE_RELATIVE_HEIGHT: f64 = 1e-10;
+
+/// True when the triangle with corners `[p, q, r]` has no area to speak of: its height
+/// is at most [`DEGENERATE_RELATIVE_HEIGHT`] times its longest edge (see the module doc).
+pub fn is_flat([p, q, r]: [DVec3; 3]) -> bool {
+    let l2 = (q - p)
+        .length_squared()
+        .max((r - q).length_squared())
+        .max((p - r).length_squared());
+    (q - p).cross(r - p).length() <= DEGENERATE_RELATIVE_HEIGHT * l2
+}
+
+/// How many records a message lists before it says how many there are in all.
+pub const RECORDS_LISTED: usize = 8;
+
+/// The first [`RECORDS_LISTED`] of `records`, comma separated, then `… (N in all)` when
+/// there are more: a message stays one line however many records it is about.
+pub fn list_records(records: &[usize]) -> String {
+    let shown: Vec<String> = records
+        .iter()
+        .take(RECORDS_LISTED)
+        .map(|r| r.to_string())
+        .collect();
+    let more = if records.len() > RECORDS_LISTED {
+        format!(", … ({} in all)", records.len())
+    } else {
+        String::new()
+    };
+    format!("{}{more}", shown.join(", "))
+}
 
 /// What [`check_and_repair`] changed.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -54,23 +85,16 @@ impl RepairReport {
             && self.flipped.is_empty()
     }
 
-    /// One line per kind of repair made, for logs (empty when clean).
+    /// One line per kind of repair made, for logs (empty when clean). Each line names
+    /// at most [`RECORDS_LISTED`] records, so a file with a million repairs still gives
+    /// three short lines.
     pub fn summary(&self) -> Vec<String> {
         let mut out = Vec::new();
-        let few = |v: &[usize]| {
-            let shown: Vec<String> = v.iter().take(8).map(|r| r.to_string()).collect();
-            let more = if v.len() > 8 {
-                format!(", … ({} in all)", v.len())
-            } else {
-                String::new()
-            };
-            format!("{}{more}", shown.join(", "))
-        };
         if !self.degenerate_removed.is_empty() {
             out.push(format!(
                 "removed {} degenerate (zero-area) triangles: records {}",
                 self.degenerate_removed.len(),
-                few(&self.degenerate_removed)
+                list_records(&self.degenerate_removed)
             ));
         }
         if !self.duplicates_removed.is_empty() {
@@ -78,14 +102,14 @@ impl RepairReport {
             out.push(format!(
                 "removed {} duplicate triangles: records {}",
                 recs.len(),
-                few(&recs)
+                list_records(&recs)
             ));
         }
         if !self.flipped.is_empty() {
             out.push(format!(
                 "flipped {} triangles to make the orientation consistent: records {}",
                 self.flipped.len(),
-                few(&self.flipped)
+                list_records(&self.flipped)
             ));
         }
         out
@@ -138,14 +162,7 @@ pub fn check_and_repair(
     let mut keep: Vec<usize> = Vec::with_capacity(mesh.triangles.len());
     for t in 0..mesh.triangles.len() {
         let [a, b, c] = mesh.triangles[t];
-        let degenerate = a == b || b == c || a == c || {
-            let [p, q, r] = mesh.corners(t);
-            let l2 = (q - p)
-                .length_squared()
-                .max((r - q).length_squared())
-                .max((p - r).length_squared());
-            (q - p).cross(r - p).length() <= DEGENERATE_RELATIVE_HEIGHT * l2
-        };
+        let degenerate = a == b || b == c || a == c || is_flat(mesh.corners(t));
         if degenerate {
             report.degenerate_removed.push(t);
         } else {
@@ -219,7 +236,6 @@ pub fn check_and_repair(
                 let (a, b) = (edges[i].0, edges[i].1);
                 let mut recs: Vec<usize> = edges[i..j].iter().map(|e| keep[e.2 as usize]).collect();
                 recs.sort_unstable();
-                let records: Vec<String> = recs.iter().map(|r| r.to_string()).collect();
                 return Err(ImportError::NonManifoldEdge {
                     path: path.to_path_buf(),
                     a,
@@ -227,7 +243,7 @@ pub fn check_and_repair(
                     a_xyz_m: mesh.vertices[a as usize].to_array(),
                     b_xyz_m: mesh.vertices[b as usize].to_array(),
                     count: n,
-                    records: records.join(", "),
+                    records: list_records(&recs),
                 });
             }
         }

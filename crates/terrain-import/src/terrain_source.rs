@@ -243,7 +243,7 @@ mod tests {
             ]),
         };
         let mut stl = Vec::new();
-        crate::stl::write_binary_stl(&bed, "test bed", &mut stl).unwrap();
+        crate::stl::write_binary_stl(&bed, "test bed", DVec3::ZERO, &mut stl).unwrap();
         std::fs::write(dir.join("bed.stl"), stl).unwrap();
         std::fs::write(dir.join("ground.asc"), ramp_asc(2, 2, 1.0)).unwrap();
         let options = ImportOptions {
@@ -285,7 +285,13 @@ mod tests {
             &ImportOptions::default(),
         )
         .unwrap_err();
-        assert!(matches!(&e, ImportError::Io { path, .. } if path == &dir.join("nope.asc")));
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "{}: no such file; check the path and its spelling",
+                dir.join("nope.asc").display()
+            )
+        );
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

@@ -4,7 +4,9 @@ use std::path::Path;
 
 use glam::DVec3;
 use terrain_import::mesh_check::check_and_repair;
-use terrain_import::{import_bytes, ImportError, ImportOptions, MeshFormat, TriMesh};
+use terrain_import::{import_bytes, ImportError, ImportOptions, MeshFormat, TriMesh, UpAxis};
+
+use crate::binary_stl;
 
 fn grid_square(n: usize) -> TriMesh {
     // An n x n unit-cell grid, two triangles per cell, all counter-clockwise from above.
@@ -106,6 +108,38 @@ fn unit_scale_must_be_positive() {
 }
 
 #[test]
+fn a_coordinate_scaled_beyond_a_million_km_or_to_infinity_is_refused() {
+    let utm = b"v 0 0 0\nv 1 0 0\nv 500000 3000000 100\nf 1 2 3\n";
+    let opts = ImportOptions {
+        unit_scale_m: 1e40,
+        ..Default::default()
+    };
+    let e = import_bytes(utm, MeshFormat::Obj, Path::new("utm.obj"), &opts)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "utm.obj: vertex 1, file x: 1.0 file units × 1e40 m per unit = 1e40 m, beyond the \
+         ±1e9 m any terrain lies within; check the unit scale and the file's numbers"
+    );
+    let huge = b"v 0 0 0\nv 0 1e-12 0\nv 0 0 1e300\nf 1 2 3\n";
+    let opts = ImportOptions {
+        unit_scale_m: 1e10,
+        up_axis: UpAxis::Y,
+        ..Default::default()
+    };
+    let e = import_bytes(huge, MeshFormat::Obj, Path::new("huge.obj"), &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(
+            "huge.obj: vertex 2, file z: 1e300 file units × 10000000000.0 m per unit = inf m"
+        ),
+        "{e}"
+    );
+}
+
+#[test]
 fn an_open_grid_has_its_outline_as_boundary() {
     let (_, report) = check_and_repair(grid_square(3), Path::new("g")).unwrap();
     assert!(report.is_clean());
@@ -154,23 +188,57 @@ mod properties {
 }
 
 #[test]
-fn a_triangle_repeated_a_hundred_thousand_times_leaves_one_and_names_the_rest() {
+fn a_triangle_repeated_two_hundred_thousand_times_leaves_one_and_says_how_many() {
     // Alternate orientations: a copy in either winding is the same triangle.
-    let n = 100_000;
-    let mut m = TriMesh {
-        vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y],
-        ..TriMesh::default()
-    };
-    for k in 0..n {
-        m.triangles
-            .push(if k % 2 == 0 { [0, 1, 2] } else { [0, 2, 1] });
-    }
-    let (fixed, report) = check_and_repair(m, Path::new("repeated")).unwrap();
-    assert_eq!(fixed.triangles.len(), 1);
+    let n = 200_000;
+    let (a, b, c) = ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+    let facets: Vec<[[f32; 3]; 3]> = (0..n)
+        .map(|k| if k % 2 == 0 { [a, b, c] } else { [a, c, b] })
+        .collect();
+    let imported = import_bytes(
+        &binary_stl(&facets),
+        MeshFormat::Stl,
+        Path::new("repeated.stl"),
+        &ImportOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(imported.mesh.vertices.len(), 3);
+    assert_eq!(imported.mesh.triangles, vec![[0, 1, 2]]);
+    let report = &imported.report;
     assert_eq!(report.duplicates_removed.len(), n - 1);
     assert!(report
         .duplicates_removed
         .iter()
         .enumerate()
         .all(|(k, &(removed, kept))| removed == k + 1 && kept == 0));
+    assert_eq!(
+        report.summary(),
+        vec![
+            "removed 199999 duplicate triangles: records 1, 2, 3, 4, 5, 6, 7, 8, … (199999 in all)"
+        ]
+    );
+}
+
+#[test]
+fn an_edge_shared_by_a_hundred_thousand_triangles_is_refused_in_one_short_line() {
+    // A fan of distinct triangles around the edge from (0, 0, 0) to (1, 0, 0).
+    let n = 100_000;
+    let mut m = TriMesh {
+        vertices: vec![DVec3::ZERO, DVec3::X],
+        ..TriMesh::default()
+    };
+    for k in 0..n {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        m.vertices.push(DVec3::new(0.5, a.cos(), a.sin()));
+        m.triangles.push([0, 1, k as u32 + 2]);
+    }
+    let e = check_and_repair(m, Path::new("fan"))
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "fan: non-manifold edge between vertices 0 and 1 ([0.0, 0.0, 0.0] -> [1.0, 0.0, 0.0] m) \
+         is shared by 100000 triangles (records 0, 1, 2, 3, 4, 5, 6, 7, … (100000 in all)); \
+         remove the extra sheet in the mesh editor"
+    );
 }
