@@ -446,13 +446,13 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
         positive(f, "terrain.unit_scale_m", *unit_scale_m)?;
         for (field, path) in [("terrain.bed", bed), ("terrain.ground", ground)] {
             let full = l.resolve(path);
-            if !full.is_file() {
+            if let Some(problem) = terrain_import::FileProblem::of(&full) {
                 return Err(ScenarioError::invalid(
                     f,
                     field,
                     path.display(),
                     format!(
-                        "no such file (looked for {}); paths are relative to the scenario file",
+                        "{problem} (looked for {}); paths are relative to the scenario file",
                         full.display()
                     ),
                 ));

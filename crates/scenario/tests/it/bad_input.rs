@@ -193,3 +193,31 @@ fn a_byte_order_mark_before_the_scenario_is_skipped() {
         .scenario;
     assert_eq!(format!("{plain:?}"), format!("{bom:?}"));
 }
+
+/// A terrain path that is a folder or a loop of symbolic links says which, not "no such
+/// file".
+#[cfg(unix)]
+#[test]
+fn a_terrain_path_that_is_a_folder_or_a_link_loop_says_so() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("scenario-terrain-paths");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("beds")).unwrap();
+    std::os::unix::fs::symlink("loop-b", dir.join("loop-a")).unwrap();
+    std::os::unix::fs::symlink("loop-a", dir.join("loop-b")).unwrap();
+    for (to, expect) in [
+        (
+            "bed: \"beds\"",
+            "`terrain.bed` = beds: is a directory, not a terrain file",
+        ),
+        (
+            "bed: \"loop-a\"",
+            "`terrain.bed` = loop-a: is a symbolic link that cannot be resolved",
+        ),
+    ] {
+        let e = parse_str(&tiny_with("bed: \"bed.asc\"", to), "tiny.ron", &dir)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(expect), "expected `{expect}` in: {e}");
+        assert!(!e.contains("no such file"), "{e}");
+    }
+}
