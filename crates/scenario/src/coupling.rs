@@ -970,7 +970,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
         self.rec.relaxations.push(relax_record(&out));
         self.rec.equilibrium_reached &= out.outcome.reached();
         self.record_state(sink)?;
-        if self.fs.every_interval() {
+        if self.fs.every_interval() && !self.run.stop_requested() {
             self.assess()?;
         }
         self.balance.hydro = self.hydro.mass_balance();
