@@ -19,8 +19,11 @@
 //! it was last claimed), its own contiguous share first and then from the ends of the
 //! others' shares, checks that the epoch is still open, runs the job on the index it
 //! won and counts it done. The leader returns from
-//! [`Team::for_each_mut`] when all indices are done. Helpers spin between stages and
-//! leave when the leader's closure returns. The leader never waits for a helper that
+//! [`Team::for_each_mut`] when all indices are done. Helpers wait between stages and
+//! leave when the leader's closure returns. Waiting (a helper for the next stage, the
+//! leader for the last chunks) spins for a bounded time and then yields its core at
+//! every check ([`SPINS_BEFORE_YIELD`]), so on a machine where another process wants
+//! a core the team gives it up instead of spinning through its time slices. The leader never waits for a helper that
 //! has not joined, so two teams sharing one pool (tests run in parallel, or a pool
 //! busy elsewhere) cannot deadlock: a leader alone does all the work.
 //!
@@ -211,6 +214,7 @@ fn helper(shared: &Shared) {
         return;
     }
     let mut last = 0;
+    let mut idle = Idle::new();
     loop {
         let s = shared.state.load(Ordering::Acquire);
         if s == FINISHED {
@@ -219,9 +223,40 @@ fn helper(shared: &Shared) {
         if s != last && s & OPEN != 0 {
             shared.work_epoch(member, s);
             last = s;
+            idle.reset();
             continue;
         }
-        std::hint::spin_loop();
+        idle.wait();
+    }
+}
+
+/// Spins most between two stages spin before yielding their core, per wait: about
+/// 20–60 µs on this project's machines, longer than the gap between the stages of a
+/// step, much shorter than a scheduler's time slice.
+pub(crate) const SPINS_BEFORE_YIELD: u32 = 1 << 12;
+
+/// A bounded spin: `wait` spins [`SPINS_BEFORE_YIELD`] times, then yields the core at
+/// every call, so a member waiting on a core that another process wants gives it up
+/// instead of burning the time slice that process (or a member descheduled with a
+/// chunk in hand) needs.
+struct Idle(u32);
+
+impl Idle {
+    fn new() -> Self {
+        Idle(0)
+    }
+
+    fn reset(&mut self) {
+        self.0 = 0;
+    }
+
+    fn wait(&mut self) {
+        if self.0 < SPINS_BEFORE_YIELD {
+            self.0 += 1;
+            std::hint::spin_loop();
+        } else {
+            std::thread::yield_now();
+        }
     }
 }
 
@@ -285,8 +320,9 @@ fn epoch<F: Fn(usize) + Sync>(shared: &Shared, len: usize, f: F) {
     let open = (epoch << 1) | OPEN;
     shared.state.store(open, Ordering::Release);
     shared.work_epoch(0, open);
+    let mut idle = Idle::new();
     while shared.done.load(Ordering::Acquire) < len {
-        std::hint::spin_loop();
+        idle.wait();
     }
     if shared.panicked.load(Ordering::Acquire) {
         let p = shared
