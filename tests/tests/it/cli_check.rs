@@ -189,4 +189,16 @@ fn unit_slips_are_warned_about_and_the_check_goes_on() {
         ),
         "{err}"
     );
+    // `run` warns the same before it starts, and runs (one interval, the rain restored).
+    edit(&file, "(0.0, 18.0)", "(0.0, 5.0e-6)");
+    let (_, err) = assert_code(&raindem([Path::new("run"), &file]), 0);
+    let warned = err.lines().position(|l| {
+        l.contains("warning: ") && l.contains("`numerics.coupling_interval_s` = 3600 s")
+    });
+    let started = err.lines().position(|l| l.starts_with("raindem run: "));
+    assert!(
+        matches!((warned, started), (Some(w), Some(s)) if w < s),
+        "{err}"
+    );
+    assert!(!err.contains("`rainfall`"), "{err}");
 }
