@@ -6,6 +6,15 @@
 //! in z, Δt = 2e-4 s, no output during the run. Phase `fall` is the first N steps
 //! from the lattice, phase `dense` the next N while the heap packs.
 //!
+//! Damping, by default the physics LAMMPS and LIGGGHTS use for this scene
+//! (`../shared/bench/`): viscous normal damping of each contact at the damping ratio
+//! ζ = −ln e / √(π² + ln² e) of a restitution e (`--restitution`, default 0.5:
+//! ζ = 0.2155; `--zeta` sets ζ itself), no local damping. `--damping local` runs
+//! raindem's quasi-static default instead (local damping `--alpha`, default 0.7),
+//! which slows the fall and so leaves fewer contacts: a lighter load, not one to set
+//! beside the peers. The JSON says which (`damping`, `restitution`, `zeta`,
+//! `local_damping`).
+//!
 //! `--law hertz-mindlin` runs dem-core's Hertz–Mindlin law instead (walls rigid,
 //! `--youngs-pa` E, default 1e8 Pa, `--poisson` ν, default 0.3, `--restitution` e,
 //! default 0.5; `--damping` then selects only local damping or none of it), so
@@ -51,14 +60,19 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     )?;
     let steps: u64 = o.parse("steps", 1000)?;
     let threads: usize = o.parse("threads", 1)?;
-    let damping = o.get("damping").unwrap_or("local");
+    let damping = o.get("damping").unwrap_or("viscous");
     let alpha: f64 = o.parse("alpha", 0.7)?;
-    let zeta: f64 = o.parse("zeta", 0.3)?;
+    let restitution: f64 = o.parse("restitution", 0.5)?;
+    anyhow::ensure!(
+        restitution > 0.0 && restitution <= 1.0,
+        "--restitution {restitution}: give a coefficient of restitution in (0, 1]"
+    );
+    let zeta: f64 = o.parse("zeta", damping_ratio_of_restitution(restitution))?;
     let law = o.get("law").unwrap_or("linear");
     let hertz = dem_core::HertzMindlin {
         youngs_modulus_pa: o.parse("youngs-pa", 1e8)?,
         poisson_ratio: o.parse("poisson", 0.3)?,
-        restitution: o.parse("restitution", 0.5)?,
+        restitution,
     };
     let spheres = read_spheres(path)?;
     anyhow::ensure!(!spheres.is_empty(), "{path}: no spheres");
@@ -149,6 +163,9 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             "wall_contacts": world.wall_contact_count(),
             "kinetic_energy": world.energy().kinetic_j,
             "damping": damping,
+            "restitution": (damping == "viscous").then_some(restitution),
+            "zeta": (damping == "viscous").then_some(zeta),
+            "local_damping": world.params().local_damping,
             "law": law,
             "dt": world.time_step(),
             "box": l,
@@ -163,4 +180,27 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         println!("{line}");
     }
     Ok(())
+}
+
+/// The damping ratio ζ of a linear spring–dashpot contact whose coefficient of
+/// restitution is `e`: e = exp(−πζ/√(1 − ζ²)) inverted, ζ = −ln e / √(π² + ln² e).
+fn damping_ratio_of_restitution(e: f64) -> f64 {
+    let l = e.ln();
+    -l / (std::f64::consts::PI.powi(2) + l * l).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::damping_ratio_of_restitution;
+
+    #[test]
+    fn the_damping_ratio_gives_back_its_restitution() {
+        for e in [0.1, 0.5, 0.9, 1.0] {
+            let z = damping_ratio_of_restitution(e);
+            let back = (-std::f64::consts::PI * z / (1.0 - z * z).sqrt()).exp();
+            assert!((back - e).abs() < 1e-12, "e {e}: ζ {z} gives {back}");
+        }
+        // The peers' inputs: restitution 0.5 is the damping ratio 0.216.
+        assert!((damping_ratio_of_restitution(0.5) - 0.2155).abs() < 1e-4);
+    }
 }

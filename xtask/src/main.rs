@@ -3,7 +3,7 @@
 //! Tasks:
 //! - `gen-spheres [--out FILE] [--n 27] [--spacing 0.82] [--seed 1]`: the standard
 //!   benchmark scene (a jittered cubic lattice), written as CSV `x,y,z,r`.
-//! - `bench-settle --spheres FILE --steps N --threads T [--damping local|viscous]`:
+//! - `bench-settle --spheres FILE --steps N --threads T [--damping viscous|local]`:
 //!   drops the spheres into an open box and times two phases, printing one JSON line
 //!   per phase.
 //! - `tidy`: checks that docs/ARCHITECTURE.md names only paths that exist, that the
@@ -57,8 +57,8 @@ fn print_help() {
          gen-spheres  [--out FILE] [--n 27] [--spacing 0.82] [--seed 1]\n               \
          writes the standard benchmark lattice as CSV x,y,z,r\n               \
          (default target/bench/spheres-19683.csv)\n  \
-         bench-settle --spheres FILE --steps N [--threads T] [--damping local|viscous]\n               \
-         [--alpha 0.7] [--zeta 0.3] [--box L]\n               \
+         bench-settle --spheres FILE --steps N [--threads T] [--damping viscous|local] [--restitution E]\n               \
+         [--alpha 0.7] [--zeta Z] [--box L]\n               \
          drops the spheres into an open box; prints one JSON line per phase\n  \
          tidy         checks that every path docs/ARCHITECTURE.md names exists, that the\n               \
          dependencies between workspace packages point the way it draws, and that\n               \
