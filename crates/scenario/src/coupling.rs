@@ -593,6 +593,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 probe: None,
                 record: None,
                 soil: self.soil,
+                seconds: 0.0,
             },
             run: self,
             model,
@@ -839,6 +840,8 @@ struct FsProbe {
     probe: Option<Probe>,
     record: Option<StabilityRecord>,
     soil: VanGenuchten,
+    /// Wall-clock time in the searches, s.
+    seconds: f64,
 }
 
 impl FsProbe {
@@ -853,13 +856,16 @@ impl FsProbe {
         file: &str,
     ) -> Result<(), ScenarioError> {
         if let (Some(p), Some(r)) = (&self.probe, self.record.as_mut()) {
+            let t0 = Instant::now();
             let water = StateWater {
                 theta,
                 volumes_m3: wet.volumes_m3(),
                 retention: &self.soil,
                 law: wet.law(),
             };
-            p.assess(r, world, time_s, &water, file)?;
+            let assessed = p.assess(r, world, time_s, &water, file);
+            self.seconds += t0.elapsed().as_secs_f64();
+            assessed?;
         }
         Ok(())
     }
@@ -1129,6 +1135,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
         let c = run.built.world.counters();
         rec.timings.hydro_s = self.hydro_s;
         rec.timings.mechanics_s = self.mech_s;
+        rec.timings.stability_s = self.fs.seconds;
         rec.timings.dem_neighbours_s = c.neighbours.as_secs_f64();
         rec.timings.dem_contacts_s = c.contacts.as_secs_f64();
         rec.timings.dem_forces_s = c.forces.as_secs_f64();

@@ -101,6 +101,9 @@ pub struct Timings {
     pub hydro_s: f64,
     /// Mechanics relaxations after each interval.
     pub mechanics_s: f64,
+    /// Factor-of-safety searches (strength reduction and the infinite-slope map), s.
+    #[serde(default)]
+    pub stability_s: f64,
     /// dem-core stage: neighbour lists.
     pub dem_neighbours_s: f64,
     /// dem-core stage: sphere–wall contact detection.

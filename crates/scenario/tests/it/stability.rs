@@ -38,6 +38,9 @@ fn the_tiny_basin_records_fs_at_the_start_and_the_end() {
     }
     assert_eq!(st.maps.len(), 2);
     assert!(st.maps[1].fs.iter().any(Option::is_some));
+    // The searches' time is its own phase, part of the whole.
+    let t = rec.timings;
+    assert!(t.stability_s > 0.0 && t.stability_s < t.total_s, "{t:?}");
     // Without the block, no record.
     let plain = load(&fixture("tiny/tiny.ron")).unwrap();
     assert_eq!(plain.scenario.stability, Default::default());
