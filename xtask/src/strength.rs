@@ -44,18 +44,10 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     );
     let report = |e: &soil_calib::StrengthEnvelope| {
         eprintln!(
-            "  μ = {:.4}, σ_b = {:.2} kPa: c′ = {:.2} kPa ({:.2}…{:.2}), φ′ = {:.2}° ({:.2}…{:.2}), \
-             bonds {} → {} ({:.0} s so far)",
+            "  μ = {:.4}, σ_b = {:.2} kPa: {} ({:.0} s so far)",
             e.micro.particle_friction,
             e.micro.bond_strength_pa / 1e3,
-            e.pooled.c_pa / 1e3,
-            e.c_spread_pa.0 / 1e3,
-            e.c_spread_pa.1 / 1e3,
-            e.pooled.phi_deg,
-            e.phi_spread_deg.0,
-            e.phi_spread_deg.1,
-            e.bonds_made,
-            e.bonds_left,
+            e.summary(),
             t0.elapsed().as_secs_f64()
         )
     };

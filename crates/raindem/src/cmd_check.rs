@@ -14,6 +14,11 @@
 //!    beyond their limits before the fill; the time the budget bounds, at the cost of a
 //!    step measured on a copy of the built world.
 //!
+//! 7. With `--strength`: the Mohr–Coulomb c′ (kPa) and φ′ that the micro-parameters
+//!    give, by soil-calib's virtual direct shear (`StrengthSamples`) of the scenario's
+//!    particles on three packings, μ from its friction law at the initial water
+//!    content, bonded as `mechanics.bond` says.
+//!
 //! Values that are legal but almost certainly a slip of units are warned about on
 //! stderr ([`scenario::plausibility`]); `run` warns the same.
 
@@ -29,6 +34,8 @@ pub const AFTER_HELP: &str = concat!(
     "Examples:
   raindem check my-slope/scenario.ron
   raindem check april27.ron && raindem run april27.ron
+  raindem check my-slope/scenario.ron --strength
+      also measures the c′ (kPa) and φ′ its micro-parameters give (about a minute)
 
 Checks the RON syntax (errors give line:column), unknown fields, missing files, soil
 and friction-law parameters, the rain, and that every sensor lies in the body (this
@@ -48,6 +55,19 @@ pub struct CheckArgs {
     /// numerics.max_particles, 1 000 000].
     #[arg(long, value_name = "N")]
     pub max_particles: Option<u64>,
+    /// Also measure the Mohr–Coulomb strength (c′ in kPa, φ′) that the scenario's
+    /// micro-parameters give, by the virtual direct shear: its particle sizes and
+    /// stiffnesses, μ of its friction law at the initial water content and its contact
+    /// bonds, on three packings. Takes about a minute.
+    #[arg(long)]
+    pub strength: bool,
+    /// Spheres in each shear box of --strength (≥ 20).
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub strength_particles: usize,
+    /// Normal stresses of --strength, kPa, comma-separated (two or more; the default
+    /// spans the overburden of a body 0.6–3 m deep).
+    #[arg(long, value_name = "KPA,KPA,…", value_delimiter = ',', default_values_t = [10.0, 25.0, 50.0])]
+    pub strength_stresses_kpa: Vec<f64>,
 }
 
 /// DEM steps `check` takes on a copy of the built world to measure a step's cost.
@@ -63,6 +83,11 @@ pub fn plan_area_m2(mesh: &TriMesh) -> f64 {
 /// Runs `raindem check`.
 pub fn check(a: &CheckArgs) -> Result<(), Failure> {
     let l = crate::load_with_limit(&a.scenario, a.max_particles)?;
+    let strength = if a.strength {
+        Some(strength_test(&l, a)?)
+    } else {
+        None
+    };
     crate::print_warnings(&l)?;
     let s = &l.scenario;
     let source = scenario::load::terrain_source(&l)?;
@@ -173,6 +198,9 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
     );
     println!("model: {}", s.model.record_name());
     print_cost(&cost, &built);
+    if let Some(t) = &strength {
+        print_strength(t)?;
+    }
     let p = &s.physics;
     println!(
         "water on the soil: {}; {}",
@@ -243,4 +271,114 @@ fn print_cost(cost: &scenario::cost::Cost, built: &scenario::world_build::Built)
             cost.step_budget
         ),
     }
+}
+
+/// The virtual direct shear of `check --strength`, checked before any work.
+struct StrengthTest {
+    settings: soil_calib::DirectShearSettings,
+    stresses_kpa: Vec<f64>,
+    micro: soil_calib::MicroParameters,
+    theta0: f64,
+    bond_note: String,
+}
+
+/// The shear test of the scenario's micro-parameters: soil-calib's virtual direct
+/// shear of its particles (sizes, density, stiffnesses, rolling resistance), bonded as
+/// its `mechanics.bond` says, at μ of its friction law at the mean initial water
+/// content. Bad `--strength-*` options are bad input, found here.
+fn strength_test(l: &scenario::LoadedScenario, a: &CheckArgs) -> Result<StrengthTest, Failure> {
+    use scenario::schema::InitialMoisture;
+    use soil_calib::{DirectShearSettings, FrictionLaw, MicroParameters};
+    let s = &l.scenario;
+    let m = &s.mechanics;
+    let theta0 = match &s.initial_moisture {
+        InitialMoisture::Uniform { theta } => *theta,
+        _ => s.sensors.iter().map(|x| x.initial_theta).sum::<f64>() / s.sensors.len() as f64,
+    };
+    let law = s
+        .friction_law
+        .validate()
+        .map_err(|e| Failure::bad(format!("{}: friction_law.{}: {e}", l.file, e.field)))?;
+    let (bond_pa, bond_note) = match &m.bond {
+        None => (0.0, "no bonds".to_string()),
+        Some(b) => (
+            b.shear_strength_pa,
+            format!(
+                "bonds of {} kPa (the box bonds with tensile = shear strength)",
+                b.shear_strength_pa / 1e3
+            ),
+        ),
+    };
+    let settings = DirectShearSettings {
+        particle_count: a.strength_particles,
+        radius_min_m: s.particles.radius_min_m,
+        radius_max_m: s.particles.radius_max_m,
+        density_kg_per_m3: m.density_kg_per_m3,
+        kn_n_per_m: m.kn_n_per_m,
+        ks_n_per_m: m.ks_n_per_m,
+        rolling_resistance: m.rolling_resistance,
+        ..DirectShearSettings::default()
+    };
+    settings.validate().map_err(|e| {
+        Failure::bad(format!(
+            "--strength-particles {}: {e}",
+            a.strength_particles
+        ))
+    })?;
+    let k = &a.strength_stresses_kpa;
+    let mut distinct = k.clone();
+    distinct.sort_by(f64::total_cmp);
+    distinct.dedup();
+    if distinct.len() < 2
+        || distinct.len() != k.len()
+        || !k.iter().all(|v| v.is_finite() && *v > 0.0)
+    {
+        return Err(Failure::bad(format!(
+            "--strength-stresses-kpa {k:?}: give two or more distinct normal stresses > 0 in \
+             kPa, e.g. 10,25,50"
+        )));
+    }
+    Ok(StrengthTest {
+        settings,
+        stresses_kpa: k.clone(),
+        micro: MicroParameters {
+            particle_friction: law.mu_at(theta0).mu,
+            bond_strength_pa: bond_pa,
+        },
+        theta0,
+        bond_note,
+    })
+}
+
+/// Runs the shear test on three packings and prints the c′ (kPa) and φ′ it measures,
+/// with each packing's range.
+fn print_strength(t: &StrengthTest) -> Result<(), Failure> {
+    let seeds = [1, 2, 3];
+    let stresses: Vec<f64> = t.stresses_kpa.iter().map(|k| k * 1e3).collect();
+    let failed = |e: soil_calib::DirectShearError| {
+        Failure::failed(format!("--strength: the shear test failed: {e}"))
+    };
+    let t0 = std::time::Instant::now();
+    let samples =
+        soil_calib::StrengthSamples::prepare(&t.settings, &stresses, &seeds).map_err(failed)?;
+    let env = samples.envelope(t.micro).map_err(failed)?;
+    let st = &t.settings;
+    println!(
+        "strength of the micro-parameters (virtual direct shear, {} particles of {} .. {} m, \
+         packings {:?}, σn = {:?} kPa; μ = {:.4} at θ₀ = {}, {}, no suction):",
+        st.particle_count,
+        st.radius_min_m,
+        st.radius_max_m,
+        seeds,
+        t.stresses_kpa,
+        t.micro.particle_friction,
+        t.theta0,
+        t.bond_note
+    );
+    println!(
+        "  {}; {}",
+        env.summary(),
+        human_duration(t0.elapsed().as_secs_f64())
+    );
+    Ok(())
 }

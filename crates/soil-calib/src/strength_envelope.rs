@@ -92,6 +92,25 @@ pub struct StrengthEnvelope {
     pub runs: Vec<DirectShearSummary>,
 }
 
+impl StrengthEnvelope {
+    /// The envelope in one line: `c′ = … kPa (…, …), φ′ = …° (…, …), bonds made → left`,
+    /// each figure followed by the packings' range.
+    pub fn summary(&self) -> String {
+        format!(
+            "c′ = {:.2} kPa (packings {:.2} … {:.2}), φ′ = {:.2}° (packings {:.2} … {:.2}), \
+             bonds {} → {}",
+            self.pooled.c_pa / 1e3,
+            self.c_spread_pa.0 / 1e3,
+            self.c_spread_pa.1 / 1e3,
+            self.pooled.phi_deg,
+            self.phi_spread_deg.0,
+            self.phi_spread_deg.1,
+            self.bonds_made,
+            self.bonds_left
+        )
+    }
+}
+
 /// The figures of one shear kept in an envelope (its curve is dropped).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DirectShearSummary {

@@ -202,3 +202,61 @@ fn unit_slips_are_warned_about_and_the_check_goes_on() {
     );
     assert!(!err.contains("`rainfall`"), "{err}");
 }
+
+/// `check --strength` shears the scenario's own particles at μ of its friction law at
+/// the initial water content and prints the c′ and φ′ they give; bad options exit 2
+/// before any work.
+#[test]
+fn check_strength_prints_the_cohesion_and_friction_angle_of_the_micro_parameters() {
+    let dir = example("check-strength");
+    let file = dir.join("scenario.ron");
+    let (out, _) = assert_code(
+        &raindem([
+            Path::new("check"),
+            &file,
+            Path::new("--strength"),
+            Path::new("--strength-particles"),
+            Path::new("60"),
+        ]),
+        0,
+    );
+    // Eq. 10 at w = 15 %: μ = −0.0004·15² + 0.018·15 + 0.4056.
+    let mu = -0.0004 * 15.0f64.powi(2) + 0.018 * 15.0 + 0.4056;
+    assert!(
+        out.contains(&format!("μ = {mu:.4} at θ₀ = 0.15, no bonds, no suction")),
+        "{out}"
+    );
+    let line = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("c′ = "))
+        .unwrap_or_else(|| panic!("no c′ line in\n{out}"));
+    let number_after = |key: &str| -> f64 {
+        let rest = &line[line.find(key).unwrap() + key.len()..];
+        rest.split([' ', '°']).next().unwrap().parse().unwrap()
+    };
+    let (c_kpa, phi) = (number_after("c′ = "), number_after("φ′ = "));
+    assert!(c_kpa.is_finite(), "{line}");
+    // A dense packing's peak friction angle exceeds its particles' (atan μ = 30.4°).
+    assert!(phi > mu.atan().to_degrees() && phi < 70.0, "{line}");
+    for (flag, value, expect) in [
+        ("--strength-particles", "10", "--strength-particles 10: "),
+        (
+            "--strength-stresses-kpa",
+            "10",
+            "--strength-stresses-kpa [10.0]: give two or more distinct normal stresses",
+        ),
+    ] {
+        let (out, err) = assert_code(
+            &raindem([
+                Path::new("check"),
+                &file,
+                Path::new("--strength"),
+                Path::new(flag),
+                Path::new(value),
+            ]),
+            2,
+        );
+        assert!(err.contains(expect), "{err}");
+        assert!(out.is_empty(), "{out}");
+    }
+}
