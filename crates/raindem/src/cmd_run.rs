@@ -135,13 +135,18 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let rec = match result {
         Ok(rec) => rec,
         Err(e) => {
+            // A run that failed keeps what it recorded up to the error, its evidence, in
+            // place of the last run's results; a scenario refused as bad input (found
+            // while building, before any frame) leaves them as they were.
+            let failure = Failure::from(e);
             match recorded {
+                Ok(_) if failure.exit_code() == 2 => staging.discard(),
                 Ok(files) => {
                     staging.commit(&files, &vtk_stem)?;
                 }
                 Err(f) => eprintln!("error: {f}"),
             }
-            return Err(e.into());
+            return Err(failure);
         }
     };
     let comparison = observed.as_ref().map(|o| report::compare(&rec, o));

@@ -187,6 +187,12 @@ impl Staging {
         &self.dir
     }
 
+    /// Removes the staging folder and what is in it, leaving the output folder as it
+    /// was (best effort: a folder left behind is cleared by the next run).
+    pub fn discard(self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+
     /// Moves every file of the staging folder into the output folder (the VTK frames
     /// too), after removing what the previous run there wrote ([`remove_previous`]),
     /// writes the [`MANIFEST`] and removes the staging folder. Returns the final paths

@@ -245,6 +245,24 @@ fn a_run_moves_its_files_into_place_together() {
     let rec: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(rec["times_s"].as_array().unwrap().len(), 7);
+    // A run refused before its first frame (too many particles) leaves them whole.
+    let before = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    edit(
+        &file,
+        "radius_min_m: 0.25, radius_max_m: 0.35",
+        "radius_min_m: 0.003, radius_max_m: 0.004",
+    );
+    assert_code(&raindem([Path::new("run"), &file]), 2);
+    assert_eq!(
+        std::fs::read_to_string(out.join("summary.json")).unwrap(),
+        before
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join(".raindem-outputs")).unwrap(),
+        manifest
+    );
+    assert!(out.join("vtk/scenario_00000.vtp").is_file());
+    assert!(!out.join(".raindem-staging").exists());
 }
 
 /// Runs `raindem run FILE`, sends it SIGINT `wait` after the first stderr line holding
