@@ -12,7 +12,7 @@
 //! - `duration_s` above a year: seconds for minutes twice over;
 //! - Ks above 10⁻² m/s (open gravel) or below 10⁻¹² m/s (an aquitard): cm/s or m/day;
 //! - dry density outside 1 000–3 000 kg/m³: g/cm³ or the solid grains' 2 650;
-//! - bed friction above 1.5: an angle in degrees' tangent misread;
+//! - bed friction above 1.5: an angle in degrees where the coefficient tan φ belongs;
 //! - an initial water content drier than the soil at the model's suction cap (a van
 //!   Genuchten n close to 1 puts almost the whole range there): the head is held at the
 //!   cap and the implicit solve crawls.
