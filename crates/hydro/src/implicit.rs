@@ -51,7 +51,11 @@
 //!
 //! Step control: a step that does not converge in `max_iterations` is halved (down to
 //! `min_dt_s`, then [`HydroError::ImplicitNotConverged`]); one that converges in at most
-//! [`GROW_BELOW_ITERATIONS`] iterations lets the next grow by `growth` up to `max_dt_s`. Steps are cut at
+//! [`GROW_BELOW_ITERATIONS`] iterations lets the next grow by `growth` up to `max_dt_s`,
+//! and, after a rejection, up to [`CEILING_MARGIN`] of the size that failed, a ceiling
+//! that rises by [`CEILING_RISE`] per accepted step: without it, on a fine soil (n = 1.05)
+//! the step grew straight back into the failing size every three or four steps, and the
+//! rejections (each `max_iterations` solves) took most of the time. Steps are cut at
 //! hyetograph changes. The linear solves run on one thread, so results are bitwise
 //! independent of the thread count.
 
@@ -72,6 +76,11 @@ pub const MIN_RELAXATION: f64 = 1.0 / 16.0;
 
 /// A step that converged in at most this many Picard iterations lets the next one grow.
 pub const GROW_BELOW_ITERATIONS: usize = 8;
+/// After a rejected step of size Δt_f, growth stops at this fraction of Δt_f …
+pub const CEILING_MARGIN: f64 = 0.9;
+/// … and that ceiling rises by this factor per accepted step, so the step returns to
+/// Δt_f only after about ten accepted ones (ln(1/0.9)/ln 1.01 ≈ 10.6).
+pub const CEILING_RISE: f64 = 1.01;
 
 impl HydroModel {
     /// One backward-Euler step of `dt_s`; returns the Picard iterations used. On failure
@@ -268,6 +277,10 @@ impl HydroModel {
             ..Default::default()
         };
         self.implicit_dt_s = self.implicit_dt_s.clamp(s.min_dt_s, s.max_dt_s);
+        // The size of the last rejected step, lifted by CEILING_RISE per accepted step:
+        // growth stops short of it, so the step does not climb straight back into the
+        // size that failed (each failure costs `max_iterations` solves).
+        let mut ceiling = f64::INFINITY;
         while self.time_s < t_end {
             if self.stop_requested() {
                 return Err(HydroError::Stopped {
@@ -293,14 +306,19 @@ impl HydroModel {
                     rep.min_dt_s = rep.min_dt_s.min(dt);
                     rep.max_dt_s = rep.max_dt_s.max(dt);
                     if iters <= GROW_BELOW_ITERATIONS && dt >= self.implicit_dt_s * (1.0 - 1e-12) {
-                        self.implicit_dt_s = (self.implicit_dt_s * s.growth).min(s.max_dt_s);
+                        let grown = (self.implicit_dt_s * s.growth)
+                            .min(s.max_dt_s)
+                            .min(CEILING_MARGIN * ceiling);
+                        self.implicit_dt_s = self.implicit_dt_s.max(grown);
                     }
+                    ceiling *= CEILING_RISE;
                 }
                 Err(e) => {
                     if dt <= s.min_dt_s {
                         return Err(e);
                     }
                     rep.rejected_steps += 1;
+                    ceiling = dt;
                     self.implicit_dt_s = (0.5 * dt).max(s.min_dt_s);
                 }
             }
