@@ -19,7 +19,9 @@
 //! 6. The factor of safety (`stability.rs`), when the scenario asks: on the settled
 //!    state and the last recorded state, or on every recorded state.
 //!
-//! The progress callback may stop the run (Ctrl-C) at its next call, and the stop flag
+//! Progress is reported through the settle, once at t = 0 when the rain starts, and
+//! after every interval. The progress callback may stop the run (Ctrl-C) at its next
+//! call, and the stop flag
 //! of [`run_stoppable`] within an interval, between two steps of the water or the
 //! relaxation: the record then holds the intervals done, with `stopped_early` set (an
 //! interval stopped midway is not recorded).
@@ -302,6 +304,17 @@ fn run_inner(
     let settle = run.settle(hit, key, cache, progress)?;
     let settle_s = t_settle.elapsed().as_secs_f64();
     let mut rain = run.start_rain(&settle, settle_s, cache, sink)?;
+    // The rain starts: one report at t = 0 on the settled state.
+    rain.run.stopped |= progress(&Progress {
+        time_s: 0.0,
+        duration_s: l.scenario.duration_s,
+        rain_depth_m: 0.0,
+        ratio: settle.outcome.ratio.mean_ratio,
+        phase: RunPhase::Interval,
+        steps: 0,
+        particles: rain.run.built.world.len(),
+    })
+    .is_break();
     while !rain.done() {
         if rain.interval(sink, progress)?.is_break() {
             break;

@@ -157,7 +157,7 @@ fn ctrl_c_stops_the_run_and_keeps_what_was_done() {
     assert_eq!(csv.lines().count(), n + 1);
 }
 
-/// A soil on which the water solve crawls (n = 1.0001: minutes per interval) and one
+/// A soil on which the water solve crawls (n = 1.0001: most of a minute an hour) and one
 /// interval as long as the run: Ctrl-C after the body has settled stops inside that
 /// interval, so the record holds the settled state alone. Read only between intervals,
 /// the signal would wait for the interval and the record would reach t = 3600 s.
@@ -176,8 +176,9 @@ fn ctrl_c_inside_a_slow_interval_stops_it_without_waiting_for_its_end() {
         "coupling_interval_s: 600.0",
         "coupling_interval_s: 3600.0",
     );
-    // The settle takes about 2 s here; the interval minutes.
-    let seen = interrupt_run(&file, "settling", std::time::Duration::from_secs(12));
+    // The report at t = 0 marks the end of the settle; the interval takes most of a
+    // minute here.
+    let seen = interrupt_run(&file, "t = 0 / 3600 s", std::time::Duration::from_secs(1));
     assert!(
         seen.contains("stopped by Ctrl-C at t = 0 s of 3600 s"),
         "{seen}"

@@ -68,7 +68,8 @@ fn a_run_stopped_by_its_caller_keeps_what_it_did_and_says_so() {
     let l = load(&fixture("tiny/tiny.ron")).unwrap();
     let mut intervals = 0;
     let rec = run(&l, &mut NoFrames, &mut |p| {
-        if p.phase == RunPhase::Interval {
+        // The report at t = 0 (the rain starts) is no interval.
+        if p.phase == RunPhase::Interval && p.time_s > 0.0 {
             intervals += 1;
         }
         if intervals == 2 {
