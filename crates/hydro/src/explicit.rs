@@ -101,11 +101,7 @@ impl HydroModel {
             ..Default::default()
         };
         while self.time_s < t_end {
-            if self.stop_requested() {
-                return Err(HydroError::Stopped {
-                    time_s: self.time_s,
-                });
-            }
+            self.check_stop()?;
             let lim = self.evaluate_current();
             let auto = settings.safety * lim.stability_s.min(lim.rain_s).min(lim.accuracy_s);
             let (dt, landing) = self.cut_step(auto, t_end);

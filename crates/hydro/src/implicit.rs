@@ -282,11 +282,7 @@ impl HydroModel {
         // size that failed (each failure costs `max_iterations` solves).
         let mut ceiling = f64::INFINITY;
         while self.time_s < t_end {
-            if self.stop_requested() {
-                return Err(HydroError::Stopped {
-                    time_s: self.time_s,
-                });
-            }
+            self.check_stop()?;
             if rep.steps + rep.rejected_steps >= s.max_steps {
                 return Err(HydroError::ImplicitTooManySteps {
                     interval_s,

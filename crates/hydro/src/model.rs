@@ -312,11 +312,19 @@ impl HydroModel {
         self.stop = flag;
     }
 
-    /// Whether the stop flag is set.
-    pub(crate) fn stop_requested(&self) -> bool {
-        self.stop
+    /// [`HydroError::Stopped`] at the time reached once the stop flag is set: each
+    /// scheme's loop asks before every step.
+    pub(crate) fn check_stop(&self) -> Result<(), HydroError> {
+        if self
+            .stop
             .as_ref()
             .is_some_and(|f| f.load(Ordering::Relaxed))
+        {
+            return Err(HydroError::Stopped {
+                time_s: self.time_s,
+            });
+        }
+        Ok(())
     }
 
     /// A model on `net` with one soil everywhere and initial water contents `theta0`

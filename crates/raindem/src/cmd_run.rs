@@ -11,8 +11,8 @@
 //! The outputs are written into a staging folder and moved into `DIR` together
 //! ([`outputs::Staging`]), so the previous run's results stay whole until this run's are
 //! all written. The run is judged after the outputs are written, so a failed run still
-//! leaves its evidence: a slope that did not reach equilibrium exits 1 with the interval where it
-//! first failed; Ctrl-C exits 130 with the record of what was done.
+//! leaves its evidence: a slope that did not reach equilibrium exits 1 with the interval
+//! where it first failed; Ctrl-C exits 130 with the record of what was done.
 
 use crate::failure::Failure;
 use crate::progress::{ctrl_c_flag, human_duration, RunProgress};
@@ -125,10 +125,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         s.numerics.max_settle_steps,
         stop,
     );
-    let result = match flag {
-        Some(f) => scenario::run_stoppable(&l, &mut recs, &mut |p| progress.report(p), f),
-        None => scenario::run(&l, &mut recs, &mut |p| progress.report(p)),
-    };
+    let result = scenario::run_stoppable(&l, &mut recs, &mut |p| progress.report(p), flag);
     progress.finish();
     // Complete the recordings whatever happened, so what was recorded stays readable.
     let recorded = recordings::finish(recs);

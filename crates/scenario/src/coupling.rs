@@ -21,10 +21,9 @@
 //!
 //! Progress is reported through the settle, once at t = 0 when the rain starts, and
 //! after every interval. The progress callback may stop the run (Ctrl-C) at its next
-//! call, and the stop flag
-//! of [`run_stoppable`] within an interval, between two steps of the water or the
-//! relaxation: the record then holds the intervals done, with `stopped_early` set (an
-//! interval stopped midway is not recorded).
+//! call, and the stop flag of [`run_stoppable`] within an interval, between two steps of
+//! the water or the relaxation: the record then holds the intervals done, with
+//! `stopped_early` set (an interval stopped midway is not recorded).
 //!
 //! The phases are methods: `Run::new` (the world, θ₀, friction and weight from
 //! θ₀), `settle`, `start_rain` (hydro, rain surface, model, first record), then
@@ -259,14 +258,19 @@ pub fn run(
 
 /// As [`run`], also stopped within an interval once `stop` is set (between two steps of
 /// the water or of the relaxation), as Ctrl-C sets it; the record then holds the
-/// intervals done, with `stopped_early` set.
+/// intervals done, with `stopped_early` set. `None` is [`run`].
 pub fn run_stoppable(
     l: &LoadedScenario,
     sink: &mut dyn FrameSink,
     progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
-    stop: Arc<AtomicBool>,
+    stop: Option<Arc<AtomicBool>>,
 ) -> Result<RunRecord, ScenarioError> {
-    run_inner(l, &mut None, sink, progress, Some(stop))
+    run_inner(l, &mut None, sink, progress, stop)
+}
+
+/// Whether `stop` is given and set.
+fn stop_set(stop: &Option<Arc<AtomicBool>>) -> bool {
+    stop.as_ref().is_some_and(|f| f.load(Ordering::Relaxed))
 }
 
 /// As [`run`], starting from the settled state in `cache` when it was made from the
@@ -660,9 +664,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
 
     /// Whether the stop flag is set.
     fn stop_requested(&self) -> bool {
-        self.stop
-            .as_ref()
-            .is_some_and(|f| f.load(Ordering::Relaxed))
+        stop_set(&self.stop)
     }
 
     /// The particles the rain falls on, each with its plan area, m² (by vertical rays or
@@ -1052,9 +1054,12 @@ impl<L: FrictionLaw> Rain<'_, L> {
             nu.equilibrium_ratio,
             nu.equilibrium_hold_steps,
             nu.max_relax_steps,
-            &mut |_, _| match &stop {
-                Some(f) if f.load(Ordering::Relaxed) => ControlFlow::Break(()),
-                _ => ControlFlow::Continue(()),
+            &mut |_, _| {
+                if stop_set(&stop) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
             },
         ) {
             Ok(out) => Some(out),

@@ -207,7 +207,7 @@ fn a_stop_flag_ends_the_run_inside_its_first_interval() {
             }
             ControlFlow::Continue(())
         },
-        flag,
+        Some(flag),
     )
     .unwrap();
     assert!(rec.settle.reached, "{:?}", rec.settle);
