@@ -89,6 +89,8 @@ fn default_out(lab: &Path) -> PathBuf {
 
 /// Runs `raindem calibrate`.
 pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
+    use scenario::cost::{available_memory_bytes, human_bytes, particle_bytes};
+    let need = particle_bytes(a.particles as u64);
     if a.particles > a.max_particles {
         return Err(Failure::bad(format!(
             "--particles {}: more than --max-particles {} (a box of {} particles takes about {} \
@@ -97,22 +99,17 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
             a.particles,
             a.max_particles,
             a.particles,
-            scenario::cost::human_bytes(
-                (a.particles as u64).saturating_mul(scenario::cost::BYTES_PER_PARTICLE)
-            )
+            human_bytes(need)
         )));
     }
-    if let Some(avail) = scenario::cost::available_memory_bytes() {
-        let need = (a.particles as u64).saturating_mul(scenario::cost::BYTES_PER_PARTICLE);
-        if need > avail {
-            return Err(Failure::bad(format!(
-                "--particles {}: a box of this many particles needs about {} of memory and this \
-                 machine has {} available; use fewer",
-                a.particles,
-                scenario::cost::human_bytes(need),
-                scenario::cost::human_bytes(avail)
-            )));
-        }
+    if let Some(avail) = available_memory_bytes().filter(|&avail| need > avail) {
+        return Err(Failure::bad(format!(
+            "--particles {}: a box of this many particles needs about {} of memory and this \
+             machine has {} available; use fewer",
+            a.particles,
+            human_bytes(need),
+            human_bytes(avail)
+        )));
     }
     let table = LabTable::read(&a.lab).map_err(|e| Failure::bad(e.to_string()))?;
     let settings = DirectShearSettings {

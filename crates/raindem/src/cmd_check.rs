@@ -90,10 +90,7 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
     };
     crate::print_warnings(&l)?;
     let s = &l.scenario;
-    let source = scenario::load::terrain_source(&l)?;
-    let cost = scenario::cost::plan(&l, &*source)?;
-    scenario::cost::enforce(&l, &cost, scenario::cost::available_memory_bytes())?;
-    let built = scenario::world_build::build_on(&l, source)?;
+    let built = scenario::world_build::build(&l)?;
     let t = &built.terrain;
     let positions = scenario::moisture::sensor_positions(&l.file, &s.sensors, &t.ground)?;
     let centres = built.world.particles().positions();
@@ -197,7 +194,7 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
         nu.max_relax_steps
     );
     println!("model: {}", s.model.record_name());
-    print_cost(&cost, &built);
+    print_cost(&built);
     if let Some(t) = &strength {
         print_strength(t)?;
     }
@@ -236,8 +233,8 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
 
 /// Prints the cost: the particles, the memory estimate and the step budget, with the
 /// time it bounds at the cost per step measured on a copy of the built world.
-fn print_cost(cost: &scenario::cost::Cost, built: &scenario::world_build::Built) {
-    let world = &built.world;
+fn print_cost(built: &scenario::world_build::Built) {
+    let (world, cost) = (&built.world, &built.cost);
     use scenario::cost::human_bytes;
     let mut timed = world.clone();
     let t0 = std::time::Instant::now();
@@ -248,7 +245,7 @@ fn print_cost(cost: &scenario::cost::Cost, built: &scenario::world_build::Built)
     println!(
         "cost: {} particles (the fill's plan: at most {}), about {} of memory{}",
         world.len(),
-        cost.particles,
+        cost.particles(),
         human_bytes(cost.memory_bytes),
         match scenario::cost::available_memory_bytes() {
             Some(m) => format!(" ({} available)", human_bytes(m)),

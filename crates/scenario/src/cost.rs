@@ -19,7 +19,7 @@
 
 use crate::error::ScenarioError;
 use crate::load::LoadedScenario;
-use terrain_import::sphere_fill::{plan_fill, FillParams};
+use terrain_import::sphere_fill::{plan_fill, FillParams, FillPlan};
 use terrain_import::TerrainSource;
 
 /// Default `numerics.max_particles`: ten times the largest scene the project runs (the
@@ -48,16 +48,22 @@ pub const SETTLED_STEP_FACTOR: f64 = 4.0;
 /// What a scenario asks for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cost {
-    /// Particles the fill starts with (it keeps at most these).
-    pub particles: u64,
-    /// Body volume between bed and ground, m³.
-    pub body_volume_m3: f64,
+    /// The fill's plan: the body's volume and the spheres it starts with (it keeps at
+    /// most these).
+    pub fill: FillPlan,
     /// Estimated peak resident memory, bytes.
     pub memory_bytes: u64,
     /// Coupling intervals.
     pub intervals: u64,
     /// Upper bound on the DEM steps of the run (settle and every relaxation).
     pub step_budget: u64,
+}
+
+impl Cost {
+    /// Particles the fill starts with.
+    pub fn particles(&self) -> u64 {
+        self.fill.sphere_count as u64
+    }
 }
 
 /// The fill parameters of a scenario's particles: the radii, the porosity and the seed
@@ -103,12 +109,10 @@ pub fn plan(l: &LoadedScenario, source: &dyn TerrainSource) -> Result<Cost, Scen
             file: l.file.clone(),
             source: Box::new(e),
         })?;
-    let particles = fill.sphere_count as u64;
     let (intervals, step_budget) = step_budget(l);
     Ok(Cost {
-        particles,
-        body_volume_m3: fill.body_volume_m3,
-        memory_bytes: BASE_BYTES.saturating_add(particles.saturating_mul(BYTES_PER_PARTICLE)),
+        fill,
+        memory_bytes: BASE_BYTES.saturating_add(particle_bytes(fill.sphere_count as u64)),
         intervals,
         step_budget,
     })
@@ -124,7 +128,8 @@ pub fn enforce(
     let s = &l.scenario;
     let nu = &s.numerics;
     let p = &s.particles;
-    if cost.particles > nu.max_particles {
+    let particles = cost.particles();
+    if particles > nu.max_particles {
         return Err(ScenarioError::invalid(
             &l.file,
             "numerics.max_particles",
@@ -133,12 +138,12 @@ pub fn enforce(
                 "the body of {:.4e} m³ takes {} particles of radius {} .. {} m (about {} of \
                  memory); use larger radii, or raise numerics.max_particles (raindem: \
                  --max-particles {}) if you mean it",
-                cost.body_volume_m3,
-                cost.particles,
+                cost.fill.body_volume_m3,
+                particles,
                 p.radius_min_m,
                 p.radius_max_m,
                 human_bytes(cost.memory_bytes),
-                cost.particles
+                particles
             ),
         ));
     }
@@ -151,7 +156,7 @@ pub fn enforce(
                 format!(
                     "{} particles need about {} of memory and this machine has {} available; \
                      use larger radii or a machine with more memory",
-                    cost.particles,
+                    particles,
                     human_bytes(cost.memory_bytes),
                     human_bytes(avail)
                 ),
@@ -172,6 +177,12 @@ pub fn enforce(
         ));
     }
     Ok(())
+}
+
+/// The resident memory `particles` particles take, bytes, at [`BYTES_PER_PARTICLE`]
+/// (saturating).
+pub fn particle_bytes(particles: u64) -> u64 {
+    particles.saturating_mul(BYTES_PER_PARTICLE)
 }
 
 /// The memory this machine has available for a new process, bytes: `MemAvailable` of

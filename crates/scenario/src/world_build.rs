@@ -14,7 +14,7 @@ use dem_core::{
     World,
 };
 use std::time::Instant;
-use terrain_import::sphere_fill::{fill_body, FillReport};
+use terrain_import::sphere_fill::{fill_planned, FillReport};
 use terrain_import::{FacetGroup, TerrainSource, TriMesh};
 
 /// The terrain meshes (metres, Z up).
@@ -54,6 +54,8 @@ pub struct Built {
     pub gauge: Option<Gauge>,
     /// The fill's report (count, porosity).
     pub fill: FillReport,
+    /// What the scenario was costed at before the fill ([`crate::cost`]).
+    pub cost: crate::cost::Cost,
     /// Wall-clock time to build, s.
     pub build_s: f64,
 }
@@ -89,11 +91,10 @@ pub fn build_on(
     let cost = crate::cost::plan(l, &*source)?;
     crate::cost::enforce(l, &cost, crate::cost::available_memory_bytes())?;
     let params = crate::cost::fill_params(l);
-    let (packing, fill) = fill_body(source.bed(), source.ground(), &params).map_err(|source| {
-        ScenarioError::Terrain {
-            file: f.clone(),
-            source: Box::new(source),
-        }
+    let fill = fill_planned(source.bed(), source.ground(), &params, &cost.fill);
+    let (packing, fill) = fill.map_err(|source| ScenarioError::Terrain {
+        file: f.clone(),
+        source: Box::new(source),
     })?;
     if packing.is_empty() {
         return Err(ScenarioError::invalid(
@@ -185,6 +186,7 @@ pub fn build_on(
         terrain,
         gauge,
         fill,
+        cost,
         build_s: t0.elapsed().as_secs_f64(),
     })
 }

@@ -300,6 +300,17 @@ pub fn fill_body(
     params: &FillParams,
 ) -> Result<(SpherePacking, FillReport), ImportError> {
     let plan = plan_fill(bed, ground, params)?;
+    fill_planned(bed, ground, params, &plan)
+}
+
+/// [`fill_body`] from its plan, made by [`plan_fill`] on the same meshes and
+/// parameters (so a caller that costed the fill does not measure the body twice).
+pub fn fill_planned(
+    bed: &TriMesh,
+    ground: &TriMesh,
+    params: &FillParams,
+    plan: &FillPlan,
+) -> Result<(SpherePacking, FillReport), ImportError> {
     let n = plan.sphere_count;
     let (body_volume, fill_volume) = (plan.body_volume_m3, plan.fill_volume_m3);
     let (glo, ghi) = ground.bounds().ok_or_else(|| {

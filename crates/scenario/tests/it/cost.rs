@@ -29,17 +29,17 @@ fn the_cost_bounds_the_fill_and_sums_the_step_budgets() {
     assert_eq!(c.step_budget, 60_000 + 6 * 8_000);
     assert_eq!(
         c.memory_bytes,
-        BASE_BYTES + c.particles * BYTES_PER_PARTICLE
+        BASE_BYTES + c.particles() * BYTES_PER_PARTICLE
     );
     let built = scenario::world_build::build_on(&l, source).unwrap();
     let placed = built.world.len() as u64;
     assert!(
-        placed <= c.particles,
+        placed <= c.particles(),
         "{placed} placed of a plan of {}",
-        c.particles
+        c.particles()
     );
-    assert_eq!(built.fill.placed as u64, c.particles);
-    assert!((c.body_volume_m3 - built.fill.body_volume_m3).abs() < 1e-12);
+    assert_eq!(built.fill.placed as u64, c.particles());
+    assert!((c.fill.body_volume_m3 - built.fill.body_volume_m3).abs() < 1e-12);
 }
 
 #[test]
