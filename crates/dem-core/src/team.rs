@@ -23,9 +23,10 @@
 //! leave when the leader's closure returns. Waiting (a helper for the next stage, the
 //! leader for the last chunks) spins for a bounded time and then yields its core at
 //! every check ([`SPINS_BEFORE_YIELD`]), so on a machine where another process wants
-//! a core the team gives it up instead of spinning through its time slices. The leader never waits for a helper that
-//! has not joined, so two teams sharing one pool (tests run in parallel, or a pool
-//! busy elsewhere) cannot deadlock: a leader alone does all the work.
+//! a core the team gives it up instead of spinning through its time slices. The leader
+//! never waits for a helper that has not joined, so two teams sharing one pool (tests
+//! run in parallel, or a pool busy elsewhere) cannot deadlock: a leader alone does all
+//! the work.
 //!
 //! **Rule: a job must not block in rayon** (`join`, a parallel iterator, a nested
 //! team): while it waits, its worker may pick up this team's not-yet-started helper,
@@ -230,9 +231,10 @@ fn helper(shared: &Shared) {
     }
 }
 
-/// Spins most between two stages spin before yielding their core, per wait: about
-/// 20–60 µs on this project's machines, longer than the gap between the stages of a
-/// step, much shorter than a scheduler's time slice.
+/// How many times a waiting member spins before it yields its core, per wait: enough
+/// to cover the gap between two stages of a step on a quiet machine (the quiet
+/// settle-20k figures did not change when it was introduced), far fewer than a
+/// scheduler's time slice holds.
 pub(crate) const SPINS_BEFORE_YIELD: u32 = 1 << 12;
 
 /// A bounded spin: `wait` spins [`SPINS_BEFORE_YIELD`] times, then yields the core at
