@@ -1,12 +1,13 @@
-//! `fos [--quick] [--scenario FILE.ron] [--out FILE.json]`: the factor of safety of a
-//! settled scene, and what it cost.
+//! `fos [--quick] [--cold] [--scenario FILE.ron] [--out FILE.json]`: the factor of
+//! safety of a settled scene, and what it cost.
 //!
 //! Loads the scenario (default `data/nanping/april27.ron`; `--quick` as
 //! `validate-nanping --quick`), asks for the FS at the start, and runs the coupling loop
 //! only until the settled state has been assessed (the run is stopped at its first
 //! interval). Prints one JSON object: the FS (or why there is none: a settled state not
 //! in equilibrium gets no number), the bracket, the number of trials, the wall time of
-//! the search and the thread count.
+//! the search and the thread count. `--cold` starts every trial from the settled state
+//! (the strength reduction's `warm_start: false`), to compare with the warm search.
 
 use crate::Opts;
 use scenario::schema::FsSchedule;
@@ -15,7 +16,7 @@ use std::ops::ControlFlow;
 use std::path::PathBuf;
 
 pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
-    let o = Opts::new_flags(args, &["quick"])?;
+    let o = Opts::new_flags(args, &["quick", "cold"])?;
     let path = o
         .get("scenario")
         .map(PathBuf::from)
@@ -25,6 +26,9 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         l.scenario.make_quick();
     }
     l.scenario.stability.factor_of_safety = FsSchedule::StartAndEnd;
+    if o.flag("cold") {
+        l.scenario.stability.strength_reduction.warm_start = false;
+    }
     let t0 = std::time::Instant::now();
     let rec = scenario::run(&l, &mut scenario::NoFrames, &mut |p| {
         if p.phase == RunPhase::Interval {
@@ -57,6 +61,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         "highest_holding": p.highest_holding,
         "lowest_failing": p.lowest_failing,
         "note": p.note,
+        "warm_start": l.scenario.stability.strength_reduction.warm_start,
         "trials": p.trials.len(),
         "trial_steps": p.trials.iter().map(|t| t.steps).sum::<u64>(),
         "fos_wall_s": p.wall_s,

@@ -78,7 +78,7 @@ fn print_help() {
          packs and settles a scenario's body; one JSON line (count, porosity, steps, s)\n  \
          diag-settle FILE.ron [--quick] [--steps N] [--slice N] [--bond-steps N]\n               \
          settles and prints where the body moves (a development aid)\n  \
-         fos          [--quick] [--scenario FILE.ron] [--out FILE.json]\n               \
+         fos          [--quick] [--cold] [--scenario FILE.ron] [--out FILE.json]\n               \
          the factor of safety of the settled scene, its trials and wall time (JSON)"
     );
 }

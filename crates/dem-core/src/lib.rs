@@ -44,8 +44,8 @@ pub use params::{
 };
 pub use particles::{Fixity, ParticleSet, ParticleSpec};
 pub use strength_reduction::{
-    factor_of_safety, Bracket, StrengthReductionError, StrengthReductionOutcome,
-    StrengthReductionSettings, Trial, TrialVerdict,
+    factor_of_safety, factor_of_safety_near, Bracket, StrengthReductionError,
+    StrengthReductionOutcome, StrengthReductionSettings, Trial, TrialVerdict,
 };
 pub use view::{ContactInfo, Energy, WallContactInfo};
 pub use wall::{TriMeshWall, WallId};

@@ -37,12 +37,31 @@
 //! F/F_c − 1 ≤ `ratio_target`/sin β is judged to hold: the search finds F within
 //! `[F_c − tol, F_c·(1 + ratio_target/sin β) + tol]`, tol the bisection tolerance.
 //!
-//! **Search.** The bracket `[f_min, f_max]` is tried at both ends first. If the body
-//! fails at `f_min`, or holds at `f_max`, the outcome says so and no FS is claimed.
-//! Otherwise bisection keeps a holding F below and a failing F above until they are at
-//! most `tolerance` apart; FS is the middle of the last bracket. Each trial starts
-//! from the same saved state, and every stage of [`World::step`] is deterministic on
-//! any thread count, so the same state gives the same FS on 1 and N threads.
+//! **Search.** `f_min` is tried first: if the body fails there, the outcome says so and
+//! no FS is claimed. Then the upper end: `f_max`, or, given a guess g (the FS of an
+//! earlier state of the same body, [`factor_of_safety_near`]), the narrow bracket
+//! `[g − w, g + w]` with w = 2·`tolerance`, each end tried and the bracket widened to
+//! `f_min` or `f_max` on the side where the guess was wrong:
+//!
+//! ```text
+//! holds at g + w            → lo = g + w, try f_max
+//! fails at g + w, holds g − w → [g − w, g + w]
+//! fails at g + w and g − w  → [f_min, g − w]
+//! ```
+//!
+//! A body that holds at `f_max` gets no FS either. Otherwise bisection keeps a holding
+//! F below and a failing F above until they are at most `tolerance` apart; FS is the
+//! middle of the last bracket. A good guess leaves 2 halvings instead of
+//! log₂((f_max − f_min)/tolerance); a wrong one costs at most two trials more.
+//!
+//! **Warm start** (`warm_start`, the default). Every trial is a trial of a larger F than
+//! every factor that held before it, so it starts from the end state of the highest
+//! holding trial — an equilibrium under a larger reduction than the recorded state's —
+//! instead of the recorded state, as PFC users reduce strength step by step on one
+//! model. Displacements are still measured from the recorded state. Without it, every
+//! trial starts from the recorded state. Either way every stage of [`World::step`] is
+//! deterministic on any thread count, so the same state gives the same FS on 1 and N
+//! threads.
 
 use crate::error::StepError;
 use crate::world::World;
@@ -74,6 +93,9 @@ pub struct StrengthReductionSettings {
     /// Fraction of the watched particles that must be displaced beyond the threshold
     /// for the body to have failed (0 ≤ f < 1; 0: any one particle). Default 0.01.
     pub displaced_fraction: f64,
+    /// Start each trial from the end state of the highest factor that held before it
+    /// (true), or every trial from the recorded state (false). Default true.
+    pub warm_start: bool,
 }
 
 impl Default for StrengthReductionSettings {
@@ -88,6 +110,7 @@ impl Default for StrengthReductionSettings {
             displacement_threshold_fraction_of_mean_radius: 0.5,
             ke_growth_windows: 10,
             displaced_fraction: 0.01,
+            warm_start: true,
         }
     }
 }
@@ -141,10 +164,22 @@ impl StrengthReductionSettings {
         Ok(())
     }
 
-    /// Trials the search takes at most: the two ends and the bisections.
+    /// Trials the search takes at most without a guess: the two ends and the
+    /// bisections.
     pub fn max_trials(&self) -> usize {
-        let halvings = ((self.f_max - self.f_min) / self.tolerance).log2().ceil();
-        2 + halvings.max(0.0) as usize
+        2 + self.halvings(self.f_max - self.f_min)
+    }
+
+    /// Bisections that bring a bracket of `width` down to the tolerance.
+    fn halvings(&self, width: f64) -> usize {
+        (width / self.tolerance).log2().ceil().max(0.0) as usize
+    }
+
+    /// Trials the search takes at most from a guess: `f_min`, then both ends of the
+    /// narrow bracket or its upper end and `f_max`, and the bisections of the widest
+    /// bracket they can leave.
+    pub fn max_trials_near(&self) -> usize {
+        3 + self.halvings(self.f_max - self.f_min)
     }
 }
 
@@ -240,6 +275,9 @@ pub struct Trial {
     pub kinetic_last_j: f64,
     /// Windows of growing kinetic energy in a row at the end.
     pub ke_growing_windows: u32,
+    /// The factor of the holding trial whose end state this trial started from, or
+    /// `None` when it started from the recorded state.
+    pub started_from: Option<f64>,
 }
 
 /// Whether the bracket held the factor of safety.
@@ -283,6 +321,18 @@ pub fn factor_of_safety(
     watched: Option<&[usize]>,
     settings: &StrengthReductionSettings,
 ) -> Result<StrengthReductionOutcome, StrengthReductionError> {
+    factor_of_safety_near(world, watched, settings, None)
+}
+
+/// As [`factor_of_safety`], the search started from the narrow bracket around `guess`
+/// (an earlier FS of the same body; see the module doc) when it is given, finite and
+/// inside `(f_min, f_max)`.
+pub fn factor_of_safety_near(
+    world: &World,
+    watched: Option<&[usize]>,
+    settings: &StrengthReductionSettings,
+    guess: Option<f64>,
+) -> Result<StrengthReductionOutcome, StrengthReductionError> {
     settings.validate()?;
     if world.step_count() == 0 {
         return Err(StrengthReductionError::NotStepped);
@@ -317,13 +367,16 @@ pub fn factor_of_safety(
     }
     let mean_r = watch.iter().map(|&i| p.radii()[i]).sum::<f64>() / watch.len() as f64;
     let threshold_m = settings.displacement_threshold_fraction_of_mean_radius * mean_r;
-    let mut trials = Vec::new();
-    let mut run = |f: f64| -> Result<bool, StrengthReductionError> {
-        let t = trial(world, &watch, f, threshold_m, settings)?;
-        trials.push(t);
-        Ok(t.verdict.failed())
+    let mut search = Search {
+        saved: world,
+        x0: watch.iter().map(|&i| p.positions()[i]).collect(),
+        watch,
+        threshold_m,
+        settings,
+        warm: None,
+        trials: Vec::new(),
     };
-    let (mut lo, mut hi) = (settings.f_min, settings.f_max);
+    let (f_min, f_max) = (settings.f_min, settings.f_max);
     let outcome = |bracket, fs, hold, fail, trials| StrengthReductionOutcome {
         bracket,
         factor_of_safety: fs,
@@ -333,27 +386,52 @@ pub fn factor_of_safety(
         start_ratio,
         displacement_threshold_m: threshold_m,
     };
-    if run(lo)? {
+    if search.fails(f_min)? {
         return Ok(outcome(
             Bracket::FailsAtLowest,
             None,
             None,
-            Some(lo),
-            trials,
+            Some(f_min),
+            search.trials,
         ));
     }
-    if !run(hi)? {
-        return Ok(outcome(
-            Bracket::HoldsAtHighest,
-            None,
-            Some(hi),
-            None,
-            trials,
-        ));
+    // The holding end, and the failing one once found.
+    let mut lo = f_min;
+    let mut hi = None;
+    let w = 2.0 * settings.tolerance;
+    if let Some(g) = guess.filter(|g| g.is_finite() && *g > f_min && *g < f_max) {
+        let b = (g + w).min(f_max);
+        if search.fails(b)? {
+            hi = Some(b);
+            if g - w > f_min {
+                if search.fails(g - w)? {
+                    hi = Some(g - w);
+                } else {
+                    lo = g - w;
+                }
+            }
+        } else {
+            lo = b;
+        }
     }
-    while hi - lo > settings.tolerance {
+    let mut hi = match hi {
+        Some(h) => h,
+        None if lo < f_max && search.fails(f_max)? => f_max,
+        None => {
+            return Ok(outcome(
+                Bracket::HoldsAtHighest,
+                None,
+                Some(f_max),
+                None,
+                search.trials,
+            ))
+        }
+    };
+    // A bracket halved down to the tolerance is there, whatever the last bit of its
+    // subtraction says: one more trial would cost thousands of steps for nothing.
+    while hi - lo > settings.tolerance * (1.0 + 1e-9) {
         let mid = 0.5 * (lo + hi);
-        if run(mid)? {
+        if search.fails(mid)? {
             hi = mid;
         } else {
             lo = mid;
@@ -364,8 +442,45 @@ pub fn factor_of_safety(
         Some(0.5 * (lo + hi)),
         Some(lo),
         Some(hi),
-        trials,
+        search.trials,
     ))
+}
+
+/// A search in progress: the recorded state, what is watched, the trials so far and
+/// the end state of the highest factor that held (the warm start).
+struct Search<'a> {
+    saved: &'a World,
+    watch: Vec<usize>,
+    /// The watched particles' positions at the recorded state, m.
+    x0: Vec<glam::DVec3>,
+    threshold_m: f64,
+    settings: &'a StrengthReductionSettings,
+    /// (factor, end state) of the highest holding trial, when warm starts are on.
+    warm: Option<(f64, World)>,
+    trials: Vec<Trial>,
+}
+
+impl Search<'_> {
+    /// Runs the trial at `f` and records it; true when the body failed.
+    fn fails(&mut self, f: f64) -> Result<bool, StrengthReductionError> {
+        let from = self.warm.as_ref().filter(|(g, _)| *g < f);
+        let start = from.map_or(self.saved, |(_, w)| w);
+        let (mut t, end) = trial(
+            start,
+            &self.watch,
+            &self.x0,
+            f,
+            self.threshold_m,
+            self.settings,
+        )?;
+        t.started_from = from.map(|(g, _)| *g);
+        self.trials.push(t);
+        let failed = t.verdict.failed();
+        if !failed && self.settings.warm_start && self.warm.as_ref().is_none_or(|(g, _)| *g < f) {
+            self.warm = Some((f, end));
+        }
+        Ok(failed)
+    }
 }
 
 /// Kinetic energy of the watched particles, J (translation and rotation, from the
@@ -384,15 +499,17 @@ fn kinetic_j(w: &World, watch: &[usize]) -> f64 {
         .sum()
 }
 
-/// One trial at factor `f` from `saved`.
+/// One trial at factor `f` from `start`, displacements measured from `x0` (the
+/// watched particles at the recorded state); the trial and its end state.
 fn trial(
-    saved: &World,
+    start: &World,
     watch: &[usize],
+    x0: &[glam::DVec3],
     f: f64,
     threshold_m: f64,
     s: &StrengthReductionSettings,
-) -> Result<Trial, StrengthReductionError> {
-    let mut w = saved.clone();
+) -> Result<(Trial, World), StrengthReductionError> {
+    let mut w = start.clone();
     w.set_strength_factor(f)
         .map_err(|e| StrengthReductionError::InvalidSetting {
             field: "factor",
@@ -402,10 +519,6 @@ fn trial(
                 _ => "a finite factor > 0",
             },
         })?;
-    let x0: Vec<_> = watch
-        .iter()
-        .map(|&i| saved.particles().positions()[i])
-        .collect();
     let mut steps = 0u64;
     let mut ke_prev = f64::NAN;
     let mut ke_first = f64::NAN;
@@ -418,7 +531,7 @@ fn trial(
         let pos = w.particles().positions();
         let d2: Vec<f64> = watch
             .iter()
-            .zip(&x0)
+            .zip(x0)
             .map(|(&i, x)| (pos[i] - *x).length_squared())
             .collect();
         let disp = d2.iter().copied().fold(0.0, f64::max).sqrt();
@@ -449,7 +562,7 @@ fn trial(
             None
         };
         if let Some(verdict) = verdict {
-            return Ok(Trial {
+            let t = Trial {
                 factor: f,
                 verdict,
                 steps,
@@ -458,7 +571,9 @@ fn trial(
                 kinetic_first_j: ke_first,
                 kinetic_last_j: ke,
                 ke_growing_windows: growing,
-            });
+                started_from: None,
+            };
+            return Ok((t, w));
         }
     }
 }

@@ -189,6 +189,10 @@ pub struct TrialRecord {
     pub kinetic_first_j: f64,
     /// Kinetic energy at the last check, J.
     pub kinetic_last_j: f64,
+    /// The factor of the holding trial whose end state this trial started from (the
+    /// warm start), or `None` for the recorded state.
+    #[serde(default)]
+    pub started_from: Option<f64>,
 }
 
 /// The factor of safety of one recorded state.

@@ -588,6 +588,13 @@ pub struct StrengthReductionSpec {
     /// Fraction of the body's particles that must move beyond the displacement for
     /// the body to have failed. Default 0.01.
     pub displaced_fraction: f64,
+    /// Each trial starts from the end state of the highest factor that held before it
+    /// (as PFC users reduce strength step by step), not from the recorded state.
+    /// Default true.
+    pub warm_start: bool,
+    /// A later state's search starts from the narrow bracket around the last FS found
+    /// (± 2 tolerances, widened where it was wrong). Default true.
+    pub guess_from_previous: bool,
 }
 
 impl Default for StrengthReductionSpec {
@@ -601,6 +608,8 @@ impl Default for StrengthReductionSpec {
             displacement_fraction_of_mean_radius: d.displacement_threshold_fraction_of_mean_radius,
             ke_growth_windows: d.ke_growth_windows,
             displaced_fraction: d.displaced_fraction,
+            warm_start: d.warm_start,
+            guess_from_previous: true,
         }
     }
 }

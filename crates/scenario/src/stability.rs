@@ -22,7 +22,7 @@ use crate::record::{FsMapRecord, FsPoint, StabilityRecord, TrialRecord};
 use crate::schema::{FsSchedule, Stability};
 use crate::world_build::TerrainMeshes;
 use dem_core::{
-    factor_of_safety, Bracket, StrengthReductionError, StrengthReductionSettings, World,
+    factor_of_safety_near, Bracket, StrengthReductionError, StrengthReductionSettings, World,
 };
 use std::time::Instant;
 
@@ -63,6 +63,7 @@ pub fn settings(s: &Stability, ratio_target: f64) -> StrengthReductionSettings {
         displacement_threshold_fraction_of_mean_radius: r.displacement_fraction_of_mean_radius,
         ke_growth_windows: r.ke_growth_windows,
         displaced_fraction: r.displaced_fraction,
+        warm_start: r.warm_start,
     }
 }
 
@@ -124,18 +125,21 @@ pub(crate) fn validate_spec(
 }
 
 /// The strength-reduction FS of a world's state, as a record point (without the
-/// infinite-slope part). Errors of the search become a point without FS and a note.
+/// infinite-slope part), the search started around `guess` when given (dem-core
+/// `factor_of_safety_near`). Errors of the search become a point without FS and a
+/// note.
 pub fn strength_reduction_point(
     world: &World,
     time_s: f64,
     settings: &StrengthReductionSettings,
+    guess: Option<f64>,
 ) -> FsPoint {
     let t0 = Instant::now();
     // The body: when the world has bonds, the particles joined to the bed by intact
     // bonds at this state (a loose grain or fragment is debris, not the slope); else
     // every particle (`body.rs`).
     let body = crate::body::body_particles(world);
-    let result = factor_of_safety(world, body.as_deref(), settings);
+    let result = factor_of_safety_near(world, body.as_deref(), settings, guess);
     let mut p = FsPoint {
         time_s,
         factor_of_safety: None,
@@ -181,6 +185,7 @@ pub fn strength_reduction_point(
                     final_ratio: t.final_ratio,
                     kinetic_first_j: t.kinetic_first_j,
                     kinetic_last_j: t.kinetic_last_j,
+                    started_from: t.started_from,
                 })
                 .collect();
         }
@@ -278,7 +283,12 @@ impl Probe {
             retention,
             law,
         } = *water;
-        let mut point = strength_reduction_point(world, time_s, &self.settings);
+        // The search starts around the last FS found on this body.
+        let guess = match self.spec.strength_reduction.guess_from_previous {
+            true => rec.points.iter().rev().find_map(|p| p.factor_of_safety),
+            false => None,
+        };
+        let mut point = strength_reduction_point(world, time_s, &self.settings, guess);
         let i = &self.spec.infinite_slope;
         let map = self
             .grid

@@ -19,8 +19,8 @@
 
 use crate::common::*;
 use dem_core::{
-    factor_of_safety, Bracket, DVec3, Fixity, IntegrationParameters, StrengthReductionSettings,
-    TrialVerdict, World,
+    factor_of_safety, factor_of_safety_near, Bracket, DVec3, Fixity, IntegrationParameters,
+    StrengthReductionSettings, TrialVerdict, World,
 };
 
 const G: f64 = 9.81;
@@ -63,18 +63,29 @@ fn layer(n: usize, spacing: f64, jitter: f64, beta_deg: f64, mu_wall: f64, ratio
     w
 }
 
+/// The search of the incline tests: [1, 3] to `tolerance`.
+fn incline_search(tolerance: f64) -> StrengthReductionSettings {
+    StrengthReductionSettings {
+        f_min: 1.0,
+        f_max: 3.0,
+        tolerance,
+        ..StrengthReductionSettings::default()
+    }
+}
+
+/// The bound on |FS − F_c| of the module doc: half the tolerance plus the holding
+/// factors' reach above F_c on a plane of angle `beta` (rad).
+fn fs_bound(s: &StrengthReductionSettings, f_c: f64, beta: f64) -> f64 {
+    0.5 * s.tolerance + f_c * s.ratio_target / (beta.sin() - s.ratio_target)
+}
+
 #[test]
 fn a_layer_on_a_plane_fails_at_mu_wall_over_tan_beta() {
     for (beta_deg, mu_wall) in [(20.0f64, 0.5), (30.0, 0.8)] {
         let w = layer(5, 0.25, 0.4, beta_deg, mu_wall, 1e-6);
         let b = beta_deg.to_radians();
         let f_c = mu_wall / b.tan();
-        let s = StrengthReductionSettings {
-            f_min: 1.0,
-            f_max: 3.0,
-            tolerance: 0.005,
-            ..StrengthReductionSettings::default()
-        };
+        let s = incline_search(0.005);
         let out = factor_of_safety(&w, None, &s).unwrap();
         assert_eq!(out.bracket, Bracket::Held, "{out:#?}");
         let (hold, fail) = (out.highest_holding.unwrap(), out.lowest_failing.unwrap());
@@ -90,7 +101,7 @@ fn a_layer_on_a_plane_fails_at_mu_wall_over_tan_beta() {
         );
         assert!(fail - hold <= s.tolerance);
         let fs = out.factor_of_safety.unwrap();
-        let bound = 0.5 * s.tolerance + f_c * r_t / (b.sin() - r_t);
+        let bound = fs_bound(&s, f_c, b);
         eprintln!(
             "β = {beta_deg}°, μ_wall = {mu_wall}: FS = {fs:.5} (bracket {hold:.5}..{fail:.5}), \
              F_c = {f_c:.5}, bound ±{bound:.5}, {} trials",
@@ -228,4 +239,72 @@ fn the_same_state_gives_the_same_fs_on_one_and_two_threads() {
     assert_eq!(a.bracket, Bracket::Held);
     assert_eq!(a.trials.len(), 2, "{:?}", a.trials);
     assert_eq!(a, b);
+}
+
+#[test]
+fn a_guess_narrows_the_search_and_a_wrong_one_still_finds_fs() {
+    // F_c = 0.5 / tan 20° = 1.3737. The bound is the first test's.
+    let (beta_deg, mu_wall) = (20.0f64, 0.5);
+    let w = layer(3, 0.25, 0.0, beta_deg, mu_wall, 1e-6);
+    let b = beta_deg.to_radians();
+    let f_c = mu_wall / b.tan();
+    let s = incline_search(0.005);
+    let bound = fs_bound(&s, f_c, b);
+    let cold = factor_of_safety(&w, None, &s).unwrap();
+    for guess in [f_c + 0.004, f_c + 0.5, f_c - 0.2, 0.5, 2.99] {
+        let out = factor_of_safety_near(&w, None, &s, Some(guess)).unwrap();
+        let fs = out.factor_of_safety.unwrap();
+        eprintln!(
+            "guess {guess:.4}: FS = {fs:.5} in {} trials (cold: {} trials), F_c = {f_c:.5}",
+            out.trials.len(),
+            cold.trials.len()
+        );
+        assert!(
+            (fs - f_c).abs() <= bound,
+            "guess {guess}: FS {fs} vs {f_c} ± {bound}"
+        );
+        assert!(out.trials.len() <= s.max_trials_near(), "{:?}", out.trials);
+        if (guess - f_c).abs() < 2.0 * s.tolerance {
+            // f_min, both ends of [g − w, g + w], and the halvings of its width 4·tol.
+            assert_eq!(out.trials.len(), 3 + 2, "{:?}", out.trials);
+            assert!(out.trials.len() < cold.trials.len());
+        }
+    }
+    // A guess outside (f_min, f_max) is no guess.
+    let out = factor_of_safety_near(&w, None, &s, Some(f64::NAN)).unwrap();
+    assert_eq!(out, cold);
+}
+
+#[test]
+fn warm_trials_start_from_the_highest_factor_that_held_and_cold_ones_do_not() {
+    let (beta_deg, mu_wall) = (20.0f64, 0.5);
+    let w = layer(3, 0.25, 0.0, beta_deg, mu_wall, 1e-6);
+    let f_c = mu_wall / beta_deg.to_radians().tan();
+    let base = incline_search(0.01);
+    let warm = factor_of_safety(&w, None, &base).unwrap();
+    let mut highest_hold = None::<f64>;
+    for t in &warm.trials {
+        assert_eq!(t.started_from, highest_hold, "{t:?}");
+        if let Some(g) = t.started_from {
+            assert!(g < t.factor);
+        }
+        if !t.verdict.failed() {
+            highest_hold = Some(highest_hold.map_or(t.factor, |h| h.max(t.factor)));
+        }
+    }
+    let cold = factor_of_safety(
+        &w,
+        None,
+        &StrengthReductionSettings {
+            warm_start: false,
+            ..base
+        },
+    )
+    .unwrap();
+    assert!(cold.trials.iter().all(|t| t.started_from.is_none()));
+    // A block that held does not move, so both searches see the same verdicts.
+    for (a, b) in warm.trials.iter().zip(&cold.trials) {
+        assert_eq!((a.factor, a.verdict), (b.factor, b.verdict));
+    }
+    assert!((warm.factor_of_safety.unwrap() - f_c).abs() < 0.02);
 }
