@@ -71,6 +71,10 @@ pub enum DemError {
         /// What would be accepted.
         expected: &'static str,
     },
+    /// A saved state ([`crate::WorldState`]) that does not fit the world it is read
+    /// into, or is damaged.
+    #[error("saved world state: {0}")]
+    InvalidState(String),
     /// A wall mesh that cannot be used.
     #[error("wall `{wall}`: {reason}")]
     InvalidWall {

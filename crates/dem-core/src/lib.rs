@@ -10,7 +10,9 @@
 //! knows nothing of water: per-particle friction, mass and external force are the
 //! only hooks a coupled model needs, and [`World::contacts`] is the read-only view of
 //! the contact network.
-//! [`strength_reduction`] finds a factor of safety from a saved state.
+//! [`strength_reduction`] finds a factor of safety from a saved state; `snapshot.rs`
+//! writes a world's state as plain numbers ([`WorldState`]) and reads it back, bit for
+//! bit, so a caller can keep it on disk.
 
 pub mod closest_point_triangle;
 pub mod contact_hertz_mindlin;
@@ -25,6 +27,7 @@ mod neighbour_list;
 mod params;
 mod particles;
 mod pipeline;
+mod snapshot;
 pub mod strength_reduction;
 mod team;
 mod view;
@@ -43,6 +46,7 @@ pub use params::{
     LinearSprings, WallMaterial,
 };
 pub use particles::{Fixity, ParticleSet, ParticleSpec};
+pub use snapshot::WorldState;
 pub use strength_reduction::{
     factor_of_safety, factor_of_safety_near, Bracket, StrengthReductionError,
     StrengthReductionOutcome, StrengthReductionSettings, Trial, TrialVerdict,

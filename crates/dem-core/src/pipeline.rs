@@ -84,6 +84,17 @@ pub(crate) struct Scratch {
     chunks: Vec<ChunkScratch>,
 }
 
+impl Scratch {
+    /// One chunk's scratch per chunk of the neighbour list, each with a deferred list
+    /// per chunk: after every rebuild, and after a state is restored.
+    pub(crate) fn fit(&mut self, chunks: usize) {
+        self.chunks.resize_with(chunks, ChunkScratch::default);
+        for c in self.chunks.iter_mut() {
+            c.deferred.resize_with(chunks, Vec::new);
+        }
+    }
+}
+
 /// Splits `data` into the consecutive pieces `bounds[c]..bounds[c+1]`.
 fn split_by<'a, T>(mut data: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
     let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
@@ -180,12 +191,7 @@ impl World {
                 bonds,
             );
             self.counters.rebuilds += 1;
-            let chunks = self.list.chunk_count();
-            let sc = &mut self.scratch.chunks;
-            sc.resize_with(chunks, ChunkScratch::default);
-            for c in sc.iter_mut() {
-                c.deferred.resize_with(chunks, Vec::new);
-            }
+            self.scratch.fit(self.list.chunk_count());
         }
     }
 
