@@ -22,8 +22,11 @@
 //!    watched particles' mean radius: the body has moved, whatever happens after →
 //!    **failed** (a fraction, not one particle: a loose grain rolling off the surface
 //!    is debris, not the slope failing; 0 makes a single particle count);
-//! 2. *equilibrium* — the mean unbalanced-force ratio (`equilibrium.rs`) is at most
-//!    `ratio_target` → **holds**;
+//! 2. *equilibrium* — the mean unbalanced-force ratio (`equilibrium.rs`) of the
+//!    watched particles (`World::unbalanced_force_over`; of every particle when none
+//!    are given) is at most `ratio_target` → **holds**. The recorded state must meet
+//!    the same test: a slope's body in equilibrium with a few loose grains still
+//!    rolling off its face is a state to assess, as the run's relaxations judge it;
 //! 3. *kinetic energy* — the watched particles' kinetic energy (translation and
 //!    rotation, J) has grown
 //!    from each window to the next for `ke_growth_windows` windows in a row: the body
@@ -204,8 +207,9 @@ pub enum StrengthReductionError {
     NotStepped,
     /// The saved state is not in equilibrium: a factor of safety from it means nothing.
     #[error(
-        "the saved state is not in equilibrium (mean unbalanced-force ratio {ratio:e} > \
-         target {target:e}); relax it first: a factor of safety needs an equilibrium state"
+        "the saved state is not in equilibrium (mean unbalanced-force ratio of the watched \
+         particles {ratio:e} > target {target:e}); relax it first: a factor of safety needs \
+         an equilibrium state"
     )]
     NotInEquilibrium {
         /// The state's mean ratio.
@@ -305,7 +309,7 @@ pub struct StrengthReductionOutcome {
     pub lowest_failing: Option<f64>,
     /// Every trial, in the order taken.
     pub trials: Vec<Trial>,
-    /// The mean unbalanced-force ratio of the saved state.
+    /// The mean unbalanced-force ratio of the saved state (of the watched particles).
     pub start_ratio: f64,
     /// The displacement counted as failure, m.
     pub displacement_threshold_m: f64,
@@ -337,14 +341,6 @@ pub fn factor_of_safety_near(
     if world.step_count() == 0 {
         return Err(StrengthReductionError::NotStepped);
     }
-    let start_ratio = world.unbalanced_force().mean_ratio;
-    // A NaN ratio is not equilibrium either.
-    if start_ratio.is_nan() || start_ratio > settings.ratio_target {
-        return Err(StrengthReductionError::NotInEquilibrium {
-            ratio: start_ratio,
-            target: settings.ratio_target,
-        });
-    }
     let p = world.particles();
     let watch: Vec<usize> = match watched {
         Some(w) => {
@@ -365,10 +361,19 @@ pub fn factor_of_safety_near(
             "no particle to watch (none given, or none free to move)".into(),
         ));
     }
+    let start_ratio = watched_ratio(world, watched);
+    // A NaN ratio is not equilibrium either.
+    if start_ratio.is_nan() || start_ratio > settings.ratio_target {
+        return Err(StrengthReductionError::NotInEquilibrium {
+            ratio: start_ratio,
+            target: settings.ratio_target,
+        });
+    }
     let mean_r = watch.iter().map(|&i| p.radii()[i]).sum::<f64>() / watch.len() as f64;
     let threshold_m = settings.displacement_threshold_fraction_of_mean_radius * mean_r;
     let mut search = Search {
         saved: world,
+        judged: watched,
         x0: watch.iter().map(|&i| p.positions()[i]).collect(),
         watch,
         threshold_m,
@@ -450,6 +455,8 @@ pub fn factor_of_safety_near(
 /// the end state of the highest factor that held (the warm start).
 struct Search<'a> {
     saved: &'a World,
+    /// The particles whose ratio is judged (every particle when `None`).
+    judged: Option<&'a [usize]>,
     watch: Vec<usize>,
     /// The watched particles' positions at the recorded state, m.
     x0: Vec<glam::DVec3>,
@@ -468,6 +475,7 @@ impl Search<'_> {
         let (mut t, end) = trial(
             start,
             &self.watch,
+            self.judged,
             &self.x0,
             f,
             self.threshold_m,
@@ -480,6 +488,14 @@ impl Search<'_> {
             self.warm = Some((f, end));
         }
         Ok(failed)
+    }
+}
+
+/// The mean unbalanced-force ratio of `watched` (of every particle when `None`).
+fn watched_ratio(w: &World, watched: Option<&[usize]>) -> f64 {
+    match watched {
+        Some(list) => w.unbalanced_force_over(list).mean_ratio,
+        None => w.unbalanced_force().mean_ratio,
     }
 }
 
@@ -504,6 +520,7 @@ fn kinetic_j(w: &World, watch: &[usize]) -> f64 {
 fn trial(
     start: &World,
     watch: &[usize],
+    judged: Option<&[usize]>,
     x0: &[glam::DVec3],
     f: f64,
     threshold_m: f64,
@@ -539,7 +556,7 @@ fn trial(
             .iter()
             .filter(|&&d| d > threshold_m * threshold_m)
             .count();
-        let ratio = w.unbalanced_force().mean_ratio;
+        let ratio = watched_ratio(&w, judged);
         let ke = kinetic_j(&w, watch);
         if ke_first.is_nan() {
             ke_first = ke;

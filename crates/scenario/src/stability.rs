@@ -46,8 +46,12 @@ pub const CRITERIA: &str = "a trial at F fails when more than displaced_fraction
     intact bonds at the recorded state, else all) move more than the displacement \
     threshold (a fraction of the mean radius) from the recorded state, when the body's \
     kinetic energy grows for ke_growth_windows windows of 200 steps in a row, or when \
-    it does not reach the equilibrium ratio within max_steps_per_trial steps; FS is the \
-    middle of the last bisection bracket [largest F that held, smallest F that failed]";
+    the body does not reach the equilibrium ratio within max_steps_per_trial steps (it \
+    holds when it does: the ratio over the body, as the relaxations judge it, so loose \
+    grains rolling off the face neither refuse a state nor fail a trial); each trial \
+    above the largest F that held starts from that trial's end state (warm_start); FS \
+    is the middle of the last bisection bracket [largest F that held, smallest F that \
+    failed]";
 
 /// The dem-core settings of a scenario's stability block; `ratio_target` is the ratio
 /// the recorded states were relaxed to (`numerics.equilibrium_ratio`).
