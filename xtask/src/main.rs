@@ -68,8 +68,10 @@ fn print_help() {
          strength     [--particles 400] [--radii 0.25,0.40] [--stresses 50,100,200] [--seeds 1,2,3]\n               \
          [--mu M --bond-kpa B | --target-c-kpa C --target-phi-deg P] [--out FILE.json]\n               \
          c′ (kPa) and φ′ of μ and a contact bond strength, or the μ and bond of a c′ and φ′\n  \
-         validate-nanping [--quick] [--fos] [--out target/nanping]\n               \
-         both events, three models; summary.json, report.md, charts, recordings\n  \
+         validate-nanping [--quick] [--fos | --fos-every] [--fresh] [--out target/nanping]\n               \
+         both events, three models; summary.json, report.md, charts, recordings;\n               \
+         the FS at the start and end (--fos, the full run's default) or every interval;\n               \
+         the settled state is kept in target/settle-cache (--fresh: settle again)\n  \
          run-scenario FILE.ron [--quick] [--out FILE.json]\n               \
          runs one scenario and writes its record\n  \
          speed-accuracy [--scenario FILE.ron] [--quick] [--out target/speed-accuracy]\n               \

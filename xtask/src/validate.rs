@@ -3,7 +3,11 @@
 //! Runs the 27 April event (Table 2: water content at the seven sensors) and the
 //! 12 May event for the three models (Table 3: wall pressure), writes
 //! `target/nanping/summary.json`, the report, the charts and the recordings, and prints
-//! the two comparisons. `--quick` runs a coarser scene for CI.
+//! the two comparisons. `--quick` runs a coarser scene for CI. `--fos` asks for the
+//! factor of safety at the start and the end (the full scenes ask for it themselves),
+//! `--fos-every` at every recorded interval, charted beside the rain. The settled state
+//! is kept in `target/settle-cache/` (scenario `settle_cache.rs`), so a second run of
+//! the same build skips the settle; `--fresh` settles afresh and writes it again.
 
 use crate::Opts;
 use scenario::schema::ModelVariant;
@@ -110,7 +114,7 @@ pub(crate) fn run_scenario(args: &[String]) -> anyhow::Result<()> {
 }
 
 pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
-    let o = Opts::new_flags(args, &["quick", "fos"])?;
+    let o = Opts::new_flags(args, &["quick", "fos", "fos-every", "fresh"])?;
     let quick = o.flag("quick");
     let out = PathBuf::from(o.get("out").unwrap_or("target/nanping"));
     std::fs::create_dir_all(&out)?;
@@ -126,10 +130,28 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     ];
     use std::io::IsTerminal;
     let terminal = std::io::stderr().is_terminal();
+    // And with the runs before: the settled state on disk, unless --fresh.
+    let cache_dir = crate::tidy::root().join("target/settle-cache");
+    let first = load(plan[0].0, quick, plan[0].1)?;
+    let cache_path = scenario::settle_cache::cache_file(&cache_dir, &first);
+    if o.flag("fresh") {
+        eprintln!("--fresh: settling afresh, the settled state on disk is not read");
+    } else {
+        match scenario::settle_cache::load(&cache_path, &first)? {
+            scenario::settle_cache::CacheLoad::Hit(c) => {
+                eprintln!("the settled state is read from {}", cache_path.display());
+                cache = Some(*c);
+            }
+            scenario::settle_cache::CacheLoad::Miss(why) => eprintln!("settling: {why}"),
+        }
+    }
     for (k, (file, model)) in plan.iter().enumerate() {
         let mut l = load(file, quick, *model)?;
         if o.flag("fos") {
             l.scenario.stability.factor_of_safety = scenario::schema::FsSchedule::StartAndEnd;
+        }
+        if o.flag("fos-every") {
+            l.scenario.stability.factor_of_safety = scenario::schema::FsSchedule::EveryInterval;
         }
         let title = format!(
             "[{}/{}] {} — {}",
@@ -177,6 +199,10 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             eprintln!("  the slope did not reach equilibrium in every relaxation (see the record)");
         }
         runs.push(rec);
+    }
+    if let Some(c) = &cache {
+        scenario::settle_cache::save(c, &first, &cache_path)?;
+        eprintln!("wrote the settled state to {}", cache_path.display());
     }
     let paper = report::PaperData::load(&crate::tidy::root().join("data/nanping"))?;
     let april = runs.remove(0);

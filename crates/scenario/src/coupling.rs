@@ -214,20 +214,20 @@ fn relax_record(r: &Relaxed) -> RelaxRecord {
 /// Settling is deterministic, so reusing it changes no number.
 #[derive(Debug, Clone)]
 pub struct SettleCache {
-    key: String,
-    built: Built,
-    settle: Relaxed,
-    notes: Vec<String>,
+    pub(crate) key: String,
+    pub(crate) built: Built,
+    pub(crate) settle: Relaxed,
+    pub(crate) notes: Vec<String>,
     /// The initial θ, set on the fill's positions (before settling moved them).
-    theta0: Vec<f64>,
+    pub(crate) theta0: Vec<f64>,
     /// The stability record after the assessment of the settled state, for the
     /// stability block it was made with (as text): the same for every run that shares
     /// the settle, so a search of minutes is not repeated.
-    start_stability: Option<(String, StabilityRecord)>,
+    pub(crate) start_stability: Option<(String, StabilityRecord)>,
 }
 
 /// Everything the settled state depends on, as text.
-fn settle_key(l: &LoadedScenario) -> String {
+pub(crate) fn settle_key(l: &LoadedScenario) -> String {
     let s = &l.scenario;
     serde_json::json!({
         "base_dir": l.base_dir,

@@ -10,6 +10,8 @@
 //! - [`network`]: the contact network hydro sees;
 //! - [`plausibility`]: warnings for legal values that are almost certainly a slip;
 //! - [`coupling`]: [`run`], the loop, returning a [`RunRecord`];
+//! - [`settle_cache`]: the settled state on disk, so a second run on the slope skips
+//!   the settle;
 //! - [`record`]: the record and the [`FrameSink`] for recordings;
 //! - [`infinite_slope`]: the infinite-slope FS per column (TRIGRS form), a map and its
 //!   minimum;
@@ -30,6 +32,7 @@ pub mod network;
 pub mod plausibility;
 pub mod record;
 pub mod schema;
+pub mod settle_cache;
 pub mod stability;
 pub mod water_mechanics;
 pub mod world_build;

@@ -108,6 +108,44 @@ fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
     let fresh = go(&mut cache);
     assert!(cache.is_some(), "the first run leaves its settled state");
     let reused = go(&mut cache);
+    same_numbers(&fresh, &reused);
+
+    // On disk: written, read back into a rebuilt world, run — the same numbers again.
+    use scenario::settle_cache::{cache_file, load, save, CacheLoad};
+    let dir = std::env::temp_dir().join(format!("raindem-settle-{}", std::process::id()));
+    let path = cache_file(&dir, &l);
+    save(cache.as_ref().unwrap(), &l, &path).unwrap();
+    let mut from_disk = match load(&path, &l).unwrap() {
+        CacheLoad::Hit(c) => Some(*c),
+        CacheLoad::Miss(why) => panic!("{why}"),
+    };
+    same_numbers(&fresh, &go(&mut from_disk));
+    // Other settling inputs: another file name, and this file refused by its key.
+    let mut other = l.clone();
+    other.scenario.particles.seed += 1;
+    assert_ne!(cache_file(&dir, &other), path);
+    match load(&path, &other).unwrap() {
+        CacheLoad::Miss(why) => assert!(why.contains("other settling inputs"), "{why}"),
+        CacheLoad::Hit(_) => panic!("a state read for other inputs"),
+    }
+    // A damaged file is a miss that says why, never an error or a wrong state.
+    let bytes = std::fs::read(&path).unwrap();
+    for (cut, says) in [(bytes.len() - 3, "past the end"), (5, "not a raindem")] {
+        std::fs::write(&path, &bytes[..cut]).unwrap();
+        match load(&path, &l).unwrap() {
+            CacheLoad::Miss(why) => assert!(why.contains(says), "{why}"),
+            CacheLoad::Hit(_) => panic!("a damaged file read"),
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    match load(&path, &l).unwrap() {
+        CacheLoad::Miss(why) => assert!(why.contains("no settled state"), "{why}"),
+        CacheLoad::Hit(_) => panic!("a missing file read"),
+    }
+}
+
+/// A run that reused the settled state gives the numbers of the run that settled.
+fn same_numbers(fresh: &scenario::RunRecord, reused: &scenario::RunRecord) {
     assert!(reused
         .assumptions
         .iter()
@@ -118,7 +156,10 @@ fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
     assert_eq!(fresh.mean_theta, reused.mean_theta);
     assert_eq!(fresh.relaxations, reused.relaxations);
     assert_eq!(fresh.mass_balance, reused.mass_balance);
-    let (mut a, mut b) = (fresh.stability.unwrap(), reused.stability.unwrap());
+    let (mut a, mut b) = (
+        fresh.stability.clone().unwrap(),
+        reused.stability.clone().unwrap(),
+    );
     assert_eq!(a.points.len(), 2, "start and end");
     // The start point is the same record; the end search ran twice (its wall time
     // differs, nothing else may).
