@@ -1,5 +1,5 @@
-//! `raindem run SCENARIO.ron [--out DIR] [--observed FILE.csv]`: runs a scenario
-//! (scenario's coupling loop) and writes its results.
+//! `raindem run SCENARIO.ron [--out DIR] [--observed FILE.csv] [--fresh]`: runs a
+//! scenario (scenario's coupling loop) and writes its results.
 //!
 //! Outputs: `summary.json`, `sensors.csv`, `wall.csv` ([`crate::outputs`]), the charts
 //! ([`crate::charts`]) and the recordings ([`crate::recordings`]); with `--observed`,
@@ -13,6 +13,11 @@
 //! all written. The run is judged after the outputs are written, so a failed run still
 //! leaves its evidence: a slope that did not reach equilibrium exits 1 with the interval
 //! where it first failed; Ctrl-C exits 130 with the record of what was done.
+//!
+//! The settled state is kept in `.raindem-cache/` beside the scenario, so the next run
+//! on the same slope (another rain, the same run again) starts from it instead of
+//! settling; a rebuilt raindem or any change to what the settle depends on settles
+//! afresh, and so does `--fresh`.
 
 use crate::failure::Failure;
 use crate::progress::{ctrl_c_flag, human_duration, RunProgress};
@@ -39,6 +44,8 @@ Outputs:
                                          for Foxglove (outputs: (mcap: true))
   vtk/<name>.pvd, vtk/<name>_NNNNN.vtp   particles for ParaView (outputs: (vtk: true)),
   vtk/<name>_bed.vtp                     with the bed and wall mesh beside them
+  .raindem-cache/<hash>.settle           beside the scenario: the settled state, read by
+                                         the next run on the same slope (--fresh: settle again)
   comparison.json, comparison.md, comparison.svg
                 with --observed: each reading beside the run's value at its time
                 (linear between records, none outside the run), the relative error
@@ -72,6 +79,40 @@ pub struct RunArgs {
     /// numerics.max_particles, 1 000 000].
     #[arg(long, value_name = "N")]
     pub max_particles: Option<u64>,
+    /// Settle afresh, not from the settled state an earlier run on the same slope kept
+    /// in SCENARIO's folder/.raindem-cache (it is written again).
+    #[arg(long)]
+    pub fresh: bool,
+}
+
+/// The settled state an earlier run on the same slope kept beside the scenario
+/// (scenario `settle_cache.rs`), unless `fresh`; and where this run keeps its own.
+fn settled_state(
+    l: &LoadedScenario,
+    scenario: &Path,
+    fresh: bool,
+) -> Result<(Option<scenario::SettleCache>, PathBuf), Failure> {
+    let dir = scenario
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(".raindem-cache");
+    let path = scenario::settle_cache::cache_file(&dir, l);
+    if fresh {
+        eprintln!("--fresh: settling afresh");
+        return Ok((None, path));
+    }
+    match scenario::settle_cache::load(&path, l)? {
+        scenario::settle_cache::CacheLoad::Hit(c) => {
+            eprintln!("the settled state is read from {}", shown(&path));
+            Ok((Some(*c), path))
+        }
+        scenario::settle_cache::CacheLoad::Miss(why) => {
+            if path.exists() {
+                eprintln!("settling: {why}");
+            }
+            Ok((None, path))
+        }
+    }
 }
 
 /// The default output folder: `<stem>-out` beside the scenario.
@@ -125,8 +166,18 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         s.numerics.max_settle_steps,
         stop,
     );
-    let result = scenario::run_stoppable(&l, &mut recs, &mut |p| progress.report(p), flag);
+    let (mut cache, cache_path) = settled_state(&l, &a.scenario, a.fresh)?;
+    let result =
+        scenario::run_stoppable(&l, &mut cache, &mut recs, &mut |p| progress.report(p), flag);
     progress.finish();
+    if let Some(c) = &cache {
+        // Kept for the next run on this slope; a cache that cannot be written costs
+        // that run its settle, not this run its results.
+        match scenario::settle_cache::save(c, &l, &cache_path) {
+            Ok(()) => eprintln!("kept the settled state in {}", shown(&cache_path)),
+            Err(e) => eprintln!("warning: the settled state is not kept: {e}"),
+        }
+    }
     // Complete the recordings whatever happened, so what was recorded stays readable.
     let recorded = recordings::finish(recs);
     let rec = match result {

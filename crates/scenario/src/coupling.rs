@@ -256,16 +256,17 @@ pub fn run(
     run_cached(l, &mut None, sink, progress)
 }
 
-/// As [`run`], also stopped within an interval once `stop` is set (between two steps of
-/// the water or of the relaxation), as Ctrl-C sets it; the record then holds the
-/// intervals done, with `stopped_early` set. `None` is [`run`].
+/// As [`run_cached`], also stopped within an interval once `stop` is set (between two
+/// steps of the water or of the relaxation), as Ctrl-C sets it; the record then holds
+/// the intervals done, with `stopped_early` set. `None` is [`run_cached`].
 pub fn run_stoppable(
     l: &LoadedScenario,
+    cache: &mut Option<SettleCache>,
     sink: &mut dyn FrameSink,
     progress: &mut dyn FnMut(&Progress) -> ControlFlow<()>,
     stop: Option<Arc<AtomicBool>>,
 ) -> Result<RunRecord, ScenarioError> {
-    run_inner(l, &mut None, sink, progress, stop)
+    run_inner(l, cache, sink, progress, stop)
 }
 
 /// Whether `stop` is given and set.

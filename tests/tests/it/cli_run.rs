@@ -302,3 +302,48 @@ fn interrupt_run(file: &Path, marker: &str, wait: std::time::Duration) -> String
     assert_eq!(status.code(), Some(130), "{seen}");
     seen
 }
+
+#[test]
+fn a_second_run_on_the_slope_starts_from_the_settled_state_and_gives_the_same_numbers() {
+    let dir = example("run-cached");
+    let scenario = dir.join("scenario.ron");
+    let run = |out: &str, more: &[&str]| {
+        let out_dir = dir.join(out);
+        let mut args: Vec<&Path> = vec![Path::new("run"), &scenario, Path::new("--out"), &out_dir];
+        args.extend(more.iter().map(Path::new));
+        let (_, err) = assert_code(&raindem(args), 0);
+        let rec: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+                .unwrap();
+        (err, rec)
+    };
+    let (first, a) = run("first", &[]);
+    assert!(first.contains("kept the settled state in"), "{first}");
+    assert!(!first.contains("read from"), "{first}");
+    let (second, b) = run("second", &[]);
+    assert!(
+        second.contains("the settled state is read from"),
+        "{second}"
+    );
+    let (fresh, c) = run("fresh", &["--fresh"]);
+    assert!(fresh.contains("--fresh: settling afresh"), "{fresh}");
+    for key in [
+        "settle",
+        "sensors",
+        "wall",
+        "mean_theta",
+        "relaxations",
+        "mass_balance",
+    ] {
+        assert_eq!(a[key], b[key], "{key}");
+        assert_eq!(a[key], c[key], "{key}");
+    }
+    let reused = b["assumptions"].as_array().unwrap();
+    assert!(reused
+        .iter()
+        .any(|n| n.as_str().unwrap().contains("settled state was reused")));
+    // Another slope (another seed) settles afresh beside it.
+    edit(&scenario, "seed: 3)", "seed: 4)");
+    let (other, _) = run("other", &[]);
+    assert!(!other.contains("read from"), "{other}");
+}

@@ -200,6 +200,7 @@ fn a_stop_flag_ends_the_run_inside_its_first_interval() {
     let f = flag.clone();
     let rec = run_stoppable(
         &l,
+        &mut None,
         &mut NoFrames,
         &mut |p| {
             if p.phase != RunPhase::Interval {
