@@ -178,6 +178,14 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         }
         let stem = format!("{}-{}", file.trim_end_matches(".ron"), model.record_name());
         let rec = run_recorded(&l, &mut cache, Some((&out, &stem)), bar.as_ref())?;
+        // Kept after every run (with the settled state's FS once assessed), so a
+        // validation stopped midway leaves it too.
+        if let Some(c) = &cache {
+            scenario::settle_cache::save(c, &first, &cache_path)?;
+            if k == 0 {
+                eprintln!("  kept the settled state in {}", cache_path.display());
+            }
+        }
         if let Some(b) = bar {
             b.finish_with_message(format!(
                 "done in {:.0} s, equilibrium {}",
@@ -199,10 +207,6 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             eprintln!("  the slope did not reach equilibrium in every relaxation (see the record)");
         }
         runs.push(rec);
-    }
-    if let Some(c) = &cache {
-        scenario::settle_cache::save(c, &first, &cache_path)?;
-        eprintln!("wrote the settled state to {}", cache_path.display());
     }
     let paper = report::PaperData::load(&crate::tidy::root().join("data/nanping"))?;
     let april = runs.remove(0);

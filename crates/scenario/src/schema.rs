@@ -71,9 +71,11 @@ pub struct Scenario {
 impl Scenario {
     /// The quick variant of a Nanping scenario, for CI: the coarse terrain, larger
     /// particles (r = 0.40–0.55 m, so about a fifth as many), a 30 min coupling
-    /// interval and smaller step budgets (20 000 to settle, 4 000 per relaxation), and
-    /// no factor of safety (a search costs about as much as the run; ask for it
-    /// afterwards to have one).
+    /// interval, 20 000 steps to settle, and no factor of safety (a search costs about
+    /// as much as the run; ask for it afterwards to have one). Its relaxations keep the
+    /// scenario's step budget: with a fifth of it (4 000) the proposed model's fifth
+    /// interval of 27 April ended at a ratio of 3.4e-4 before it had held for its hold
+    /// window, which is a budget too short, not a slope that moves.
     pub fn make_quick(&mut self) {
         self.stability.factor_of_safety = FsSchedule::Never;
         self.terrain = Terrain::Nanping { quick: true };
@@ -81,7 +83,6 @@ impl Scenario {
         self.particles.radius_max_m = 0.55;
         self.numerics.coupling_interval_s = 1800.0;
         self.numerics.max_settle_steps = 20_000;
-        self.numerics.max_relax_steps = 4_000;
         if let Some(b) = &mut self.mechanics.bond {
             if let Some(q) = b.quick_strength_pa {
                 b.tensile_strength_pa = q;
