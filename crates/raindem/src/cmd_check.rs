@@ -12,7 +12,8 @@
 //!    an upper bound: rain on bare bed is not rain on the body).
 //! 6. Cost: the particles, the memory and the step budget ([`scenario::cost`]), refused
 //!    beyond their limits before the fill; the time the budget bounds, at the cost of a
-//!    step measured on a copy of the built world.
+//!    step measured on a copy of the built world; and whether an earlier run kept
+//!    this slope's settled state (`raindem run` then skips the settle).
 //!
 //! 7. With `--strength`: the Mohr–Coulomb c′ (kPa) and φ′ that the micro-parameters
 //!    give, by soil-calib's virtual direct shear (`StrengthSamples`) of the scenario's
@@ -195,6 +196,14 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
     );
     println!("model: {}", s.model.record_name());
     print_cost(&built);
+    let kept = crate::cmd_run::settle_cache_path(&l, &a.scenario);
+    if kept.is_file() {
+        println!(
+            "settle: an earlier run kept this slope's settled state in {}; `raindem run` \
+             starts from it (--fresh settles again)",
+            shown(&kept)
+        );
+    }
     if let Some(t) = &strength {
         print_strength(t)?;
     }

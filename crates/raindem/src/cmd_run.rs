@@ -85,6 +85,16 @@ pub struct RunArgs {
     pub fresh: bool,
 }
 
+/// Where `raindem run` keeps the settled state of scenario `l` (file `scenario`):
+/// `.raindem-cache/` beside it.
+pub fn settle_cache_path(l: &LoadedScenario, scenario: &Path) -> PathBuf {
+    let dir = scenario
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(".raindem-cache");
+    scenario::settle_cache::cache_file(&dir, l)
+}
+
 /// The settled state an earlier run on the same slope kept beside the scenario
 /// (scenario `settle_cache.rs`), unless `fresh`; and where this run keeps its own.
 fn settled_state(
@@ -92,11 +102,7 @@ fn settled_state(
     scenario: &Path,
     fresh: bool,
 ) -> Result<(Option<scenario::SettleCache>, PathBuf), Failure> {
-    let dir = scenario
-        .parent()
-        .unwrap_or(Path::new(""))
-        .join(".raindem-cache");
-    let path = scenario::settle_cache::cache_file(&dir, l);
+    let path = settle_cache_path(l, scenario);
     if fresh {
         eprintln!("--fresh: settling afresh");
         return Ok((None, path));

@@ -317,9 +317,17 @@ fn a_second_run_on_the_slope_starts_from_the_settled_state_and_gives_the_same_nu
                 .unwrap();
         (err, rec)
     };
+    let check = || assert_code(&raindem([Path::new("check"), &scenario]), 0).0;
+    assert!(!check().contains("settled state"));
     let (first, a) = run("first", &[]);
     assert!(first.contains("kept the settled state in"), "{first}");
     assert!(!first.contains("read from"), "{first}");
+    // `check` says the next run starts from it.
+    let said = check();
+    assert!(
+        said.contains("an earlier run kept this slope's settled state"),
+        "{said}"
+    );
     let (second, b) = run("second", &[]);
     assert!(
         second.contains("the settled state is read from"),
