@@ -434,7 +434,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
     }
 
     /// Settle: the cached settled state when `hit` has it, else settle under gravity
-    /// and leave the result in `cache` under `key`.
+    /// and leave the result in `cache` under `key` (unless the caller stopped it).
     fn settle(
         &mut self,
         hit: Option<SettleCache>,
@@ -453,6 +453,11 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         }
         let notes_before = self.assumptions.len();
         let settle = self.settle_fresh(progress)?;
+        if self.stopped {
+            // A settle cut short by its caller is not the settled state of these
+            // inputs: nothing is kept for a later run to start from.
+            return Ok(settle);
+        }
         *cache = Some(SettleCache {
             key,
             built: self.built.clone(),

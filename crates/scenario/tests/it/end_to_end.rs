@@ -85,6 +85,23 @@ fn a_run_stopped_by_its_caller_keeps_what_it_did_and_says_so() {
 }
 
 #[test]
+fn a_settle_stopped_by_its_caller_is_not_kept_for_a_later_run() {
+    let l = load(&fixture("tiny/tiny.ron")).unwrap();
+    let mut cache = None;
+    let rec = scenario::run_cached(&l, &mut cache, &mut NoFrames, &mut |p| {
+        if p.phase.is_settling() {
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    })
+    .unwrap();
+    assert!(rec.stopped_early);
+    assert!(!rec.settle.reached, "{:?}", rec.settle);
+    assert!(cache.is_none(), "a settle cut short was kept");
+}
+
+#[test]
 fn a_run_from_a_cached_settle_gives_the_same_numbers_as_a_fresh_one() {
     // Zones, so that the initial θ depends on where each particle was before settling.
     let text = std::fs::read_to_string(fixture("tiny/tiny.ron")).unwrap();
