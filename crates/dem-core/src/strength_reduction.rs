@@ -471,16 +471,7 @@ impl Search<'_> {
     /// Runs the trial at `f` and records it; true when the body failed.
     fn fails(&mut self, f: f64) -> Result<bool, StrengthReductionError> {
         let from = self.warm.as_ref().filter(|(g, _)| *g < f);
-        let start = from.map_or(self.saved, |(_, w)| w);
-        let (mut t, end) = trial(
-            start,
-            &self.watch,
-            self.judged,
-            &self.x0,
-            f,
-            self.threshold_m,
-            self.settings,
-        )?;
+        let (mut t, end) = self.trial(from.map_or(self.saved, |(_, w)| w), f)?;
         t.started_from = from.map(|(g, _)| *g);
         self.trials.push(t);
         let failed = t.verdict.failed();
@@ -488,6 +479,79 @@ impl Search<'_> {
             self.warm = Some((f, end));
         }
         Ok(failed)
+    }
+
+    /// One trial at factor `f` from `start`, displacements measured from the recorded
+    /// state; the trial (`started_from` for the caller to fill) and its end state.
+    fn trial(&self, start: &World, f: f64) -> Result<(Trial, World), StrengthReductionError> {
+        let (s, watch, threshold_m) = (self.settings, &self.watch[..], self.threshold_m);
+        let mut w = start.clone();
+        w.set_strength_factor(f)
+            .map_err(|e| StrengthReductionError::InvalidSetting {
+                field: "factor",
+                value: f,
+                expected: match e {
+                    crate::DemError::InvalidContactParameter { expected, .. } => expected,
+                    _ => "a finite factor > 0",
+                },
+            })?;
+        let mut steps = 0u64;
+        let mut ke_prev = f64::NAN;
+        let mut ke_first = f64::NAN;
+        let mut growing = 0u32;
+        loop {
+            let n = s.check_every.min(s.max_steps_per_trial - steps);
+            w.run(n)
+                .map_err(|source| StrengthReductionError::Unstable { factor: f, source })?;
+            steps += n;
+            let pos = w.particles().positions();
+            let d2: Vec<f64> = watch
+                .iter()
+                .zip(&self.x0)
+                .map(|(&i, x)| (pos[i] - *x).length_squared())
+                .collect();
+            let disp = d2.iter().copied().fold(0.0, f64::max).sqrt();
+            let displaced = d2
+                .iter()
+                .filter(|&&d| d > threshold_m * threshold_m)
+                .count();
+            let ratio = watched_ratio(&w, self.judged);
+            let ke = kinetic_j(&w, watch);
+            if ke_first.is_nan() {
+                ke_first = ke;
+            }
+            if ke > ke_prev {
+                growing += 1;
+            } else {
+                growing = 0;
+            }
+            ke_prev = ke;
+            let verdict = if displaced as f64 > s.displaced_fraction * watch.len() as f64 {
+                Some(TrialVerdict::Displaced)
+            } else if ratio <= s.ratio_target {
+                Some(TrialVerdict::Holds)
+            } else if growing >= s.ke_growth_windows {
+                Some(TrialVerdict::KineticEnergyGrowing)
+            } else if steps >= s.max_steps_per_trial {
+                Some(TrialVerdict::NoEquilibrium)
+            } else {
+                None
+            };
+            if let Some(verdict) = verdict {
+                let t = Trial {
+                    factor: f,
+                    verdict,
+                    steps,
+                    max_displacement_m: disp,
+                    final_ratio: ratio,
+                    kinetic_first_j: ke_first,
+                    kinetic_last_j: ke,
+                    ke_growing_windows: growing,
+                    started_from: None,
+                };
+                return Ok((t, w));
+            }
+        }
     }
 }
 
@@ -513,86 +577,6 @@ fn kinetic_j(w: &World, watch: &[usize]) -> f64 {
         .iter()
         .map(|&i| 0.5 * m[i] * v[i].length_squared() + 0.5 * inertia[i] * om[i].length_squared())
         .sum()
-}
-
-/// One trial at factor `f` from `start`, displacements measured from `x0` (the
-/// watched particles at the recorded state); the trial and its end state.
-fn trial(
-    start: &World,
-    watch: &[usize],
-    judged: Option<&[usize]>,
-    x0: &[glam::DVec3],
-    f: f64,
-    threshold_m: f64,
-    s: &StrengthReductionSettings,
-) -> Result<(Trial, World), StrengthReductionError> {
-    let mut w = start.clone();
-    w.set_strength_factor(f)
-        .map_err(|e| StrengthReductionError::InvalidSetting {
-            field: "factor",
-            value: f,
-            expected: match e {
-                crate::DemError::InvalidContactParameter { expected, .. } => expected,
-                _ => "a finite factor > 0",
-            },
-        })?;
-    let mut steps = 0u64;
-    let mut ke_prev = f64::NAN;
-    let mut ke_first = f64::NAN;
-    let mut growing = 0u32;
-    loop {
-        let n = s.check_every.min(s.max_steps_per_trial - steps);
-        w.run(n)
-            .map_err(|source| StrengthReductionError::Unstable { factor: f, source })?;
-        steps += n;
-        let pos = w.particles().positions();
-        let d2: Vec<f64> = watch
-            .iter()
-            .zip(x0)
-            .map(|(&i, x)| (pos[i] - *x).length_squared())
-            .collect();
-        let disp = d2.iter().copied().fold(0.0, f64::max).sqrt();
-        let displaced = d2
-            .iter()
-            .filter(|&&d| d > threshold_m * threshold_m)
-            .count();
-        let ratio = watched_ratio(&w, judged);
-        let ke = kinetic_j(&w, watch);
-        if ke_first.is_nan() {
-            ke_first = ke;
-        }
-        if ke > ke_prev {
-            growing += 1;
-        } else {
-            growing = 0;
-        }
-        ke_prev = ke;
-        let verdict = if displaced as f64 > s.displaced_fraction * watch.len() as f64 {
-            Some(TrialVerdict::Displaced)
-        } else if ratio <= s.ratio_target {
-            Some(TrialVerdict::Holds)
-        } else if growing >= s.ke_growth_windows {
-            Some(TrialVerdict::KineticEnergyGrowing)
-        } else if steps >= s.max_steps_per_trial {
-            Some(TrialVerdict::NoEquilibrium)
-        } else {
-            None
-        };
-        if let Some(verdict) = verdict {
-            let t = Trial {
-                factor: f,
-                verdict,
-                steps,
-                max_displacement_m: disp,
-                final_ratio: ratio,
-                kinetic_first_j: ke_first,
-                kinetic_last_j: ke,
-                ke_growing_windows: growing,
-                started_from: None,
-            };
-            return Ok((t, w));
-        }
-    }
 }
 
 #[cfg(test)]
