@@ -1,7 +1,7 @@
 //! raindem's end-to-end tests, the ones that cross crates: the quick Nanping
 //! validation (terrain, DEM, moisture, coupling and report on the committed data), the
 //! new user's path `raindem init` → `check` → `run` through the built binary with its
-//! exit codes (0 success, 1 the run failed, 2 bad input, 130 Ctrl-C), and the factor of
+//! exit codes (0 success, 1 the run failed, 2 bad input, 3 the slope failed, 130 Ctrl-C), and the factor of
 //! safety of dem-core's strength reduction under soil-calib's eq. 10. The tests are in
 //! `tests/it/`; this library holds what they share for running the binary.
 //!

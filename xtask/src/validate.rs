@@ -203,6 +203,17 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         )?;
         if let Some(why) = &rec.failure {
             eprintln!("  the run failed: {why}");
+        } else if let Some(f) = &rec.movement.failure {
+            eprintln!(
+                "  the slope failed between t = {:.2} h and {:.2} h: {:.1} of {:.1} m³ moved \
+                 more than {:.2} m, {:.2} m at most (a result; report.md has it)",
+                f.interval_start_s / 3600.0,
+                f.time_s / 3600.0,
+                f.moved_volume_m3,
+                f.body_volume_m3,
+                rec.movement.displacement_threshold_m,
+                f.max_displacement_m
+            );
         } else if !rec.equilibrium_reached {
             eprintln!("  the slope did not reach equilibrium in every relaxation (see the record)");
         }

@@ -11,8 +11,10 @@
 //! The outputs are written into a staging folder and moved into `DIR` together
 //! ([`outputs::Staging`]), so the previous run's results stay whole until this run's are
 //! all written. The run is judged after the outputs are written, so a failed run still
-//! leaves its evidence: a slope that did not reach equilibrium exits 1 with the interval
-//! where it first failed; Ctrl-C exits 130 with the record of what was done.
+//! leaves its evidence: a slope that failed (`stability.failure`: a share of the body
+//! moved) exits 3 with when, how much and from where; a slope that did not reach
+//! equilibrium without failing exits 1 with the interval where it first missed; Ctrl-C
+//! exits 130 with the record of what was done.
 //!
 //! The settled state is kept in `.raindem-cache/` beside the scenario, so the next run
 //! on the same slope (another rain, the same run again) starts from it instead of
@@ -22,6 +24,7 @@
 use crate::failure::Failure;
 use crate::progress::{ctrl_c_flag, human_duration, RunProgress};
 use crate::{charts, outputs, recordings, shown};
+use scenario::movement::SlopeFailure;
 use scenario::{LoadedScenario, RunRecord};
 use std::path::{Path, PathBuf};
 
@@ -348,6 +351,31 @@ fn print_summary(rec: &RunRecord, written: &[PathBuf]) {
          closure {:.1e}",
         mb.rain_in_m3, mb.storage_change_m3, mb.runoff_m3, mb.boundary_out_m3, mb.closure_relative
     );
+    if let Some(m) = rec.movement.points.last() {
+        println!(
+            "moved since the rain began: {} particles more than {:.3} m ({:.2} of {:.2} m³), at \
+             most {:.2} m",
+            m.moved_particles,
+            rec.movement.displacement_threshold_m,
+            m.moved_volume_m3,
+            rec.movement.body_volume_m3,
+            m.max_displacement_m
+        );
+    }
+    if let Some(st) = &rec.stability {
+        let series: Vec<String> = st
+            .points
+            .iter()
+            .map(|q| match q.factor_of_safety {
+                Some(fs) => format!("{:.2} h {fs:.3}", q.time_s / 3600.0),
+                None => format!("{:.2} h none ({})", q.time_s / 3600.0, q.bracket),
+            })
+            .collect();
+        println!(
+            "factor of safety (strength reduction): {}",
+            series.join(", ")
+        );
+    }
     println!(
         "equilibrium: {}",
         if rec.equilibrium_reached {
@@ -361,7 +389,61 @@ fn print_summary(rec: &RunRecord, written: &[PathBuf]) {
     }
 }
 
-/// The run's verdict: stopped early, unstable, out of equilibrium, or fine.
+/// What a user reads of a slide: when, how much, from where to where, and what the run
+/// saw before it.
+fn slope_failure_text(rec: &RunRecord, f: &SlopeFailure, out: &Path) -> String {
+    let h = |t: f64| t / 3600.0;
+    let p = |a: [f64; 3]| format!("({:.1}, {:.1}, {:.1})", a[0], a[1], a[2]);
+    let fs = rec
+        .stability
+        .as_ref()
+        .and_then(|s| {
+            s.points
+                .iter()
+                .rev()
+                .find(|q| q.time_s < f.time_s && q.factor_of_safety.is_some())
+        })
+        .map(|q| {
+            format!(
+                "; the last factor of safety before it was {:.3} at t = {:.2} h",
+                q.factor_of_safety.unwrap_or(f64::NAN),
+                h(q.time_s)
+            )
+        })
+        .unwrap_or_default();
+    format!(
+        "the slope failed between t = {:.2} h and t = {:.2} h: {:.1} m³ of its {:.1} m³ \
+         ({} of {} particles) moved more than {:.3} m since the rain began, {:.2} m on \
+         average and {:.2} m at most; the moved soil came from around {} m (x {:.1}–{:.1}, \
+         y {:.1}–{:.1}, z {:.1}–{:.1} m) and is now around {} m, {}{fs}. {} holds the run \
+         to its end (summary.json: movement)",
+        h(f.interval_start_s),
+        h(f.time_s),
+        f.moved_volume_m3,
+        f.body_volume_m3,
+        f.moved_particles,
+        f.particles,
+        rec.movement.displacement_threshold_m,
+        f.mean_displacement_m,
+        f.max_displacement_m,
+        p(f.source_centroid_m),
+        f.source_min_m[0],
+        f.source_max_m[0],
+        f.source_min_m[1],
+        f.source_max_m[1],
+        f.source_min_m[2],
+        f.source_max_m[2],
+        p(f.deposit_centroid_m),
+        if f.came_to_rest {
+            "at rest again at that time"
+        } else {
+            "still moving at that time"
+        },
+        out.display()
+    )
+}
+
+/// The run's verdict: stopped early, unstable, failed, out of equilibrium, or fine.
 fn judge(l: &LoadedScenario, rec: &RunRecord, out: &Path) -> Result<(), Failure> {
     let s = &l.scenario;
     if rec.stopped_early {
@@ -381,6 +463,9 @@ fn judge(l: &LoadedScenario, rec: &RunRecord, out: &Path) -> Result<(), Failure>
             s.duration_s,
             out.display()
         )));
+    }
+    if let Some(f) = &rec.movement.failure {
+        return Err(Failure::SlopeFailed(slope_failure_text(rec, f, out)));
     }
     if rec.equilibrium_reached {
         return Ok(());

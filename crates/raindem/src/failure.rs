@@ -5,6 +5,7 @@
 //! | 0    | success |
 //! | 1    | the run failed: the slope did not reach equilibrium, the mechanics became unstable, an output could not be written |
 //! | 2    | bad input: a file that does not parse, a missing file, a value out of range, a sensor outside the body |
+//! | 3    | the slope failed under the rain: the run did its job and its outputs say when, where and how much moved |
 //! | 130  | stopped by Ctrl-C (the outputs hold what was done) |
 //!
 //! Every message names the file and says what to change; the libraries' errors already
@@ -23,6 +24,8 @@ pub enum Failure {
     RunFailed(String),
     /// Stopped by the user with Ctrl-C (exit 130).
     Interrupted(String),
+    /// The run did its job and the slope failed (exit 3): a result, not an error.
+    SlopeFailed(String),
 }
 
 impl Failure {
@@ -32,6 +35,7 @@ impl Failure {
             Failure::RunFailed(_) => 1,
             Failure::BadInput(_) => 2,
             Failure::Interrupted(_) => 130,
+            Failure::SlopeFailed(_) => 3,
         }
     }
 
@@ -57,9 +61,10 @@ impl Failure {
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Failure::BadInput(m) | Failure::RunFailed(m) | Failure::Interrupted(m) => {
-                f.write_str(m)
-            }
+            Failure::BadInput(m)
+            | Failure::RunFailed(m)
+            | Failure::Interrupted(m)
+            | Failure::SlopeFailed(m) => f.write_str(m),
         }
     }
 }
@@ -95,6 +100,7 @@ mod tests {
         assert_eq!(Failure::bad("x").exit_code(), 2);
         assert_eq!(Failure::failed("x").exit_code(), 1);
         assert_eq!(Failure::Interrupted("x".into()).exit_code(), 130);
+        assert_eq!(Failure::SlopeFailed("x".into()).exit_code(), 3);
         let e = ScenarioError::Syntax {
             file: "a.ron".into(),
             line: 3,

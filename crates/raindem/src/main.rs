@@ -21,6 +21,7 @@ macro_rules! exit_codes {
   0    success
   1    the run failed (e.g. the slope did not reach equilibrium)
   2    bad input (a file that does not parse or is missing, a value out of range)
+  3    the slope failed under the rain (a result: the outputs say when and how much moved)
   130  stopped by Ctrl-C"
     };
 }
@@ -125,7 +126,10 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {f}");
+            match &f {
+                Failure::SlopeFailed(m) => eprintln!("result: {m}"),
+                _ => eprintln!("error: {f}"),
+            }
             ExitCode::from(f.exit_code())
         }
     }

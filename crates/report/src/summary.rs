@@ -30,6 +30,7 @@
 //! series, a record with no wall, or a missing sensor gives `null` in the JSON and a line
 //! in `notes` saying why; never NaN.
 
+use scenario::movement::SlopeFailure;
 use scenario::record::{MassBalanceRecord, RelaxRecord, RunRecord, Timings};
 use scenario::schema::ModelVariant;
 use serde::{Deserialize, Serialize};
@@ -266,6 +267,10 @@ pub struct RunSummary {
     /// The factor of safety on its recorded states, when the run computed it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stability: Option<StabilitySummary>,
+    /// The slide, when the slope failed under the rain by the scenario's criterion
+    /// (scenario `movement.rs`): when, how much moved and from where.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slope_failure: Option<SlopeFailure>,
 }
 
 /// The factor of safety of one recorded state, in brief.
@@ -355,6 +360,7 @@ impl RunSummary {
             timings: r.timings,
             assumptions: r.assumptions.clone(),
             stability: r.stability.as_ref().map(StabilitySummary::of),
+            slope_failure: r.movement.failure,
         }
     }
 }

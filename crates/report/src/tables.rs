@@ -246,6 +246,7 @@ pub fn equilibrium(summary: &Summary) -> Table {
         "most loose and moving",
         "friction clamped",
         "equilibrium",
+        "slope failed",
     ];
     let rows = summary
         .runs
@@ -279,6 +280,17 @@ pub fn equilibrium(summary: &Summary) -> Table {
                         ""
                     }
                 ),
+                match &r.slope_failure {
+                    Some(f) => format!(
+                        "{:.2}–{:.2} h: {:.0} of {:.0} m³ moved, {:.2} m at most",
+                        f.interval_start_s / 3600.0,
+                        f.time_s / 3600.0,
+                        f.moved_volume_m3,
+                        f.body_volume_m3,
+                        f.max_displacement_m
+                    ),
+                    None => "no".to_string(),
+                },
             ]
         })
         .collect();

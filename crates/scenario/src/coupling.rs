@@ -34,6 +34,7 @@ use crate::body::{body_state, BodyState};
 use crate::error::ScenarioError;
 use crate::load::{hyetograph, soil_of, LoadedScenario};
 use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_positions, PlacedSensor};
+use crate::movement::{Criterion, MovementRecord};
 use crate::network::ContactNetwork;
 use crate::record::*;
 use crate::schema::*;
@@ -813,6 +814,19 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 ..Timings::default()
             },
             stability: None,
+            movement: MovementRecord::new(self.failure_criterion()),
+        }
+    }
+
+    /// The failure criterion of the scenario's `stability.failure` block, the
+    /// displacement defaulting to one mean particle diameter.
+    fn failure_criterion(&self) -> Criterion {
+        let g = &self.l.scenario.stability.failure;
+        let r = self.built.world.particles().radii();
+        let mean_diameter_m = 2.0 * r.iter().sum::<f64>() / r.len().max(1) as f64;
+        Criterion {
+            displacement_m: g.displacement_m.unwrap_or(mean_diameter_m),
+            moved_fraction: g.moved_fraction,
         }
     }
 }
@@ -1113,6 +1127,12 @@ impl<L: FrictionLaw> Rain<'_, L> {
             .zip(&self.settled_m)
             .map(|(x, x0)| *x - *x0)
             .collect();
+        let at_rest = rec
+            .relaxations
+            .last()
+            .map_or(rec.settle.reached, |r| r.reached);
+        rec.movement
+            .add(t, p.positions(), &self.settled_m, volume, at_rest);
         sink.frame(&Frame {
             time_s: t,
             positions_m: p.positions(),

@@ -16,7 +16,8 @@
 //! - [`infinite_slope`]: the infinite-slope FS per column (TRIGRS form), a map and its
 //!   minimum;
 //! - [`stability`]: the factor of safety on the recorded states (strength reduction and
-//!   the infinite-slope cross-check).
+//!   the infinite-slope cross-check);
+//! - [`movement`]: the mass moved since the rain began, and when the slope failed.
 //!
 //! Only this crate assembles a world from files: dem-core, hydro, soil-calib and
 //! terrain-import each stay ignorant of the others.
@@ -28,6 +29,7 @@ pub mod error;
 pub mod infinite_slope;
 pub mod load;
 pub mod moisture;
+pub mod movement;
 pub mod network;
 pub mod plausibility;
 pub mod record;

@@ -9,6 +9,7 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::movement::MovementRecord;
 use crate::schema::ModelVariant;
 
 /// Outcome of one relaxation to equilibrium.
@@ -170,6 +171,10 @@ pub struct RunRecord {
     /// The factor of safety on the recorded states, when the scenario asks for it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stability: Option<StabilityRecord>,
+    /// The mass moved since the rain began at each recorded state, and the slope's
+    /// failure when it failed (`movement.rs`).
+    #[serde(default)]
+    pub movement: MovementRecord,
 }
 
 /// One strength-reduction trial.

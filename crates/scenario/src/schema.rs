@@ -648,6 +648,30 @@ pub struct Stability {
     pub strength_reduction: StrengthReductionSpec,
     /// The infinite-slope cross-check.
     pub infinite_slope: InfiniteSlopeSpec,
+    /// When the slope counts as failed (`movement.rs`); judged at every recorded
+    /// state, whatever the factor-of-safety schedule.
+    pub failure: FailureSpec,
+}
+
+/// The failure criterion on the moved mass (`movement.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FailureSpec {
+    /// Displacement from the settled state beyond which a particle has moved, m.
+    /// Default `None`: one mean particle diameter.
+    pub displacement_m: Option<f64>,
+    /// Share of the body's soil volume that must have moved for the slope to have
+    /// failed, in (0, 1]. Default 0.05.
+    pub moved_fraction: f64,
+}
+
+impl Default for FailureSpec {
+    fn default() -> Self {
+        Self {
+            displacement_m: None,
+            moved_fraction: 0.05,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -125,6 +125,25 @@ pub(crate) fn validate_spec(
             "must be a finite cell side > 0 m",
         ));
     }
+    let g = &s.failure;
+    if let Some(d) = g.displacement_m {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(ScenarioError::invalid(
+                f,
+                "stability.failure.displacement_m",
+                d,
+                "must be a finite displacement > 0 m, or None for one mean particle diameter",
+            ));
+        }
+    }
+    if !(g.moved_fraction.is_finite() && g.moved_fraction > 0.0 && g.moved_fraction <= 1.0) {
+        return Err(ScenarioError::invalid(
+            f,
+            "stability.failure.moved_fraction",
+            g.moved_fraction,
+            "must be a share of the body's volume in (0, 1]",
+        ));
+    }
     Ok(())
 }
 

@@ -355,3 +355,69 @@ fn a_second_run_on_the_slope_starts_from_the_settled_state_and_gives_the_same_nu
     let (other, _) = run("other", &[]);
     assert!(!other.contains("read from"), "{other}");
 }
+
+/// A copy of the committed slab that slides when it wets (`fixtures/slide`).
+fn slide(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let src = repo_root().join("tests/tests/it/fixtures/slide");
+    for f in ["slide.ron", "bed.asc", "ground.asc"] {
+        std::fs::copy(src.join(f), dir.join(f)).unwrap();
+    }
+    dir
+}
+
+#[test]
+fn a_slope_that_fails_under_the_rain_exits_3_and_says_when_how_much_and_from_where() {
+    let dir = slide("run-slide");
+    let file = dir.join("slide.ron");
+    let (_, err) = assert_code(&raindem([Path::new("run"), &file]), 3);
+    let rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("slide-out/summary.json")).unwrap())
+            .unwrap();
+    let m = &rec["movement"];
+    let points = m["points"].as_array().unwrap();
+    assert_eq!(points.len(), 5, "one point per record time: {m}");
+    assert_eq!(points[0]["moved_particles"], 0);
+    let f = &m["failure"];
+    let (start, end) = (
+        f["interval_start_s"].as_f64().unwrap(),
+        f["time_s"].as_f64().unwrap(),
+    );
+    assert_eq!(end - start, 900.0, "{f}");
+    // The failure is the first state past the share of the body's volume, and no
+    // state before it passed.
+    let share = |p: &serde_json::Value| {
+        p["moved_volume_m3"].as_f64().unwrap() / f["body_volume_m3"].as_f64().unwrap()
+    };
+    for p in points {
+        let t = p["time_s"].as_f64().unwrap();
+        assert_eq!(share(p) > 0.05, t >= end, "t = {t}: {m}");
+    }
+    assert!(f["came_to_rest"] == false, "{f}");
+    // What the user reads: the interval in hours, the moved volume, where it came from.
+    let hours = format!(
+        "between t = {:.2} h and t = {:.2} h",
+        start / 3600.0,
+        end / 3600.0
+    );
+    let last = err.lines().last().unwrap_or_default();
+    assert!(last.starts_with("result: the slope failed "), "{err}");
+    assert!(err.contains(&hours), "{err}");
+    assert!(err.contains(&format!(
+        "{:.1} m³ of its",
+        f["moved_volume_m3"].as_f64().unwrap()
+    )));
+    assert!(err.contains("came from around ("), "{err}");
+    // The same slab without the friction that water takes away stays where it is.
+    edit(
+        &file,
+        "friction_law: Table(points: [(w_pct: 10.0, mu: 0.9), (w_pct: 15.0, mu: 0.9), (w_pct: 25.0, mu: 0.1)]),",
+        "friction_law: Constant(mu: 0.9),",
+    );
+    let (out, _) = assert_code(&raindem([Path::new("run"), &file]), 0);
+    assert!(out.contains("equilibrium: reached"), "{out}");
+    let rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("slide-out/summary.json")).unwrap())
+            .unwrap();
+    assert!(rec["movement"]["failure"].is_null(), "{}", rec["movement"]);
+}

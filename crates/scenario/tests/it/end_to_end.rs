@@ -41,6 +41,20 @@ fn tiny_basin_runs_end_to_end_and_closes_its_water_balance() {
     assert!(mb.closure_relative <= 1e-9, "{mb:?}");
     // Water was added, so the body's mean θ rose.
     assert!(rec.mean_theta.last().unwrap() > &rec.mean_theta[0]);
+    // The basin holds its body: moved mass judged at every record time, none failed.
+    let m = &rec.movement;
+    assert_eq!(m.points.len(), 7);
+    assert_eq!(m.points[0].max_displacement_m, 0.0);
+    assert!(m.failure.is_none(), "{m:?}");
+    let diameter = 2.0 * 0.5 * (0.25 + 0.35);
+    assert!(
+        (m.displacement_threshold_m - diameter).abs() < 0.03,
+        "{m:?}"
+    );
+    assert!(
+        m.body_volume_m3 > 0.0 && m.body_volume_m3 <= 64.0 * 1.3,
+        "{m:?}"
+    );
     let json = serde_json::to_value(&rec).unwrap();
     assert_all_finite(&json, "record");
 }
@@ -173,6 +187,7 @@ fn same_numbers(fresh: &scenario::RunRecord, reused: &scenario::RunRecord) {
     assert_eq!(fresh.mean_theta, reused.mean_theta);
     assert_eq!(fresh.relaxations, reused.relaxations);
     assert_eq!(fresh.mass_balance, reused.mass_balance);
+    assert_eq!(fresh.movement, reused.movement);
     let (mut a, mut b) = (
         fresh.stability.clone().unwrap(),
         reused.stability.clone().unwrap(),

@@ -65,6 +65,18 @@ fn bad_stability_settings_name_their_field() {
             "stability: (infinite_slope: (phi_deg: Some(95.0))),\n    outputs:",
             "`stability.infinite_slope.phi_deg` = 95",
         ),
+        (
+            "stability: (failure: (displacement_m: Some(0.0))),\n    outputs:",
+            "`stability.failure.displacement_m` = 0: must be a finite displacement > 0 m",
+        ),
+        (
+            "stability: (failure: (moved_fraction: 1.5)),\n    outputs:",
+            "`stability.failure.moved_fraction` = 1.5: must be a share of the body's volume in (0, 1]",
+        ),
+        (
+            "stability: (failure: (moved_fraction: 0.0)),\n    outputs:",
+            "`stability.failure.moved_fraction` = 0",
+        ),
     ];
     for (to, expect) in cases {
         let e = parse_str(&tiny_with("outputs:", to), "tiny.ron", &fixture("tiny")).unwrap_err();
