@@ -205,13 +205,13 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
             eprintln!("  the run failed: {why}");
         } else if let Some(f) = &rec.movement.failure {
             eprintln!(
-                "  the slope failed between t = {:.2} h and {:.2} h: {:.1} of {:.1} m³ moved \
-                 more than {:.2} m, {:.2} m at most (a result; report.md has it)",
+                "  the slope failed between t = {:.2} h and {:.2} h: {:.1} of {:.1} m³ {}, \
+                 {:.2} m at most (a result; report.md has it)",
                 f.interval_start_s / 3600.0,
                 f.time_s / 3600.0,
-                f.moved_volume_m3,
+                f.slide_volume_m3,
                 f.body_volume_m3,
-                rec.movement.displacement_threshold_m,
+                f.by.words(),
                 f.max_displacement_m
             );
         } else if !rec.equilibrium_reached {

@@ -411,19 +411,25 @@ fn slope_failure_text(rec: &RunRecord, f: &SlopeFailure, out: &Path) -> String {
             )
         })
         .unwrap_or_default();
+    let m = &rec.movement;
     format!(
         "the slope failed between t = {:.2} h and t = {:.2} h: {:.1} m³ of its {:.1} m³ \
-         ({} of {} particles) moved more than {:.3} m since the rain began, {:.2} m on \
-         average and {:.2} m at most; the moved soil came from around {} m (x {:.1}–{:.1}, \
-         y {:.1}–{:.1}, z {:.1}–{:.1} m) and is now around {} m, {}{fs}. {} holds the run \
-         to its end (summary.json: movement)",
+         ({} of {} particles), more than {:.0} % of it, {} ({:.1} m³ had moved more than \
+         {:.3} m since the rain began, {:.1} m³ was still moving); {:.2} m on average and \
+         {:.2} m at most; the slide came from around {} m (x {:.1}–{:.1}, y {:.1}–{:.1}, \
+         z {:.1}–{:.1} m) and is now around {} m, {}{fs}. {} holds the run to its end \
+         (summary.json: movement)",
         h(f.interval_start_s),
         h(f.time_s),
-        f.moved_volume_m3,
+        f.slide_volume_m3,
         f.body_volume_m3,
-        f.moved_particles,
+        f.slide_particles,
         f.particles,
-        rec.movement.displacement_threshold_m,
+        100.0 * m.moved_fraction_threshold,
+        f.by.words(),
+        f.moved_volume_m3,
+        m.displacement_threshold_m,
+        f.moving_volume_m3,
         f.mean_displacement_m,
         f.max_displacement_m,
         p(f.source_centroid_m),

@@ -82,18 +82,20 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
             let [x, y, z] = f.source_centroid_m;
             md.push_str(&format!(
                 "**The slope failed under {} / {}** between t = {:.2} h and t = {:.2} h: \
-                 {:.1} of its {:.1} m³ ({} of {} particles) had moved further than the \
-                 scenario's `stability.failure` displacement since the rain began, {:.2} m at \
-                 most, from around ({x:.1}, {y:.1}, {z:.1}) m. That is what the model \
-                 predicts, not an error of the run.\n\n",
+                 {:.1} of its {:.1} m³ ({} of {} particles), beyond the scenario's \
+                 `stability.failure` share, {} (the displacement is counted from the \
+                 settled state before the rain), {:.2} m at most, from around \
+                 ({x:.1}, {y:.1}, {z:.1}) m. That is what the model predicts, not an error \
+                 of the run.\n\n",
                 r.scenario,
                 r.model,
                 f.interval_start_s / 3600.0,
                 f.time_s / 3600.0,
-                f.moved_volume_m3,
+                f.slide_volume_m3,
                 f.body_volume_m3,
-                f.moved_particles,
+                f.slide_particles,
                 f.particles,
+                f.by.words(),
                 f.max_displacement_m
             ));
         }

@@ -282,11 +282,12 @@ pub fn equilibrium(summary: &Summary) -> Table {
                 ),
                 match &r.slope_failure {
                     Some(f) => format!(
-                        "{:.2}–{:.2} h: {:.0} of {:.0} m³ moved, {:.2} m at most",
+                        "{:.2}–{:.2} h: {:.0} of {:.0} m³ {}, {:.2} m at most",
                         f.interval_start_s / 3600.0,
                         f.time_s / 3600.0,
-                        f.moved_volume_m3,
+                        f.slide_volume_m3,
                         f.body_volume_m3,
+                        f.by.words(),
                         f.max_displacement_m
                     ),
                     None => "no".to_string(),

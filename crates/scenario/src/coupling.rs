@@ -34,7 +34,7 @@ use crate::body::{body_state, BodyState};
 use crate::error::ScenarioError;
 use crate::load::{hyetograph, soil_of, LoadedScenario};
 use crate::moisture::{initial_theta, place_sensors, read_sensor, sensor_positions, PlacedSensor};
-use crate::movement::{Criterion, MovementRecord};
+use crate::movement::{BodyNow, Criterion, MovementRecord};
 use crate::network::ContactNetwork;
 use crate::record::*;
 use crate::schema::*;
@@ -1131,8 +1131,16 @@ impl<L: FrictionLaw> Rain<'_, L> {
             .relaxations
             .last()
             .map_or(rec.settle.reached, |r| r.reached);
-        rec.movement
-            .add(t, p.positions(), &self.settled_m, volume, at_rest);
+        rec.movement.add(
+            t,
+            &BodyNow {
+                positions_m: p.positions(),
+                settled_m: &self.settled_m,
+                velocities_m_per_s: p.velocities(),
+                volumes_m3: volume,
+                came_to_rest: at_rest,
+            },
+        );
         sink.frame(&Frame {
             time_s: t,
             positions_m: p.positions(),

@@ -8,10 +8,16 @@
 //!                                          (default: one mean particle diameter)
 //! ```
 //!
-//! The slope has *failed* at the first recorded state at which the moved particles'
-//! soil volume ΣV_i (the equivalent volumes V = V_solid/(1 − n) the water model uses)
-//! is more than the fraction f of the body's (`stability.failure.moved_fraction`,
-//! default 0.05): it failed during the coupling interval that ends there. What is
+//! The slope has *failed* at the first recorded state at which, of the body's soil
+//! volume ΣV_i (the equivalent volumes V = V_solid/(1 − n) the water model uses), more
+//! than the fraction f (`stability.failure.moved_fraction`, default 0.05)
+//!
+//! - has moved further than d since the rain began (`moved`: a slide that happened), or
+//! - is still moving faster than [`MOVING_SPEED_M_PER_S`] at the end of a relaxation
+//!   that did not bring the body to rest (`moving`: a slide under way, which the
+//!   relaxation's step budget lets move only a little in each interval);
+//!
+//! it failed during the coupling interval that ends there. What is
 //! reported is what a geotechnical engineer asks of a slide: when (that interval),
 //! how much (the volume, the particles, the largest and the mean displacement) and
 //! where (the source zone, the moved particles' settled positions: their centroid and
@@ -21,6 +27,7 @@
 //!
 //! Nothing here steps the world: it reads the positions the run records.
 
+use crate::record::MOVING_SPEED_M_PER_S;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -46,6 +53,10 @@ pub struct MovementPoint {
     pub moved_volume_m3: f64,
     /// The largest displacement of any particle since the rain began, m.
     pub max_displacement_m: f64,
+    /// Soil volume of the particles faster than [`MOVING_SPEED_M_PER_S`] at the end of
+    /// a relaxation that did not bring the body to rest (0 when it did), m³.
+    #[serde(default)]
+    pub moving_volume_m3: f64,
 }
 
 /// The slide: the first recorded state at which the moved share passed the criterion.
@@ -56,29 +67,57 @@ pub struct SlopeFailure {
     pub interval_start_s: f64,
     /// Its end, the record time at which the failure was seen, s.
     pub time_s: f64,
+    /// Which clause failed it first.
+    pub by: FailedBy,
+    /// Soil volume still moving at that time, m³ (see [`MovementPoint`]).
+    pub moving_volume_m3: f64,
     /// Particles that had moved more than the threshold.
     pub moved_particles: usize,
     /// Particles of the body.
     pub particles: usize,
     /// Soil volume of the moved particles, m³.
     pub moved_volume_m3: f64,
+    /// Particles of the slide: moved, or still moving.
+    pub slide_particles: usize,
+    /// Their soil volume, m³.
+    pub slide_volume_m3: f64,
     /// Soil volume of the body, m³.
     pub body_volume_m3: f64,
     /// The largest displacement since the rain began, m.
     pub max_displacement_m: f64,
-    /// The moved particles' mean displacement, m.
+    /// The slide's mean displacement since the rain began, m.
     pub mean_displacement_m: f64,
-    /// Centroid of the moved particles' settled positions (the source zone), m.
+    /// Centroid of the slide's settled positions (the source zone), m.
     pub source_centroid_m: [f64; 3],
-    /// Lower corner of the box around those settled positions, m.
+    /// Lower corner of the box around the slide's settled positions, m.
     pub source_min_m: [f64; 3],
     /// Upper corner of that box, m.
     pub source_max_m: [f64; 3],
-    /// Centroid of the moved particles at the record time (the run-out), m.
+    /// Centroid of the slide at the record time (the run-out), m.
     pub deposit_centroid_m: [f64; 3],
     /// Whether the relaxation that ended at the record time brought the body to rest
     /// (a slide that stopped) or not (a mass still moving).
     pub came_to_rest: bool,
+}
+
+/// The clause of the criterion that a failure met first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailedBy {
+    /// The share moved further than the displacement threshold.
+    Moved,
+    /// The share was still moving at the end of a relaxation that did not come to rest.
+    Moving,
+}
+
+impl FailedBy {
+    /// The clause in words.
+    pub fn words(self) -> &'static str {
+        match self {
+            FailedBy::Moved => "moved further than the threshold",
+            FailedBy::Moving => "still moving when the relaxation ended",
+        }
+    }
 }
 
 /// The moved mass through the run and the failure, if any.
@@ -101,12 +140,14 @@ pub struct MovementRecord {
 /// The criterion in words, for records and reports.
 pub fn criterion_text(c: &Criterion) -> String {
     format!(
-        "the slope has failed at the first recorded state at which the particles that moved \
-         more than {:.3} m from their settled position since the rain began make up more \
-         than {:.1} % of the body's soil volume; it failed during the coupling interval that \
-         ends there",
+        "the slope has failed at the first recorded state at which more than {:.1} % of the \
+         body's soil volume has moved more than {:.3} m from its settled position since the \
+         rain began, or is still moving faster than {} m/s at the end of a relaxation that \
+         did not bring the body to rest; it failed during the coupling interval that ends \
+         there",
+        100.0 * c.moved_fraction,
         c.displacement_m,
-        100.0 * c.moved_fraction
+        MOVING_SPEED_M_PER_S
     )
 }
 
@@ -123,31 +164,39 @@ impl MovementRecord {
         }
     }
 
-    /// Adds the state at `time_s`: particles now at `positions_m` sat at `settled_m`
-    /// before the rain, each of soil volume `volumes_m3`; `came_to_rest` says whether
-    /// the relaxation that ended there reached equilibrium. The first state that
-    /// passes the criterion becomes the failure.
-    pub fn add(
-        &mut self,
-        time_s: f64,
-        positions_m: &[DVec3],
-        settled_m: &[DVec3],
-        volumes_m3: &[f64],
-        came_to_rest: bool,
-    ) {
+    /// Adds the state at `time_s` (see [`BodyNow`]). The first state that passes the
+    /// criterion becomes the failure.
+    pub fn add(&mut self, time_s: f64, now: &BodyNow<'_>) {
         let d = self.displacement_threshold_m;
-        let mut moved = 0usize;
-        let (mut moved_v, mut body_v, mut max_d, mut sum_d) = (0.0, 0.0, 0.0f64, 0.0);
+        let v2 = MOVING_SPEED_M_PER_S * MOVING_SPEED_M_PER_S;
+        let (mut moved, mut in_slide) = (0usize, 0usize);
+        let (mut moved_v, mut moving_v, mut slide_v, mut body_v) = (0.0, 0.0, 0.0, 0.0);
+        let (mut max_d, mut sum_d) = (0.0f64, 0.0);
         let (mut source, mut deposit) = (DVec3::ZERO, DVec3::ZERO);
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for ((x, x0), &v) in positions_m.iter().zip(settled_m).zip(volumes_m3) {
-            let u = (*x - *x0).length();
+        let particles = now
+            .positions_m
+            .iter()
+            .zip(now.settled_m)
+            .zip(now.velocities_m_per_s)
+            .zip(now.volumes_m3);
+        for (((x, x0), u), &v) in particles {
+            let dist = (*x - *x0).length();
             body_v += v;
-            max_d = max_d.max(u);
-            if u > d {
+            max_d = max_d.max(dist);
+            let is_moved = dist > d;
+            let is_moving = !now.came_to_rest && u.length_squared() > v2;
+            if is_moved {
                 moved += 1;
                 moved_v += v;
-                sum_d += u;
+            }
+            if is_moving {
+                moving_v += v;
+            }
+            if is_moved || is_moving {
+                in_slide += 1;
+                slide_v += v;
+                sum_d += dist;
                 source += *x0 * v;
                 deposit += *x * v;
                 lo = lo.min(*x0);
@@ -160,30 +209,55 @@ impl MovementRecord {
             moved_particles: moved,
             moved_volume_m3: moved_v,
             max_displacement_m: max_d,
+            moving_volume_m3: moving_v,
         });
-        let failed = body_v > 0.0 && moved_v > self.moved_fraction_threshold * body_v;
-        if self.failure.is_none() && failed {
-            let start = match self.points.len() {
-                n if n >= 2 => self.points[n - 2].time_s,
-                _ => time_s,
-            };
-            self.failure = Some(SlopeFailure {
-                interval_start_s: start,
-                time_s,
-                moved_particles: moved,
-                particles: positions_m.len(),
-                moved_volume_m3: moved_v,
-                body_volume_m3: body_v,
-                max_displacement_m: max_d,
-                mean_displacement_m: sum_d / moved as f64,
-                source_centroid_m: (source / moved_v).to_array(),
-                source_min_m: lo.to_array(),
-                source_max_m: hi.to_array(),
-                deposit_centroid_m: (deposit / moved_v).to_array(),
-                came_to_rest,
-            });
-        }
+        let share = self.moved_fraction_threshold * body_v;
+        let by = match (moved_v > share, moving_v > share) {
+            _ if body_v <= 0.0 || self.failure.is_some() => return,
+            (true, _) => FailedBy::Moved,
+            (false, true) => FailedBy::Moving,
+            (false, false) => return,
+        };
+        let n = self.points.len();
+        self.failure = Some(SlopeFailure {
+            interval_start_s: if n >= 2 {
+                self.points[n - 2].time_s
+            } else {
+                time_s
+            },
+            time_s,
+            by,
+            moving_volume_m3: moving_v,
+            moved_particles: moved,
+            particles: now.positions_m.len(),
+            moved_volume_m3: moved_v,
+            slide_particles: in_slide,
+            slide_volume_m3: slide_v,
+            body_volume_m3: body_v,
+            max_displacement_m: max_d,
+            mean_displacement_m: sum_d / in_slide as f64,
+            source_centroid_m: (source / slide_v).to_array(),
+            source_min_m: lo.to_array(),
+            source_max_m: hi.to_array(),
+            deposit_centroid_m: (deposit / slide_v).to_array(),
+            came_to_rest: now.came_to_rest,
+        });
     }
+}
+
+/// The body at one recorded state, as [`MovementRecord::add`] reads it.
+#[derive(Debug, Clone, Copy)]
+pub struct BodyNow<'a> {
+    /// Centres now, m.
+    pub positions_m: &'a [DVec3],
+    /// Centres in the settled state before the rain, m.
+    pub settled_m: &'a [DVec3],
+    /// Velocities at the end of the relaxation, m/s.
+    pub velocities_m_per_s: &'a [DVec3],
+    /// Soil volume of each particle, m³.
+    pub volumes_m3: &'a [f64],
+    /// Whether the relaxation that ended here brought the body to rest.
+    pub came_to_rest: bool,
 }
 
 #[cfg(test)]
@@ -197,41 +271,67 @@ mod tests {
         })
     }
 
+    fn now<'a>(
+        x: &'a [DVec3],
+        x0: &'a [DVec3],
+        u: &'a [DVec3],
+        v: &'a [f64],
+        rest: bool,
+    ) -> BodyNow<'a> {
+        BodyNow {
+            positions_m: x,
+            settled_m: x0,
+            velocities_m_per_s: u,
+            volumes_m3: v,
+            came_to_rest: rest,
+        }
+    }
+
     #[test]
     fn grains_that_moved_less_than_the_share_do_not_fail_the_slope() {
         let settled: Vec<DVec3> = (0..8).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
-        let v = vec![1.0; 8];
+        let (v, still) = (vec![1.0; 8], vec![DVec3::ZERO; 8]);
         let mut r = record();
-        r.add(0.0, &settled, &settled, &v, true);
+        r.add(0.0, &now(&settled, &settled, &still, &v, true));
         // Two of eight (25 %, not more) moved 3 m, one moved exactly the threshold.
-        let mut now = settled.clone();
-        now[0].z -= 3.0;
-        now[1].z -= 3.0;
-        now[2].z -= 0.5;
-        r.add(600.0, &now, &settled, &v, true);
-        assert_eq!(r.points[1].moved_particles, 2);
-        assert_eq!(r.points[1].moved_volume_m3, 2.0);
-        assert_eq!(r.points[1].max_displacement_m, 3.0);
+        let mut x = settled.clone();
+        x[0].z -= 3.0;
+        x[1].z -= 3.0;
+        x[2].z -= 0.5;
+        // Two others still roll at the end of a relaxation that did not come to rest:
+        // 25 %, not more, either.
+        let mut u = still.clone();
+        u[5].x = 0.02;
+        u[6].x = 0.02;
+        u[7].x = 0.5 * MOVING_SPEED_M_PER_S;
+        r.add(600.0, &now(&x, &settled, &u, &v, false));
+        let p = r.points[1];
+        assert_eq!((p.moved_particles, p.moved_volume_m3), (2, 2.0));
+        assert_eq!((p.max_displacement_m, p.moving_volume_m3), (3.0, 2.0));
         assert!(r.failure.is_none());
+        assert_eq!(r.body_volume_m3, 8.0);
     }
 
     #[test]
     fn the_first_state_past_the_share_is_the_failure_with_its_source_and_run_out() {
         let settled: Vec<DVec3> = (0..4).map(|i| DVec3::new(i as f64, 0.0, 1.0)).collect();
-        let v = [1.0, 3.0, 1.0, 1.0];
+        let (v, still) = ([1.0, 3.0, 1.0, 1.0], vec![DVec3::ZERO; 4]);
         let mut r = record();
-        r.add(0.0, &settled, &settled, &v, true);
-        let mut now = settled.clone();
-        r.add(600.0, &now, &settled, &v, true);
+        r.add(0.0, &now(&settled, &settled, &still, &v, true));
+        let mut x = settled.clone();
+        r.add(600.0, &now(&x, &settled, &still, &v, true));
         // Particle 1 (half the volume) slides 2 m down x, particle 2 moves 1 m up z.
-        now[1].x -= 2.0;
-        now[2].z += 1.0;
-        r.add(1200.0, &now, &settled, &v, false);
+        x[1].x -= 2.0;
+        x[2].z += 1.0;
+        r.add(1200.0, &now(&x, &settled, &still, &v, true));
         let f = r.failure.expect("4 of 6 m³ moved: failed");
         assert_eq!((f.interval_start_s, f.time_s), (600.0, 1200.0));
-        assert_eq!((f.moved_particles, f.particles), (2, 4));
+        assert_eq!(f.by, FailedBy::Moved);
+        assert_eq!(
+            (f.moved_particles, f.slide_particles, f.particles),
+            (2, 2, 4)
+        );
         assert_eq!((f.moved_volume_m3, f.body_volume_m3), (4.0, 6.0));
-        assert_eq!(r.body_volume_m3, 6.0);
         assert_eq!(f.max_displacement_m, 2.0);
         assert_eq!(f.mean_displacement_m, 1.5);
         // Volume-weighted: (3·(1,0,1) + 1·(2,0,1)) / 4.
@@ -240,12 +340,36 @@ mod tests {
         assert_eq!(f.source_max_m, [2.0, 0.0, 1.0]);
         // Now: (3·(−1,0,1) + 1·(2,0,2)) / 4.
         assert_eq!(f.deposit_centroid_m, [-0.25, 0.0, 1.25]);
-        assert!(!f.came_to_rest);
+        assert!(f.came_to_rest, "a slide that stopped has still failed");
         // A later, larger state does not replace the first.
-        now[0].x += 5.0;
-        r.add(1800.0, &now, &settled, &v, true);
+        x[0].x += 5.0;
+        r.add(1800.0, &now(&x, &settled, &still, &v, true));
         assert_eq!(r.failure.unwrap().time_s, 1200.0);
         assert_eq!(r.points.len(), 4);
+    }
+
+    #[test]
+    fn a_mass_still_moving_after_a_relaxation_that_did_not_come_to_rest_has_failed() {
+        let settled: Vec<DVec3> = (0..4).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+        let v = [1.0, 3.0, 1.0, 1.0];
+        let mut u = vec![DVec3::ZERO; 4];
+        // Particle 1, half the body, creeps at 2 cm/s but has not gone far.
+        u[1].x = -0.02;
+        let mut x = settled.clone();
+        x[1].x -= 0.1;
+        let mut r = record();
+        r.add(0.0, &now(&settled, &settled, &u, &v, true));
+        // At rest by the relaxation's judgement: the speed alone does not fail it.
+        r.add(600.0, &now(&x, &settled, &u, &v, true));
+        assert!(r.failure.is_none());
+        assert_eq!(r.points[1].moving_volume_m3, 0.0);
+        r.add(1200.0, &now(&x, &settled, &u, &v, false));
+        let f = r.failure.expect("half the body still moving: failed");
+        assert_eq!((f.by, f.time_s), (FailedBy::Moving, 1200.0));
+        assert_eq!((f.moved_particles, f.slide_particles), (0, 1));
+        assert_eq!((f.moving_volume_m3, f.slide_volume_m3), (3.0, 3.0));
+        assert_eq!(f.source_centroid_m, [1.0, 0.0, 0.0]);
+        assert!(!f.came_to_rest);
     }
 
     #[test]

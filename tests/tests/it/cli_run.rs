@@ -386,12 +386,16 @@ fn a_slope_that_fails_under_the_rain_exits_3_and_says_when_how_much_and_from_whe
     assert_eq!(end - start, 900.0, "{f}");
     // The failure is the first state past the share of the body's volume, and no
     // state before it passed.
-    let share = |p: &serde_json::Value| {
-        p["moved_volume_m3"].as_f64().unwrap() / f["body_volume_m3"].as_f64().unwrap()
+    let share = |p: &serde_json::Value, what: &str| {
+        p[what].as_f64().unwrap() / f["body_volume_m3"].as_f64().unwrap()
     };
     for p in points {
         let t = p["time_s"].as_f64().unwrap();
-        assert_eq!(share(p) > 0.05, t >= end, "t = {t}: {m}");
+        let past = share(p, "moved_volume_m3") > 0.05 || share(p, "moving_volume_m3") > 0.05;
+        assert_eq!(past, t == end, "t = {t}: {m}");
+        if t >= end {
+            break;
+        }
     }
     assert!(f["came_to_rest"] == false, "{f}");
     // What the user reads: the interval in hours, the moved volume, where it came from.
@@ -405,7 +409,7 @@ fn a_slope_that_fails_under_the_rain_exits_3_and_says_when_how_much_and_from_whe
     assert!(err.contains(&hours), "{err}");
     assert!(err.contains(&format!(
         "{:.1} m³ of its",
-        f["moved_volume_m3"].as_f64().unwrap()
+        f["slide_volume_m3"].as_f64().unwrap()
     )));
     assert!(err.contains("came from around ("), "{err}");
     // The same slab without the friction that water takes away stays where it is.
