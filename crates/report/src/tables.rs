@@ -101,9 +101,9 @@ fn pressure_cell(v: Option<f64>) -> String {
     cell(v, 5)
 }
 
-/// A pressure of a run, Pa, to 3 decimals.
-fn pa_cell(v: Option<f64>) -> String {
-    cell(v, 3)
+/// A pressure of a run given in Pa, written in kPa to 6 decimals (a mPa).
+fn kpa_cell(v_pa: Option<f64>) -> String {
+    cell(v_pa.map(|p| p / 1e3), 6)
 }
 
 /// Table 2: water content at the end of the 27 April rain, %.
@@ -142,10 +142,10 @@ pub fn table2(summary: &Summary) -> Table {
 
 fn model_rows(m: &ModelPressure) -> Vec<Vec<String>> {
     let mut rows = vec![vec![
-        format!("{}: this run (Pa)", m.name),
-        pa_cell(m.start),
-        pa_cell(m.peak),
-        pa_cell(m.rise),
+        format!("{}: this run (kPa)", m.name),
+        kpa_cell(m.start),
+        kpa_cell(m.peak),
+        kpa_cell(m.rise),
         cell(m.rise_fraction.map(|f| 100.0 * f), 4),
         signed_cell(m.rise_relative_error_pct, 2),
         "—".to_string(),

@@ -33,9 +33,9 @@ fn table3_has_field_run_and_paper_rows() {
     assert_eq!(t.rows.len(), 7);
     assert_eq!(t.rows[0][1], "3.99667");
     assert_eq!(t.rows[0][4], "0.6373");
-    assert_eq!(t.rows[1][0], "proposed: this run (Pa)");
-    assert_eq!(t.rows[1][1], "1000.000");
-    assert_eq!(t.rows[1][3], "10.000");
+    assert_eq!(t.rows[1][0], "proposed: this run (kPa)");
+    assert_eq!(t.rows[1][1], "1.000000");
+    assert_eq!(t.rows[1][3], "0.010000");
     assert_eq!(t.rows[1][4], "1.0000");
     assert_eq!(t.rows[1][5], "+56.92");
     assert_eq!(t.rows[2][0], "proposed: paper");
