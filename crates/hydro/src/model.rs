@@ -28,7 +28,9 @@
 //!   below its surface, flowing downslope along the bed), except a node open to the air
 //!   (a rain node): there the pressure is atmospheric, and water that reaches it from
 //!   below beyond θs leaves as runoff (a seepage face, exfiltration), as rain beyond what
-//!   the soil takes does (ponding runs off).
+//!   the soil takes does (ponding runs off). A closed rain node (rain through a gap)
+//!   holds pressure only while its connected part of the network reaches an open one;
+//!   in a part that does not, the rain nodes are open too.
 //!
 //! Determinism: every per-node and per-edge value is computed independently and every sum
 //! runs in a fixed order (adjacency lists sorted by edge index; sequential loops for the
@@ -423,12 +425,51 @@ impl HydroModel {
         s.link_q.resize(self.links.len(), 0.0);
         s.rain_q.resize(self.rain_node.len(), 0.0);
         let mut cap: Vec<f64> = (0..n).map(|i| self.soil(i).theta_cap()).collect();
+        let reaches_air = self.parts_open_to_the_air();
         for (&i, &open) in self.rain_node.iter().zip(&self.rain_open) {
-            if open {
+            if open || !reaches_air[i as usize] {
                 cap[i as usize] = self.geo.theta_s[i as usize];
             }
         }
         self.theta_cap = cap;
+    }
+
+    /// Per node, whether its connected part of the network holds an open rain node.
+    ///
+    /// A closed rain node is interior only while water can leave its part of the network
+    /// through a node open to the air. A part with none (a few grains that rolled free of
+    /// the body while marked interior, or a grain with no contact at all) still takes its
+    /// rain, and under positive pressure would store it without bound: its head would
+    /// rise by the rain depth over Ss·(pore volume) every step, a column of kilometres
+    /// with no water above it. Such a part's rain nodes count as open: the rain that
+    /// reached them came through the air, and what they cannot hold runs off.
+    fn parts_open_to_the_air(&self) -> Vec<bool> {
+        let n = self.geo.volume_m3.len();
+        let mut parent: Vec<u32> = (0..n as u32).collect();
+        fn root(parent: &mut [u32], mut i: u32) -> u32 {
+            while parent[i as usize] != i {
+                let up = parent[parent[i as usize] as usize];
+                parent[i as usize] = up;
+                i = up;
+            }
+            i
+        }
+        for (&i, &j) in self.geo.edge_i.iter().zip(&self.geo.edge_j) {
+            let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
+            if ri != rj {
+                parent[ri.max(rj) as usize] = ri.min(rj);
+            }
+        }
+        let mut open_root = vec![false; n];
+        for (&i, &open) in self.rain_node.iter().zip(&self.rain_open) {
+            if open {
+                let r = root(&mut parent, i);
+                open_root[r as usize] = true;
+            }
+        }
+        (0..n as u32)
+            .map(|i| open_root[root(&mut parent, i) as usize])
+            .collect()
     }
 
     /// Replaces the network (same node count, e.g. after the contacts changed), keeping θ,

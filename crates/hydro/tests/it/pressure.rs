@@ -10,6 +10,7 @@
 //! cannot cover under positive pressure.
 
 use crate::common::celia_soil;
+use glam::DVec3;
 use hydro::{HydroConfig, HydroError, HydroModel, Hyetograph, OwnedNetwork, Scheme, VanGenuchten};
 
 /// Specific storage of a dense sand, 1/m (Freeze & Cherry 1979, table 2.5: 1e-4 to
@@ -210,6 +211,60 @@ fn a_rain_node_inside_the_body_lets_the_water_table_rise_past_it_when_closed() {
         .close_rain_nodes(&[3])
         .unwrap_err();
     assert!(e.to_string().contains("closed rain node"), "{e}");
+}
+
+#[test]
+fn closed_rain_nodes_cut_off_from_every_open_one_shed_their_rain_instead_of_pressurising() {
+    // A column open at its top, and beside it two grains in contact and one grain with
+    // no contact at all, every one of the three marked interior (closed): grains that
+    // rolled free of the body after the rain surface was picked. Nothing connects them
+    // to a node open to the air, so nothing can take their water away: under positive
+    // pressure they would store the rain without bound (10 mm of rain in a grain of
+    // 0.3 fillable porosity at Ss = 1e-4 is a head of about 300 m). They hold θs at
+    // h = 0 and the rest runs off, while the column's own closed node, which reaches
+    // the open top, still lets its water table rise past it.
+    let (n, dz) = (40, 0.05);
+    let mut net = OwnedNetwork::column(n, dz, 1.0);
+    let pair = [net.add_node(0.05, 0.5), net.add_node(0.05, 0.6)];
+    net.add_edge(pair[0], pair[1], 0.05, 0.05, DVec3::Z);
+    let lone = net.add_node(0.05, 0.5);
+    let soil = pressure_soil();
+    let q = 0.5 * soil.ks_m_per_s();
+    let theta0 = vec![0.3; net.volume_m3.len()];
+    let mut m = HydroModel::new(&net, soil, &theta0, HydroConfig::default()).unwrap();
+    let inner = 10;
+    m.set_rain(
+        &[
+            (n - 1, 0.8),
+            (inner, 0.2),
+            (pair[0], 0.2),
+            (pair[1], 0.2),
+            (lone, 0.2),
+        ],
+        Hyetograph::constant(q).unwrap(),
+    )
+    .unwrap();
+    m.close_rain_nodes(&[inner, pair[0], pair[1], lone])
+        .unwrap();
+    let z = m.height_m().to_vec();
+    for _ in 0..24 {
+        m.advance(600.0, Scheme::Implicit).unwrap();
+    }
+    let (theta, head) = (m.theta().to_vec(), m.head_m());
+    let theta_s = soil.theta_s();
+    for i in [pair[0], pair[1], lone] {
+        assert!(theta[i] <= theta_s, "node {i}: θ {} above θs", theta[i]);
+        assert!(head[i] <= 0.0, "node {i}: h {} m", head[i]);
+    }
+    assert_eq!(theta[lone], theta_s, "the lone grain filled with its rain");
+    let column_table = water_table_m(&z[..n], &head[..n]).expect("a table in the column");
+    assert!(
+        column_table > z[inner],
+        "the column's closed node lets the table rise past it: {column_table} m"
+    );
+    let mb = m.mass_balance();
+    assert!(mb.runoff_m3 > 0.0, "{mb}");
+    assert!(mb.relative_residual().abs() < 1e-12, "{mb}");
 }
 
 #[test]
