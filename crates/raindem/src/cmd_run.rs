@@ -362,15 +362,47 @@ fn print_summary(rec: &RunRecord, written: &[PathBuf]) {
             m.max_displacement_m
         );
     }
+    if let (Some(first), Some(last)) = (rec.lost_particles.first(), rec.lost_particles.last()) {
+        println!(
+            "left the scene (over a wall or off the bed's edge): {} {}, from t = {:.2} h to \
+             {:.2} h, held at rest where found outside (summary.json: lost_particles)",
+            rec.lost_particles.len(),
+            if rec.lost_particles.len() == 1 {
+                "particle"
+            } else {
+                "particles"
+            },
+            first.time_s / 3600.0,
+            last.time_s / 3600.0
+        );
+    }
+    if let Some(line) = perched_water_text(rec) {
+        println!("{line}");
+    }
     if let Some(st) = &rec.stability {
-        let series: Vec<String> = st
-            .points
-            .iter()
-            .map(|q| match q.factor_of_safety {
-                Some(fs) => format!("{:.2} h {fs:.3}", q.time_s / 3600.0),
-                None => format!("{:.2} h none ({})", q.time_s / 3600.0, q.bracket),
-            })
-            .collect();
+        // A run of states without a factor for the same reason reads as one range.
+        let mut series: Vec<String> = Vec::new();
+        let mut k = 0;
+        while k < st.points.len() {
+            let q = &st.points[k];
+            let h = q.time_s / 3600.0;
+            if let Some(fs) = q.factor_of_safety {
+                series.push(format!("{h:.2} h {fs:.3}"));
+                k += 1;
+                continue;
+            }
+            let same = st.points[k..]
+                .iter()
+                .take_while(|r| r.factor_of_safety.is_none() && r.bracket == q.bracket)
+                .count();
+            let last = &st.points[k + same - 1];
+            series.push(if same > 1 {
+                format!("{h:.2}–{:.2} h none ({})", last.time_s / 3600.0, q.bracket)
+            } else {
+                format!("{h:.2} h none ({})", q.bracket)
+            });
+            k += same;
+        }
         println!(
             "factor of safety (strength reduction): {}",
             series.join(", ")
@@ -386,6 +418,50 @@ fn print_summary(rec: &RunRecord, written: &[PathBuf]) {
     );
     for p in written {
         println!("wrote {}", p.display());
+    }
+}
+
+/// When water first stood under positive pressure and how far it rose: the first
+/// state with h > 0, the state with the most of it and the highest head; `None` when
+/// none did.
+fn perched_water_text(rec: &RunRecord) -> Option<String> {
+    let pp = &rec.pore_pressure;
+    let first = pp.iter().find(|q| q.particles > 0)?;
+    let most = pp
+        .iter()
+        .fold(first, |a, q| if q.volume_m3 > a.volume_m3 { q } else { a });
+    let highest = pp.iter().fold(
+        first,
+        |a, q| if q.max_head_m > a.max_head_m { q } else { a },
+    );
+    let at = |a: [f64; 3]| format!("({:.1}, {:.1}, {:.1})", a[0], a[1], a[2]);
+    Some(format!(
+        "water under positive pressure (h > 0): from t = {:.2} h; most at {:.2} h, {} \
+         particles ({:.2} m³); highest head {:.2} m at {:.2} h, at {} m",
+        first.time_s / 3600.0,
+        most.time_s / 3600.0,
+        most.particles,
+        most.volume_m3,
+        highest.max_head_m,
+        highest.time_s / 3600.0,
+        at(highest.max_head_at_m)
+    ))
+}
+
+/// The water under positive pressure at the state where the slope failed, in words.
+fn pressure_at_failure(rec: &RunRecord, time_s: f64) -> String {
+    match rec.pore_pressure.iter().find(|q| q.time_s == time_s) {
+        Some(q) if q.particles > 0 => format!(
+            "; {} particles ({:.2} m³) were then under positive pore pressure, the head up to \
+             {:.2} m at ({:.1}, {:.1}, {:.1}) m",
+            q.particles,
+            q.volume_m3,
+            q.max_head_m,
+            q.max_head_at_m[0],
+            q.max_head_at_m[1],
+            q.max_head_at_m[2]
+        ),
+        _ => String::new(),
     }
 }
 
@@ -411,13 +487,14 @@ fn slope_failure_text(rec: &RunRecord, f: &SlopeFailure, out: &Path) -> String {
             )
         })
         .unwrap_or_default();
+    let water = pressure_at_failure(rec, f.time_s);
     let m = &rec.movement;
     format!(
         "the slope failed between t = {:.2} h and t = {:.2} h: {:.1} m³ of its {:.1} m³ \
          ({} of {} particles), more than {:.0} % of it, {} ({:.1} m³ had moved more than \
          {:.3} m since the rain began, {:.1} m³ was still moving); {:.2} m on average and \
          {:.2} m at most; the slide came from around {} m (x {:.1}–{:.1}, y {:.1}–{:.1}, \
-         z {:.1}–{:.1} m) and is now around {} m, {}{fs}. {} holds the run to its end \
+         z {:.1}–{:.1} m) and is now around {} m, {}{water}{fs}. {} holds the run to its end \
          (summary.json: movement)",
         h(f.interval_start_s),
         h(f.time_s),

@@ -45,7 +45,7 @@ use crate::water_mechanics::{
 };
 use crate::world_build::{build, Built};
 use dem_core::{
-    DVec3, EquilibriumJudge, MeanRatio, RelaxOutcome, RelaxPlan, UnbalancedForce, World,
+    DVec3, EquilibriumJudge, Fixity, MeanRatio, RelaxOutcome, RelaxPlan, UnbalancedForce, World,
 };
 use hydro::suction_stress::suction_stresses_pa;
 use hydro::{FluxLaw, HydroConfig, HydroModel, Hyetograph, Scheme, VanGenuchten};
@@ -601,6 +601,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         self.assumptions.extend(model.assumption());
         let rec = self.new_record(settle, settle_s, &sensors);
         let radii = self.built.world.particles().radii().to_vec();
+        let scene_m = scene_box(&self.built.terrain.bed, s.particles.radius_max_m);
         let settled_m = self.built.world.particles().positions().to_vec();
         let balance = WaterBalance {
             hydro: hydro.mass_balance(),
@@ -630,6 +631,8 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             mech_s: 0.0,
             balance,
             settled_m,
+            scene_m,
+            lost: vec![false; radii.len()],
         };
         let bed = &rain.run.built.terrain.bed;
         sink.scene(&[SceneMesh {
@@ -815,6 +818,8 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             },
             stability: None,
             movement: MovementRecord::new(self.failure_criterion()),
+            pore_pressure: Vec::new(),
+            lost_particles: Vec::new(),
         }
     }
 
@@ -938,6 +943,25 @@ struct Rain<'a, L> {
     balance: WaterBalance,
     /// The settled positions the displacements are measured from, m.
     settled_m: Vec<DVec3>,
+    /// The box a particle must stay in to be part of the scene, m ([`scene_box`]).
+    scene_m: (DVec3, DVec3),
+    /// Whether each particle has left the scene (and is held where it left it).
+    lost: Vec<bool>,
+}
+
+/// The box of the scene, m: the bed's plan extent widened by one largest radius, from
+/// two largest radii below the bed's lowest point up without bound. A particle outside
+/// it has gone over a wall or off the bed's edge, where nothing will ever hold it: it
+/// would fall for the rest of the run (kilometres over a storm) and stretch the
+/// neighbour grid over the whole fall.
+fn scene_box(bed: &terrain_import::TriMesh, r_max_m: f64) -> (DVec3, DVec3) {
+    let (lo, hi) = bed
+        .bounds()
+        .unwrap_or((DVec3::splat(f64::NEG_INFINITY), DVec3::splat(f64::INFINITY)));
+    (
+        DVec3::new(lo.x - r_max_m, lo.y - r_max_m, lo.z - 2.0 * r_max_m),
+        DVec3::new(hi.x + r_max_m, hi.y + r_max_m, f64::INFINITY),
+    )
 }
 
 impl<L: FrictionLaw> Rain<'_, L> {
@@ -1007,6 +1031,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
             self.run.stopped = true;
             return Ok(ControlFlow::Break(()));
         }
+        self.hold_lost_particles()?;
         self.mech_s += tm.elapsed().as_secs_f64();
         self.rec.relaxations.push(relax_record(&out));
         self.rec.equilibrium_reached &= out.outcome.reached();
@@ -1061,6 +1086,40 @@ impl<L: FrictionLaw> Rain<'_, L> {
         self.hydro_s += th.elapsed().as_secs_f64();
         self.t += interval.length_s;
         Ok(true)
+    }
+
+    /// Holds every particle that has left the scene box where it is, at rest, and
+    /// records it: from then on it takes no part in the run but as a fixed grain out
+    /// of everyone's way (PFC users delete such balls; LAMMPS counts them lost).
+    fn hold_lost_particles(&mut self) -> Result<(), ScenarioError> {
+        let (lo, hi) = self.scene_m;
+        let world = &mut self.run.built.world;
+        let gone: Vec<(usize, DVec3)> = world
+            .particles()
+            .positions()
+            .iter()
+            .enumerate()
+            .filter(|&(i, x)| !self.lost[i] && (x.cmplt(lo).any() || x.cmpgt(hi).any()))
+            .map(|(i, x)| (i, *x))
+            .collect();
+        let file = &self.run.l.file;
+        let held = |e| ScenarioError::Dem {
+            file: file.clone(),
+            field: "a particle that left the scene".into(),
+            source: e,
+        };
+        for (i, x) in gone {
+            world.set_velocity(i, DVec3::ZERO).map_err(held)?;
+            world.set_angular_velocity(i, DVec3::ZERO).map_err(held)?;
+            world.set_fixity(i, Fixity::FIXED).map_err(held)?;
+            self.lost[i] = true;
+            self.rec.lost_particles.push(LostParticle {
+                index: i,
+                time_s: self.t,
+                position_m: x.to_array(),
+            });
+        }
+        Ok(())
     }
 
     /// Relaxes the body; `None` when it blew up, the record then saying why.
@@ -1141,6 +1200,8 @@ impl<L: FrictionLaw> Rain<'_, L> {
                 came_to_rest: at_rest,
             },
         );
+        rec.pore_pressure
+            .push(PorePressurePoint::of(t, &head, volume, p.positions()));
         sink.frame(&Frame {
             time_s: t,
             positions_m: p.positions(),

@@ -45,6 +45,48 @@ pub struct RelaxRecord {
 /// relaxation, m/s.
 pub const MOVING_SPEED_M_PER_S: f64 = 0.01;
 
+/// The perched water at one recorded state: the particles whose pore water is under
+/// positive pressure (h > 0, below a water table that the impermeable bed holds up).
+/// With no specific storage in the soil no node holds h > 0, and every point is empty.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PorePressurePoint {
+    /// Record time, s from the start of the rain.
+    pub time_s: f64,
+    /// Particles with h > 0.
+    pub particles: usize,
+    /// Their soil volume (the equivalent volumes of the water model), m³.
+    pub volume_m3: f64,
+    /// The largest pressure head, m (0 when no particle is under pressure).
+    pub max_head_m: f64,
+    /// Where it is: the centre of that particle, m.
+    pub max_head_at_m: [f64; 3],
+}
+
+impl PorePressurePoint {
+    /// The point of one state from each particle's pressure head (m), soil volume (m³)
+    /// and centre (m).
+    pub fn of(time_s: f64, heads_m: &[f64], volumes_m3: &[f64], positions_m: &[DVec3]) -> Self {
+        let mut point = Self {
+            time_s,
+            particles: 0,
+            volume_m3: 0.0,
+            max_head_m: 0.0,
+            max_head_at_m: [0.0; 3],
+        };
+        for ((&h, &v), x) in heads_m.iter().zip(volumes_m3).zip(positions_m) {
+            if h > 0.0 {
+                point.particles += 1;
+                point.volume_m3 += v;
+                if h > point.max_head_m {
+                    point.max_head_m = h;
+                    point.max_head_at_m = x.to_array();
+                }
+            }
+        }
+        point
+    }
+}
+
 /// One sensor's water content through the run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SensorSeries {
@@ -175,6 +217,25 @@ pub struct RunRecord {
     /// failure when it failed (`movement.rs`).
     #[serde(default)]
     pub movement: MovementRecord,
+    /// The water under positive pressure at each recorded state.
+    #[serde(default)]
+    pub pore_pressure: Vec<PorePressurePoint>,
+    /// The particles that left the scene (over a wall or off the bed's edge) and were
+    /// held where they left it, in the order they left.
+    #[serde(default)]
+    pub lost_particles: Vec<LostParticle>,
+}
+
+/// A particle that left the scene's box during the rain: held at rest where it was
+/// found outside, it takes no further part in the run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LostParticle {
+    /// Its index.
+    pub index: usize,
+    /// The end of the interval in which it left, s from the start of the rain.
+    pub time_s: f64,
+    /// Where it was held, m.
+    pub position_m: [f64; 3],
 }
 
 /// One strength-reduction trial.
@@ -315,5 +376,25 @@ pub struct NoFrames;
 impl FrameSink for NoFrames {
     fn frame(&mut self, _frame: &Frame<'_>) -> std::io::Result<()> {
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pore_pressure_point_counts_only_the_water_under_positive_pressure() {
+        let heads = [-0.4, 0.0, 0.25, 0.6];
+        let volumes = [1.0, 2.0, 3.0, 4.0];
+        let x: Vec<DVec3> = (0..4).map(|k| DVec3::new(k as f64, 0.0, 1.0)).collect();
+        let p = PorePressurePoint::of(60.0, &heads, &volumes, &x);
+        assert_eq!((p.time_s, p.particles, p.volume_m3), (60.0, 2, 7.0));
+        assert_eq!((p.max_head_m, p.max_head_at_m), (0.6, [3.0, 0.0, 1.0]));
+        let dry = PorePressurePoint::of(0.0, &heads[..2], &volumes[..2], &x[..2]);
+        assert_eq!(
+            (dry.particles, dry.volume_m3, dry.max_head_m),
+            (0, 0.0, 0.0)
+        );
     }
 }

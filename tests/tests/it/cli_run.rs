@@ -358,8 +358,13 @@ fn a_second_run_on_the_slope_starts_from_the_settled_state_and_gives_the_same_nu
 
 /// A copy of the committed slab that slides when it wets (`fixtures/slide`).
 fn slide(name: &str) -> PathBuf {
+    fixture_copy(name, "slide")
+}
+
+/// A scratch copy of one of the slab fixtures.
+fn fixture_copy(name: &str, fixture: &str) -> PathBuf {
     let dir = scratch(name);
-    let src = repo_root().join("tests/tests/it/fixtures/slide");
+    let src = repo_root().join("tests/tests/it/fixtures").join(fixture);
     for f in ["slide.ron", "bed.asc", "ground.asc"] {
         std::fs::copy(src.join(f), dir.join(f)).unwrap();
     }
@@ -424,4 +429,62 @@ fn a_slope_that_fails_under_the_rain_exits_3_and_says_when_how_much_and_from_whe
         serde_json::from_str(&std::fs::read_to_string(dir.join("slide-out/summary.json")).unwrap())
             .unwrap();
     assert!(rec["movement"]["failure"].is_null(), "{}", rec["movement"]);
+}
+
+#[test]
+fn what_slides_off_the_bed_is_held_where_it_left_the_scene_not_left_to_fall_for_ever() {
+    // The slab slides down its plane and over the mesh's lower edge at x = -2 m. A grain
+    // past the edge has nothing under it: unheld it would fall through the rest of the
+    // run (the slab's grains fell 1 km in a 72 h storm) and its displacement would say
+    // nothing of the slide.
+    let dir = fixture_copy("run-slide-off", "slide-off");
+    let file = dir.join("slide.ron");
+    let (out, _) = assert_code(&raindem([Path::new("run"), &file]), 3);
+    let rec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("slide-out/summary.json")).unwrap())
+            .unwrap();
+    let lost = rec["lost_particles"].as_array().unwrap();
+    assert!(!lost.is_empty(), "{}", rec["movement"]);
+    // The scene's box: the bed's plan extent (x -2 to 4 m, y 0 to 2.5 m) widened by the
+    // largest radius, and no lower than two largest radii below its lowest point.
+    let (r, z_low) = (0.16, -1.1547);
+    let mut seen = std::collections::HashSet::new();
+    for p in lost {
+        let x: Vec<f64> = p["position_m"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let outside = x[0] < -2.0 - r
+            || x[0] > 4.0 + r
+            || x[1] < -r
+            || x[1] > 2.5 + r
+            || x[2] < z_low - 2.0 * r;
+        assert!(outside, "held inside the scene: {p}");
+        assert!(seen.insert(p["index"].as_u64().unwrap()), "lost twice: {p}");
+    }
+    // Held, a grain goes no further than it went in the interval it left: the largest
+    // displacement stops growing once the last grain has left.
+    let points = rec["movement"]["points"].as_array().unwrap();
+    let last_lost = lost.last().unwrap()["time_s"].as_f64().unwrap();
+    let max_at = |t: f64| {
+        points
+            .iter()
+            .find(|p| p["time_s"].as_f64() == Some(t))
+            .map(|p| p["max_displacement_m"].as_f64().unwrap())
+            .unwrap()
+    };
+    let end = points.last().unwrap()["time_s"].as_f64().unwrap();
+    if last_lost < end {
+        assert_eq!(max_at(last_lost), max_at(end), "{}", rec["movement"]);
+    }
+    assert!(max_at(end) < 15.0, "{}", rec["movement"]);
+    assert!(
+        out.contains(&format!(
+            "left the scene (over a wall or off the bed's edge): {} particle",
+            lost.len()
+        )),
+        "{out}"
+    );
 }
