@@ -310,16 +310,73 @@ fn tests_run_at_once_are_the_tests_run_one_by_one() {
     assert_eq!(one_by_one.runs().len(), 3);
 }
 
+/// The magnitude −σˢ of the suction stress at θ of Table 1's reading B (θr 0.008,
+/// θs 0.4, α 1.76 /m, m 0.22, n = 1/(1 − m)), Pa: Lu & Likos's closed form for a van
+/// Genuchten soil, −σˢ = (γ_w Se/α)(Se^{−1/m} − 1)^{1/n}.
+fn suction_stress_reading_b_pa(theta: f64) -> f64 {
+    let (m, alpha) = (0.22f64, 1.76);
+    let n = 1.0 / (1.0 - m);
+    let se: f64 = (theta - 0.008) / (0.4 - 0.008);
+    9800.0 * se / alpha * (se.powf(-1.0 / m) - 1.0).powf(1.0 / n)
+}
+
+#[test]
+fn at_three_water_contents_the_strength_follows_the_dry_envelope_at_the_effective_stress() {
+    use rayon::prelude::*;
+    // Lu & Likos (2006): τ = c′ + (σₙ − σˢ)·tan φ′, with c′ and φ′ the dry envelope's
+    // (50/100/200 kPa) and −σˢ the suction stress of the sample's water content; the
+    // apparent cohesion τ − (c′ + σₙ tan φ′) is then −σˢ·tan φ′. At σₙ = 50 kPa the
+    // three water contents put the skeleton at 59–123 kPa, inside the dry envelope's
+    // range.
+    let dry = envelope_of(&at(MU_HIGH)).unwrap();
+    let tan_phi = dry.phi_deg.to_radians().tan();
+    let sigma_n = STRESSES_PA[0];
+    let thetas = [0.15, 0.20, 0.30];
+    let suction: Vec<f64> = thetas
+        .iter()
+        .map(|&t| suction_stress_reading_b_pa(t))
+        .collect();
+    let tau: Vec<f64> = suction
+        .par_iter()
+        .map(|&suction_stress_pa| {
+            let mut oracle = DirectShearOracle::new(DirectShearSettings {
+                suction_stress_pa,
+                ..small()
+            });
+            oracle.run(MU_HIGH, sigma_n).unwrap().peak_shear_stress_pa
+        })
+        .collect();
+    for ((&theta, &s), &t) in thetas.iter().zip(&suction).zip(&tau) {
+        let predicted = dry.c_pa + (sigma_n + s) * tan_phi;
+        let apparent = t - (dry.c_pa + sigma_n * tan_phi);
+        eprintln!(
+            "θ = {theta}: −σˢ = {:.2} kPa, τ = {:.3} kPa against c′ + (σₙ − σˢ) tan φ′ = {:.3} \
+             kPa ({:+.1} %); apparent cohesion {:.3} kPa against −σˢ tan φ′ = {:.3} kPa \
+             ({:+.1} %)",
+            s / 1e3,
+            t / 1e3,
+            predicted / 1e3,
+            100.0 * (t - predicted) / predicted,
+            apparent / 1e3,
+            s * tan_phi / 1e3,
+            100.0 * (apparent - s * tan_phi) / (s * tan_phi)
+        );
+        assert!(
+            ((t - predicted) / predicted).abs() < 0.10,
+            "θ = {theta}: τ {t} Pa against {predicted} Pa"
+        );
+    }
+    // Drier is stronger: the apparent cohesion rises with the suction.
+    assert!(tau[0] > tau[1] && tau[1] > tau[2], "{tau:?}");
+}
+
 #[test]
 fn a_wet_sample_shears_as_the_dry_one_at_its_effective_stress() {
     use rayon::prelude::*;
     // θ = 0.20 of Table 1's reading B (θr 0.008, θs 0.4, α 1.76 /m, m 0.22,
     // n = 1/(1 − m)), Lu & Likos's closed form for a van Genuchten soil:
     // −σˢ = (γ_w Se/α)(Se^{−1/m} − 1)^{1/n}, about 33 kPa.
-    let (m, alpha) = (0.22f64, 1.76);
-    let n = 1.0 / (1.0 - m);
-    let se: f64 = (0.20 - 0.008) / (0.4 - 0.008);
-    let suction = 9800.0 * se / alpha * (se.powf(-1.0 / m) - 1.0).powf(1.0 / n);
+    let suction = suction_stress_reading_b_pa(0.20);
     let sigma_n = STRESSES_PA[0];
     let runs: Vec<DirectShearResult> = [(suction, sigma_n), (0.0, sigma_n + suction)]
         .par_iter()
