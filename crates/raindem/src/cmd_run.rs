@@ -547,7 +547,9 @@ fn judge(l: &LoadedScenario, rec: &RunRecord, out: &Path) -> Result<(), Failure>
             out.display()
         )));
     }
-    if let Some(f) = &rec.movement.failure {
+    // A body that never came to rest before the rain cannot be said to have failed
+    // under it: its movement is the settle's, reported below.
+    if let Some(f) = rec.movement.failure.as_ref().filter(|_| rec.settle.reached) {
         return Err(Failure::SlopeFailed(slope_failure_text(rec, f, out)));
     }
     if rec.equilibrium_reached {

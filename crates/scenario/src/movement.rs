@@ -17,7 +17,8 @@
 //!   that did not bring the body to rest (`moving`: a slide under way, which the
 //!   relaxation's step budget lets move only a little in each interval);
 //!
-//! it failed during the coupling interval that ends there. What is
+//! it failed during the coupling interval that ends there (the settled state itself,
+//! where no interval ends, never fails). What is
 //! reported is what a geotechnical engineer asks of a slide: when (that interval),
 //! how much (the volume, the particles, the largest and the mean displacement) and
 //! where (the source zone, the moved particles' settled positions: their centroid and
@@ -213,18 +214,16 @@ impl MovementRecord {
         });
         let share = self.moved_fraction_threshold * body_v;
         let by = match (moved_v > share, moving_v > share) {
-            _ if body_v <= 0.0 || self.failure.is_some() => return,
+            // The first state is the settled one the displacements start from: no
+            // interval of rain ends there, so nothing can have failed in it.
+            _ if body_v <= 0.0 || self.failure.is_some() || self.points.len() < 2 => return,
             (true, _) => FailedBy::Moved,
             (false, true) => FailedBy::Moving,
             (false, false) => return,
         };
         let n = self.points.len();
         self.failure = Some(SlopeFailure {
-            interval_start_s: if n >= 2 {
-                self.points[n - 2].time_s
-            } else {
-                time_s
-            },
+            interval_start_s: self.points[n - 2].time_s,
             time_s,
             by,
             moving_volume_m3: moving_v,
@@ -370,6 +369,24 @@ mod tests {
         assert_eq!((f.moving_volume_m3, f.slide_volume_m3), (3.0, 3.0));
         assert_eq!(f.source_centroid_m, [1.0, 0.0, 0.0]);
         assert!(!f.came_to_rest);
+    }
+
+    #[test]
+    fn the_settled_state_cannot_fail_even_when_it_did_not_come_to_rest() {
+        // A settle that ran out of steps leaves the body moving at t = 0: that is the
+        // settle's movement, reported as such, not a failure under the rain (none has
+        // fallen by then). The first interval's state may fail.
+        let settled: Vec<DVec3> = (0..4).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+        let (v, u) = ([1.0; 4], vec![DVec3::new(0.1, 0.0, 0.0); 4]);
+        let mut r = record();
+        r.add(0.0, &now(&settled, &settled, &u, &v, false));
+        assert_eq!(r.points[0].moving_volume_m3, 4.0);
+        assert!(r.failure.is_none());
+        r.add(600.0, &now(&settled, &settled, &u, &v, false));
+        let f = r
+            .failure
+            .expect("the whole body still moving after an interval");
+        assert_eq!((f.interval_start_s, f.time_s), (0.0, 600.0));
     }
 
     #[test]
