@@ -8,9 +8,10 @@
 //! filters or rounds a comparison towards the paper.
 
 use crate::comparison::Comparison;
-use crate::summary::Summary;
+use crate::summary::{EarthPressure, ModelPressure, Summary};
 use crate::tables;
 use scenario::body::MOVING_LOOSE_FRACTION;
+use scenario::schema::ModelVariant;
 use scenario::MOVING_SPEED_M_PER_S;
 
 /// A file the report links to, by a path relative to `report.md`.
@@ -163,6 +164,10 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
         ));
     }
 
+    if let Some(text) = ranking_text(&summary.earth_pressure) {
+        md.push_str(&format!("\n{text}\n"));
+    }
+
     md.push_str("\n## Water balance\n\n");
     md.push_str(
         "m³; closure = |rain − storage change − runoff − boundary out| / max(rain, storage \
@@ -213,8 +218,9 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
     } else {
         md.push_str(
             "MCAP files open in Foxglove (topic `/particles`, `foxglove.PointCloud`, coloured by \
-             θ); `.pvd` series open in ParaView (point arrays radius, theta, friction, \
-             seepage_force, velocity).\n\n",
+             θ, and the bed and wall on `/scene`); `.pvd` series open in ParaView (point arrays \
+             radius, theta, friction, seepage_force, velocity, pressure_head, suction_stress, \
+             displacement; the bed and wall in a `.vtp` beside the series).\n\n",
         );
     }
     for r in &artifacts.recordings {
@@ -228,6 +234,52 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
         }
     }
     md
+}
+
+/// The models ranked by how close their wall rise (as a fraction of the start) comes to
+/// the field's, |error| smallest first, this run's beside the paper's; `None` when fewer
+/// than two of this run's models have an error.
+pub fn ranking_text(ep: &EarthPressure) -> Option<String> {
+    let ranked = |error: &dyn Fn(&ModelPressure) -> Option<f64>| {
+        let mut r: Vec<(ModelVariant, f64)> = ep
+            .models
+            .iter()
+            .filter_map(|m| Some((m.name, error(m)?)))
+            .collect();
+        r.sort_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+        r
+    };
+    let ours = ranked(&|m| m.rise_relative_error_pct);
+    if ours.len() < 2 {
+        return None;
+    }
+    let paper = ranked(&|m| m.paper.and_then(|p| p.rise_relative_error_pct));
+    let words = |r: &[(ModelVariant, f64)]| {
+        r.iter()
+            .map(|(m, e)| format!("{m} ({e:+.1} %)"))
+            .collect::<Vec<_>>()
+            .join(" < ")
+    };
+    let order = |r: &[(ModelVariant, f64)]| r.iter().map(|x| x.0).collect::<Vec<_>>();
+    let mut text = format!(
+        "Ranking by the error on the rise (closest to the field's first): this run {}",
+        words(&ours)
+    );
+    if paper.len() >= 2 {
+        let same = order(&ours) == order(&paper);
+        text.push_str(&format!(
+            "; the paper {}. {}",
+            words(&paper),
+            if same {
+                "The same order."
+            } else {
+                "A different order: the errors above say by how much."
+            }
+        ));
+    } else {
+        text.push('.');
+    }
+    Some(text)
 }
 
 /// `## Factor of safety`: one row per assessed state of every run that computed it.

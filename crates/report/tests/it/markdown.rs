@@ -53,6 +53,27 @@ fn write_validation_writes_every_file_and_links_recordings() {
         .expect("the absolute wall values are given");
     assert!(abs.starts_with("proposed "), "{abs}");
     assert!(abs.contains("; seepage_force "), "{abs}");
+    // The models ranked by |error on the rise|, this run's and the paper's.
+    let ranking = md
+        .split("Ranking by the error on the rise (closest to the field's first): this run ")
+        .nth(1)
+        .expect("the ranking is given");
+    let ranking = ranking.lines().next().unwrap();
+    let mut ours: Vec<(String, f64)> = s
+        .earth_pressure
+        .models
+        .iter()
+        .filter_map(|m| Some((m.name.to_string(), m.rise_relative_error_pct?)))
+        .collect();
+    assert!(ours.len() >= 2, "{:?}", s.earth_pressure.models);
+    ours.sort_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
+    let (ours_text, paper_text) = ranking.split_once("; the paper ").expect(ranking);
+    let expected: Vec<String> = ours
+        .iter()
+        .map(|(m, e)| format!("{m} ({e:+.1} %)"))
+        .collect();
+    assert_eq!(ours_text, expected.join(" < "), "{ranking}");
+    assert!(paper_text.starts_with("proposed ("), "{ranking}");
     assert!(md.contains("## Water balance"));
     assert!(md.contains("## Timings per stage"));
     assert!(md.contains("](water_content.svg)"));
