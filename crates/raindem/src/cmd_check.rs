@@ -261,19 +261,27 @@ fn print_cost(built: &scenario::world_build::Built) {
             None => String::new(),
         }
     );
+    let of_which = if cost.fs_step_budget > 0 {
+        format!(
+            ", {} of them in the factor-of-safety searches",
+            cost.fs_step_budget
+        )
+    } else {
+        String::new()
+    };
     match per_step_s {
         Some(dt) => println!(
-            "  at most {} DEM steps (every step budget used): at most {} (a step of the fill \
-             takes {:.3} ms here, {TIMED_STEPS} measured; one of the settled body up to {}× \
-             that); a run that comes to rest early takes less",
+            "  at most {} DEM steps (every step budget used{of_which}): at most {} (a step of \
+             the fill takes {:.3} ms here, {TIMED_STEPS} measured; one of the settled body up \
+             to {}× that); a run that comes to rest early takes less",
             cost.step_budget,
             human_duration(dt * scenario::cost::SETTLED_STEP_FACTOR * cost.step_budget as f64),
             dt * 1e3,
             scenario::cost::SETTLED_STEP_FACTOR
         ),
         None => println!(
-            "  at most {} DEM steps (every step budget used); the fill's first steps were \
-             unstable, so no time is estimated",
+            "  at most {} DEM steps (every step budget used{of_which}); the fill's first steps \
+             were unstable, so no time is estimated",
             cost.step_budget
         ),
     }

@@ -11,7 +11,11 @@
 //!   available (`MemAvailable` of `/proc/meminfo`), which no field can raise.
 //! - **Steps**: the step budget, an upper bound on the DEM steps of a run: 3/2 of
 //!   `numerics.max_settle_steps` (each later stage of the settle gets at least a quarter
-//!   of the budget) plus `max_relax_steps` for each coupling interval. Refused above
+//!   of the budget) plus `max_relax_steps` for each coupling interval, plus the
+//!   factor-of-safety searches the `stability` block asks for: one per assessed state
+//!   (none, the start and the end, or every recorded state), each at most its bracket's
+//!   trials (dem-core's `max_trials_near`: the two ends, the halvings and one more for a
+//!   search started near the last FS) of `max_steps_per_trial` each. Refused above
 //!   `numerics.max_total_steps` (default [`DEFAULT_MAX_TOTAL_STEPS`]). A run that comes
 //!   to rest early takes fewer steps; the budget bounds its time, as the cost per step
 //!   measured on the built world (`raindem check`) times [`SETTLED_STEP_FACTOR`] turns
@@ -19,6 +23,7 @@
 
 use crate::error::ScenarioError;
 use crate::load::LoadedScenario;
+use crate::schema::FsSchedule;
 use terrain_import::sphere_fill::{plan_fill, FillParams, FillPlan};
 use terrain_import::TerrainSource;
 
@@ -55,8 +60,11 @@ pub struct Cost {
     pub memory_bytes: u64,
     /// Coupling intervals.
     pub intervals: u64,
-    /// Upper bound on the DEM steps of the run (settle and every relaxation).
+    /// Upper bound on the DEM steps of the run (settle, every relaxation and every
+    /// factor-of-safety search).
     pub step_budget: u64,
+    /// The part of [`Cost::step_budget`] in the factor-of-safety searches.
+    pub fs_step_budget: u64,
 }
 
 impl Cost {
@@ -82,8 +90,9 @@ pub fn fill_params(l: &LoadedScenario) -> FillParams {
     }
 }
 
-/// The step budget of a scenario: 3/2 of the settle's (its later stages) plus one
-/// relaxation budget per coupling interval, saturating.
+/// The step budget of a scenario: 3/2 of the settle's (its later stages), one
+/// relaxation budget per coupling interval and [`fs_step_budget`], saturating; with
+/// the coupling intervals.
 pub fn step_budget(l: &LoadedScenario) -> (u64, u64) {
     let s = &l.scenario;
     let nu = &s.numerics;
@@ -93,8 +102,25 @@ pub fn step_budget(l: &LoadedScenario) -> (u64, u64) {
     let settle = nu.max_settle_steps.saturating_add(nu.max_settle_steps / 2);
     (
         intervals,
-        settle.saturating_add(intervals.saturating_mul(nu.max_relax_steps)),
+        settle
+            .saturating_add(intervals.saturating_mul(nu.max_relax_steps))
+            .saturating_add(fs_step_budget(l, intervals)),
     )
+}
+
+/// The most DEM steps the factor-of-safety searches of a run with `intervals` coupling
+/// intervals can take: searches × trials per search × steps per trial, saturating.
+pub fn fs_step_budget(l: &LoadedScenario, intervals: u64) -> u64 {
+    let st = &l.scenario.stability;
+    let searches = match st.factor_of_safety {
+        FsSchedule::Never => 0,
+        FsSchedule::StartAndEnd => 2,
+        FsSchedule::EveryInterval => intervals.saturating_add(1),
+    };
+    let settings = crate::stability::settings(st, l.scenario.numerics.equilibrium_ratio);
+    searches
+        .saturating_mul(settings.max_trials_near() as u64)
+        .saturating_mul(settings.max_steps_per_trial)
 }
 
 /// The cost of a scenario on the slope `source`, without building anything. Refuses
@@ -115,6 +141,7 @@ pub fn plan(l: &LoadedScenario, source: &dyn TerrainSource) -> Result<Cost, Scen
         memory_bytes: BASE_BYTES.saturating_add(particle_bytes(fill.sphere_count as u64)),
         intervals,
         step_budget,
+        fs_step_budget: fs_step_budget(l, intervals),
     })
 }
 
@@ -170,9 +197,15 @@ pub fn enforce(
             nu.max_total_steps,
             format!(
                 "the step budgets allow {} DEM steps (3/2 × numerics.max_settle_steps = {} + \
-                 {} intervals × numerics.max_relax_steps = {}); lower the budgets, lengthen \
-                 numerics.coupling_interval_s, or raise numerics.max_total_steps if you mean it",
-                cost.step_budget, nu.max_settle_steps, cost.intervals, nu.max_relax_steps
+                 {} intervals × numerics.max_relax_steps = {} + {} in the factor-of-safety \
+                 searches of stability.factor_of_safety); lower the budgets, lengthen \
+                 numerics.coupling_interval_s, assess fewer states, or raise \
+                 numerics.max_total_steps if you mean it",
+                cost.step_budget,
+                nu.max_settle_steps,
+                cost.intervals,
+                nu.max_relax_steps,
+                cost.fs_step_budget
             ),
         ));
     }

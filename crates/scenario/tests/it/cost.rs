@@ -40,6 +40,22 @@ fn the_cost_bounds_the_fill_and_sums_the_step_budgets() {
     );
     assert_eq!(built.fill.placed as u64, c.particles());
     assert!((c.fill.body_volume_m3 - built.fill.body_volume_m3).abs() < 1e-12);
+    assert_eq!(c.fs_step_budget, 0, "no factor of safety asked for");
+    // The factor of safety at every recorded state (the start and six intervals): each
+    // search tries at most f_min, the narrow bracket's two ends and the 8 halvings that
+    // bring [1, 4] down to 0.02 (3/2⁸ = 0.0117), 20 000 steps a trial.
+    let every = tiny_with(
+        "    outputs:",
+        "    stability: (factor_of_safety: EveryInterval),\n    outputs:",
+    );
+    let l = parse_str(&every, "tiny.ron", &fixture("tiny")).unwrap();
+    let c = cost::plan(&l, &*terrain_source(&l).unwrap()).unwrap();
+    assert_eq!(c.fs_step_budget, 7 * 11 * 20_000);
+    assert_eq!(c.step_budget, 60_000 + 6 * 8_000 + 7 * 11 * 20_000);
+    let ends = every.replace("EveryInterval", "StartAndEnd");
+    let l = parse_str(&ends, "tiny.ron", &fixture("tiny")).unwrap();
+    let c = cost::plan(&l, &*terrain_source(&l).unwrap()).unwrap();
+    assert_eq!(c.fs_step_budget, 2 * 11 * 20_000);
 }
 
 #[test]
