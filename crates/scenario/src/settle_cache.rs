@@ -17,6 +17,9 @@
 //! `World::restore_state`), which continues bit for bit where the settle ended: a run
 //! from the cache gives the same numbers as a run that settled.
 //!
+//! A folder keeps the [`KEPT_STATES`] most recently written states; writing a new one
+//! removes the older ones.
+//!
 //! Reading never fails a run: a missing file, another key, or a damaged or truncated
 //! file is a [`CacheLoad::Miss`] that says why, and the run settles afresh. Writing
 //! goes through a temporary file renamed into place, so a killed run leaves no half
@@ -182,7 +185,39 @@ pub fn save(cache: &SettleCache, l: &LoadedScenario, path: &Path) -> Result<(), 
     }
     let tmp = path.with_extension("settle.tmp");
     std::fs::write(&tmp, &b).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    std::fs::rename(&tmp, path).map_err(io)?;
+    if let Some(dir) = path.parent() {
+        prune(dir, KEPT_STATES);
+    }
+    Ok(())
+}
+
+/// How many settled states a cache folder keeps: each change to what the settle
+/// depends on writes a new file (2.3 MB on the quick Nanping scene), and a user trying
+/// variants would otherwise fill the folder without end.
+pub const KEPT_STATES: usize = 8;
+
+/// Removes all but the `keep` most recently written `.settle` files of `dir`. Best
+/// effort: a file that cannot be read or removed stays, and nothing fails the run.
+pub fn prune(dir: &Path, keep: usize) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut states: Vec<(std::time::SystemTime, PathBuf)> = entries
+        .filter_map(|e| {
+            let e = e.ok()?;
+            let path = e.path();
+            if path.extension()? != "settle" {
+                return None;
+            }
+            Some((e.metadata().ok()?.modified().ok()?, path))
+        })
+        .collect();
+    // Newest first; the name breaks ties, so the choice does not depend on the listing.
+    states.sort_by(|a, b| b.0.cmp(&a.0).then_with(|| a.1.cmp(&b.1)));
+    for (_, path) in states.into_iter().skip(keep) {
+        let _ = std::fs::remove_file(path);
+    }
 }
 
 /// Reads the cache of scenario `l` at `path`. Errors of the scenario itself (its
@@ -322,4 +357,36 @@ fn parse(bytes: &[u8], key: &str) -> Result<Parsed, String> {
         settle,
         world,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::prune;
+    use std::time::{Duration, SystemTime};
+
+    #[test]
+    fn a_folder_keeps_only_its_most_recent_states_and_whatever_else_it_holds() {
+        let dir = std::env::temp_dir().join(format!("raindem-prune-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let t0 = SystemTime::UNIX_EPOCH + Duration::from_secs(1_700_000_000);
+        // Written in the order 0..10, an hour apart, listed in another order.
+        for k in [3, 7, 0, 9, 1, 5, 8, 2, 6, 4] {
+            let path = dir.join(format!("{k:02}.settle"));
+            std::fs::write(&path, b"x").unwrap();
+            let f = std::fs::File::options().write(true).open(&path).unwrap();
+            f.set_modified(t0 + Duration::from_secs(3600 * k)).unwrap();
+        }
+        std::fs::write(dir.join("notes.txt"), b"mine").unwrap();
+        prune(&dir, 8);
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        let mut expected: Vec<String> = (2..10).map(|k| format!("{k:02}.settle")).collect();
+        expected.push("notes.txt".into());
+        assert_eq!(left, expected);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
