@@ -630,9 +630,11 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             hydro_s: 0.0,
             mech_s: 0.0,
             balance,
+            catchment_from_m: settled_m.clone(),
             settled_m,
             scene_m,
             lost: vec![false; radii.len()],
+            catchment_picked_s: Vec::new(),
         };
         let bed = &rain.run.built.terrain.bed;
         sink.scene(&[SceneMesh {
@@ -947,6 +949,10 @@ struct Rain<'a, L> {
     scene_m: (DVec3, DVec3),
     /// Whether each particle has left the scene (and is held where it left it).
     lost: Vec<bool>,
+    /// Where the particles were when the rain's surface was last picked, m.
+    catchment_from_m: Vec<DVec3>,
+    /// The times the rain's surface was picked again as the body moved, s.
+    catchment_picked_s: Vec<f64>,
 }
 
 /// The box of the scene, m: the bed's plan extent widened by one largest radius, from
@@ -1047,6 +1053,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
                 .set_network(&net)
                 .map_err(|e| hydro_error(f, "network", e))?;
         }
+        self.follow_the_surface()?;
         self.run.stopped |= progress(&Progress {
             time_s: self.t,
             duration_s: s.duration_s,
@@ -1086,6 +1093,43 @@ impl<L: FrictionLaw> Rain<'_, L> {
         self.hydro_s += th.elapsed().as_secs_f64();
         self.t += interval.length_s;
         Ok(true)
+    }
+
+    /// Picks the rain's surface again once a particle has moved further than the
+    /// failure criterion's displacement since it was last picked: the rain then falls
+    /// on the body as it lies, the grains it reaches open to the air or closed as they
+    /// are now, and the suction's traction follows the new free surface. A body that
+    /// stands keeps the surface of its settled state.
+    fn follow_the_surface(&mut self) -> Result<(), ScenarioError> {
+        let d2 = self.rec.movement.displacement_threshold_m.powi(2);
+        let positions = self.run.built.world.particles().positions();
+        let moved = positions
+            .iter()
+            .zip(&self.catchment_from_m)
+            .any(|(x, x0)| (*x - *x0).length_squared() > d2);
+        if !moved {
+            return Ok(());
+        }
+        self.catchment_from_m = positions.to_vec();
+        let f = self.run.file();
+        let mut c = self.run.catchment()?;
+        // A grain that left the scene takes no part in it, the rain included.
+        let lost = &self.lost;
+        let keep: Vec<bool> = c.surface.iter().map(|s| !lost[s.0]).collect();
+        let mut k = keep.iter();
+        c.surface.retain(|_| *k.next().unwrap_or(&true));
+        let mut k = keep.iter();
+        c.exposed.retain(|_| *k.next().unwrap_or(&true));
+        self.hydro
+            .set_rain(&c.surface, self.rain.clone())
+            .map_err(|e| hydro_error(f, "rainfall", e))?;
+        self.hydro
+            .close_rain_nodes(&c.interior())
+            .map_err(|e| hydro_error(f, "rainfall", e))?;
+        let free = self.run.free_surface_of(&c);
+        self.model.set_free_surface(free);
+        self.catchment_picked_s.push(self.t);
+        Ok(())
     }
 
     /// Holds every particle that has left the scene box where it is, at rest, and
@@ -1229,6 +1273,20 @@ impl<L: FrictionLaw> Rain<'_, L> {
             && !self.run.stopped
         {
             self.assess()?;
+        }
+        if let (Some(first), Some(last)) = (
+            self.catchment_picked_s.first(),
+            self.catchment_picked_s.last(),
+        ) {
+            self.rec.assumptions.push(format!(
+                "the body moved, and the rain's surface (and the free surface the suction \
+                 loads) was picked again on the body as it lay {} times, from t = {:.2} h to \
+                 {:.2} h: whenever a particle had moved more than {:.3} m since the last pick",
+                self.catchment_picked_s.len(),
+                first / 3600.0,
+                last / 3600.0,
+                self.rec.movement.displacement_threshold_m
+            ));
         }
         let run = &self.run;
         let mut rec = self.rec;

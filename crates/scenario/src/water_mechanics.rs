@@ -307,6 +307,11 @@ pub trait WaterMechanics<L: FrictionLaw> {
         Ok(())
     }
 
+    /// The body moved: from now the suction's traction acts on the free surface
+    /// `surface` ([`free_surface_m2`] of the rain's new catchment). Default: nothing, for
+    /// a model without a traction.
+    fn set_free_surface(&mut self, _surface: Vec<SurfaceParticle>) {}
+
     /// The run's water balance. Default: the hydro's, as of the last recorded state.
     fn mass_balance(
         &self,
@@ -555,6 +560,10 @@ impl<L: FrictionLaw, M: WaterMechanics<L>> WaterMechanics<L> for WithSuctionStre
 
     fn transfers_water(&self) -> bool {
         self.inner.transfers_water()
+    }
+
+    fn set_free_surface(&mut self, surface: Vec<SurfaceParticle>) {
+        self.surface = surface;
     }
 
     fn advance_water(

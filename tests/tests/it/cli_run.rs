@@ -439,6 +439,7 @@ fn what_slides_off_the_bed_is_held_where_it_left_the_scene_not_left_to_fall_for_
     // nothing of the slide.
     let dir = fixture_copy("run-slide-off", "slide-off");
     let file = dir.join("slide.ron");
+    edit(&file, "vtk: false", "vtk: true");
     let (out, _) = assert_code(&raindem([Path::new("run"), &file]), 3);
     let rec: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("slide-out/summary.json")).unwrap())
@@ -480,6 +481,56 @@ fn what_slides_off_the_bed_is_held_where_it_left_the_scene_not_left_to_fall_for_
         assert_eq!(max_at(last_lost), max_at(end), "{}", rec["movement"]);
     }
     assert!(max_at(end) < 15.0, "{}", rec["movement"]);
+    // The rain follows the body as it moves, and stops falling on what left the scene:
+    // a held grain out of touch with every other keeps the water it had when it left
+    // (each VTK frame is a recorded state, 900 s apart).
+    let assumptions = rec["assumptions"].to_string();
+    assert!(
+        assumptions.contains(
+            "the rain's surface (and the free surface the suction loads) was picked again"
+        ),
+        "{assumptions}"
+    );
+    let theta_at = |frame: usize| -> Vec<f64> {
+        let vtp = std::fs::read_to_string(dir.join(format!("slide-out/vtk/slide_{frame:05}.vtp")))
+            .unwrap();
+        let (_, after) = vtp.split_once("Name=\"theta\"").unwrap();
+        let (_, values) = after.split_once('>').unwrap();
+        let (values, _) = values.split_once('<').unwrap();
+        values
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let frames: Vec<Vec<f64>> = (0..points.len()).map(theta_at).collect();
+    let at = |p: &serde_json::Value| -> Vec<f64> {
+        p["position_m"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let mut checked = 0;
+    for p in lost {
+        let x = at(p);
+        let alone = lost.iter().filter(|q| *q != p).all(|q| {
+            let y = at(q);
+            (0..3).map(|k| (x[k] - y[k]).powi(2)).sum::<f64>().sqrt() > 2.0 * r
+        });
+        if !alone {
+            continue;
+        }
+        let (i, k) = (
+            p["index"].as_u64().unwrap() as usize,
+            (p["time_s"].as_f64().unwrap() / 900.0).round() as usize,
+        );
+        for later in &frames[k..] {
+            assert_eq!(later[i], frames[k][i], "grain {i}, held from frame {k}");
+        }
+        checked += 1;
+    }
+    assert!(checked > 0, "no held grain out of touch: {lost:?}");
     assert!(
         out.contains(&format!(
             "left the scene (over a wall or off the bed's edge): {} particle",
