@@ -224,6 +224,8 @@ pub(crate) struct Scratch {
     pub sum: Vec<NodeSum>,
     pub link_q: Vec<f64>,
     pub rain_q: Vec<f64>,
+    /// Rain on closed nodes whose gaps are full, passed on as runoff, m³/s.
+    pub rain_shed_q: f64,
     pub theta_new: Vec<f64>,
 }
 
@@ -269,6 +271,11 @@ pub struct HydroModel {
     /// Per rain node: whether it is open to the air (the default) or an interior node
     /// the rain reaches through a gap ([`HydroModel::close_rain_nodes`]).
     pub(crate) rain_open: Vec<bool>,
+    /// Per rain node: the depth of the gap the rain reaches a closed node through, m
+    /// (infinite unless [`HydroModel::close_rain_nodes_below`] gave one). The rain of a
+    /// closed node whose pressure head (at the start of the step) has reached that
+    /// depth runs off: the gap above it is full of water up to the surface.
+    pub(crate) rain_gap_m: Vec<f64>,
     /// The most water each node holds per volume: θs at a node open to the air (a rain
     /// node: its pressure is that of the atmosphere, so water beyond θs runs off, as
     /// ponding or from a seepage face) and at a node of a soil without specific storage;
@@ -399,6 +406,7 @@ impl HydroModel {
             links: Vec::new(),
             rain_node: Vec::new(),
             rain_open: Vec::new(),
+            rain_gap_m: Vec::new(),
             theta_cap: Vec::new(),
             rain_area_m2: Vec::new(),
             hyetograph: Hyetograph::dry(),
@@ -517,6 +525,7 @@ impl HydroModel {
         }
         self.rain_node = surface.iter().map(|s| s.0 as u32).collect();
         self.rain_open = vec![true; surface.len()];
+        self.rain_gap_m = vec![f64::INFINITY; surface.len()];
         self.rain_area_m2 = surface.iter().map(|s| s.1).collect();
         self.hyetograph = hyetograph;
         self.refresh_derived();
@@ -530,12 +539,33 @@ impl HydroModel {
     /// nodes cap θ at θs and shed the excess as runoff. An index that is not a rain node
     /// is refused.
     pub fn close_rain_nodes(&mut self, nodes: &[usize]) -> Result<(), HydroError> {
+        let deep: Vec<(usize, f64)> = nodes.iter().map(|&i| (i, f64::INFINITY)).collect();
+        self.close_rain_nodes_below(&deep)
+    }
+
+    /// [`HydroModel::close_rain_nodes`], each node with the depth of its gap below the
+    /// surface (m, > 0; infinite for a gap that never fills). The gap is part of the
+    /// pore space: the rain goes on into the node while the water stands below the
+    /// surface there, that is while the node's pressure head is below the depth; beyond
+    /// it the gap is full and the node's rain runs off, so rain alone never pushes a
+    /// closed node's head past the column of water the gap can hold. A depth that is not
+    /// positive is refused.
+    pub fn close_rain_nodes_below(&mut self, nodes: &[(usize, f64)]) -> Result<(), HydroError> {
+        for &(i, d) in nodes {
+            if d.is_nan() || d <= 0.0 {
+                return Err(HydroError::InvalidParameter {
+                    field: "closed rain node depth_m",
+                    value: d,
+                    reason: format!("node {i}: the gap's depth must be > 0"),
+                });
+            }
+        }
         let mut is_rain = vec![false; self.theta.len()];
         for &r in &self.rain_node {
             is_rain[r as usize] = true;
         }
-        let mut closed = vec![false; self.theta.len()];
-        for &i in nodes {
+        let mut gap = vec![None; self.theta.len()];
+        for &(i, d) in nodes {
             if !is_rain.get(i).copied().unwrap_or(false) {
                 return Err(HydroError::InvalidParameter {
                     field: "closed rain node",
@@ -543,10 +573,18 @@ impl HydroModel {
                     reason: "not a rain node: set the rain on it first".into(),
                 });
             }
-            closed[i] = true;
+            gap[i] = Some(d);
         }
-        for (open, &r) in self.rain_open.iter_mut().zip(&self.rain_node) {
-            *open &= !closed[r as usize];
+        for ((open, depth), &r) in self
+            .rain_open
+            .iter_mut()
+            .zip(&mut self.rain_gap_m)
+            .zip(&self.rain_node)
+        {
+            if let Some(d) = gap[r as usize] {
+                *open = false;
+                *depth = d;
+            }
         }
         self.refresh_derived();
         Ok(())
@@ -856,9 +894,20 @@ impl HydroModel {
         let intensity = self.hyetograph.intensity_at(self.time_s);
         let mut rain_s = f64::INFINITY;
         let fill = self.config.explicit.rain_fill_fraction;
+        sc.rain_shed_q = 0.0;
         for (r, (&i, &a)) in self.rain_node.iter().zip(&self.rain_area_m2).enumerate() {
             let i = i as usize;
-            let q = intensity * a;
+            let mut q = intensity * a;
+            // A closed node whose gap is full to the surface (its head at the step's
+            // start at the gap's depth) passes its rain on as runoff.
+            if !self.rain_open[r]
+                && self.rain_gap_m[r].is_finite()
+                && geo.soils[geo.soil_of_node[i] as usize].head_m(self.theta[i])
+                    >= self.rain_gap_m[r]
+            {
+                sc.rain_shed_q += q;
+                q = 0.0;
+            }
             sc.rain_q[r] = q;
             sc.sum[i].net += q;
             if q > 0.0 {
@@ -925,8 +974,10 @@ impl HydroModel {
         for &q in &sc.rain_q {
             self.balance.rain_in_m3 += dt_s * q;
         }
+        // Rain on closed nodes whose gaps are full: it fell, and it ran off.
+        self.balance.rain_in_m3 += dt_s * sc.rain_shed_q;
         // Overflow above θs where the node cannot hold positive pressure.
-        let mut runoff = 0.0;
+        let mut runoff = dt_s * sc.rain_shed_q;
         for i in 0..sc.theta_new.len() {
             if sc.theta_new[i] > self.theta_cap[i] {
                 let excess = geo.volume_m3[i] * (sc.theta_new[i] - geo.theta_s[i]);

@@ -349,6 +349,46 @@ impl Catchment {
             .collect()
     }
 
+    /// The rained particles that are not the free surface, each with the depth of its
+    /// gap below the surface, m: from its centre up to the top of the highest rained
+    /// particle within `reach_m` of it in plan (itself included, so at least its
+    /// radius). `positions_m` and `radii_m` are the world's.
+    fn interior_depths(
+        &self,
+        positions_m: &[DVec3],
+        radii_m: &[f64],
+        reach_m: f64,
+    ) -> Vec<(usize, f64)> {
+        let cell = |x: DVec3| {
+            (
+                (x.x / reach_m).floor() as i64,
+                (x.y / reach_m).floor() as i64,
+            )
+        };
+        let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+        for &(j, _) in &self.surface {
+            grid.entry(cell(positions_m[j])).or_default().push(j);
+        }
+        self.interior()
+            .into_iter()
+            .map(|i| {
+                let (x, (cx, cy)) = (positions_m[i], cell(positions_m[i]));
+                let mut top = x.z + radii_m[i];
+                for gx in cx - 1..=cx + 1 {
+                    for gy in cy - 1..=cy + 1 {
+                        for &j in grid.get(&(gx, gy)).map_or(&[][..], |v| &v[..]) {
+                            let y = positions_m[j];
+                            if (y.x - x.x).hypot(y.y - x.y) <= reach_m {
+                                top = top.max(y.z + radii_m[j]);
+                            }
+                        }
+                    }
+                }
+                (i, top - x.z)
+            })
+            .collect()
+    }
+
     /// The free-surface particles with their plan areas, in the order of `surface`.
     fn exposed_with_areas(&self) -> Vec<(usize, f64)> {
         self.surface
@@ -594,7 +634,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             .set_rain(&catchment.surface, rain.clone())
             .map_err(|e| hydro_error(f, "rainfall", e))?;
         hydro
-            .close_rain_nodes(&catchment.interior())
+            .close_rain_nodes_below(&self.gap_depths(&catchment))
             .map_err(|e| hydro_error(f, "rainfall", e))?;
         let free = self.free_surface_of(&catchment);
         let model = model_of::<L>(s, &self.soil, &free, rain_end_s(s, &rain));
@@ -718,7 +758,8 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                  misses and leaves as surface water, not counted as rain on the body; of the {} \
                  particles rained on, {} are the free surface (open to the air, loaded by the \
                  suction on it) and {} lie inside the body, reached through gaps between surface \
-                 grains (they take their rain but are not open to the air)",
+                 grains (they take their rain, until the water stands to the surface above \
+                 them, but are not open to the air)",
                 c.cell_m,
                 c.bare_area_m2() + c.missed_area_m2,
                 rained.len(),
@@ -758,6 +799,18 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
 
     /// The free surface of a catchment: its exposed particles' free-surface vectors on
     /// the ground mesh over their catchment areas (`water_mechanics::free_surface_m2`).
+    /// The closed rain nodes of `c` with the depths of their gaps, m: up to the top of
+    /// the rained particles within two largest radii in plan (the reach that picks the
+    /// free surface).
+    fn gap_depths(&self, c: &Catchment) -> Vec<(usize, f64)> {
+        let p = self.built.world.particles();
+        c.interior_depths(
+            p.positions(),
+            p.radii(),
+            2.0 * self.l.scenario.particles.radius_max_m,
+        )
+    }
+
     fn free_surface_of(&self, c: &Catchment) -> Vec<SurfaceParticle> {
         let p = self.built.world.particles();
         free_surface_m2(
@@ -1124,7 +1177,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
             .set_rain(&c.surface, self.rain.clone())
             .map_err(|e| hydro_error(f, "rainfall", e))?;
         self.hydro
-            .close_rain_nodes(&c.interior())
+            .close_rain_nodes_below(&self.run.gap_depths(&c))
             .map_err(|e| hydro_error(f, "rainfall", e))?;
         let free = self.run.free_surface_of(&c);
         self.model.set_free_surface(free);

@@ -214,6 +214,54 @@ fn a_rain_node_inside_the_body_lets_the_water_table_rise_past_it_when_closed() {
 }
 
 #[test]
+fn the_rain_of_a_closed_node_runs_off_once_its_gap_is_full_to_the_surface() {
+    // A column over an impermeable base, open at its top, whose rain all reaches a node
+    // 0.125 m above the base through a gap 0.3 m deep. The gap is pore space: the rain
+    // goes into the node while the water stands below the surface there, and the table
+    // rises. Once the node's head reaches the gap's depth the gap is full, and its rain
+    // runs off: rain alone cannot push the head past the 0.3 m of water the gap holds
+    // (by the step's lag, at most one step's rise past it). The column starts dry
+    // (θ = 0.15, near θr = 0.102), so the table is the rain's. With a gap that never
+    // fills, the same rain is all stored: 0.33 m of it over 0.218 of fillable porosity
+    // raises the table about 1.5 m.
+    let (n, dz) = (40, 0.05);
+    let net = OwnedNetwork::column(n, dz, 1.0);
+    let soil = pressure_soil();
+    let q = 0.25 * soil.ks_m_per_s();
+    let node = 2; // centre at 0.125 m
+    let run = |gap_m: f64| {
+        let mut m = HydroModel::new(&net, soil, &vec![0.15; n], HydroConfig::default()).unwrap();
+        m.set_rain(
+            &[(n - 1, 0.0), (node, 1.0)],
+            Hyetograph::constant(q).unwrap(),
+        )
+        .unwrap();
+        m.close_rain_nodes_below(&[(node, gap_m)]).unwrap();
+        let z = m.height_m().to_vec();
+        for _ in 0..24 {
+            m.advance(600.0, Scheme::Implicit).unwrap();
+        }
+        let head = m.head_m();
+        (water_table_m(&z, &head), head[node], m.mass_balance())
+    };
+    let (table, head, mb) = run(0.3);
+    println!("gap 0.3 m: table {table:?} m, head at the node {head} m; {mb}");
+    assert!(head >= 0.3 - 1e-9 && head < 0.3 + dz, "{head}");
+    let table = table.expect("a table");
+    assert!(table < 0.125 + 0.3 + dz, "{table}");
+    assert!(mb.runoff_m3 > 0.0, "{mb}");
+    assert!(mb.relative_residual().abs() < 1e-12, "{mb}");
+    let (deep, _, deep_mb) = run(f64::INFINITY);
+    assert!(deep.expect("a table") > 1.0, "{deep:?}");
+    assert_eq!(deep_mb.runoff_m3, 0.0, "{deep_mb}");
+    let mut m = HydroModel::new(&net, soil, &vec![0.15; n], HydroConfig::default()).unwrap();
+    m.set_rain(&[(node, 1.0)], Hyetograph::constant(q).unwrap())
+        .unwrap();
+    let e = m.close_rain_nodes_below(&[(node, 0.0)]).unwrap_err();
+    assert!(e.to_string().contains("closed rain node depth_m"), "{e}");
+}
+
+#[test]
 fn closed_rain_nodes_cut_off_from_every_open_one_shed_their_rain_instead_of_pressurising() {
     // A column open at its top, and beside it two grains in contact and one grain with
     // no contact at all, every one of the three marked interior (closed): grains that
