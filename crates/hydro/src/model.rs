@@ -30,7 +30,9 @@
 //!   below beyond θs leaves as runoff (a seepage face, exfiltration), as rain beyond what
 //!   the soil takes does (ponding runs off). A closed rain node (rain through a gap)
 //!   holds pressure only while its connected part of the network reaches an open one;
-//!   in a part that does not, the rain nodes are open too.
+//!   in a part that does not, the rain nodes are open too. A closed node given the
+//!   depth of its gap takes its rain only while its head (at the step's start) is below
+//!   that depth: beyond it the gap is full to the surface and the rain runs off.
 //!
 //! Determinism: every per-node and per-edge value is computed independently and every sum
 //! runs in a fixed order (adjacency lists sorted by edge index; sequential loops for the
