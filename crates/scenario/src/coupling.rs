@@ -339,6 +339,18 @@ struct Catchment {
 }
 
 impl Catchment {
+    /// Removes the particles flagged in `gone` (one flag per particle of the world).
+    fn drop_particles(&mut self, gone: &[bool]) {
+        let (surface, exposed): (Vec<_>, Vec<_>) = self
+            .surface
+            .iter()
+            .zip(&self.exposed)
+            .filter(|(s, _)| !gone[s.0])
+            .map(|(&s, &e)| (s, e))
+            .unzip();
+        (self.surface, self.exposed) = (surface, exposed);
+    }
+
     /// The rained particles that are not the free surface, in the order of `surface`.
     fn interior(&self) -> Vec<usize> {
         self.surface
@@ -1167,12 +1179,7 @@ impl<L: FrictionLaw> Rain<'_, L> {
         let f = self.run.file();
         let mut c = self.run.catchment()?;
         // A grain that left the scene takes no part in it, the rain included.
-        let lost = &self.lost;
-        let keep: Vec<bool> = c.surface.iter().map(|s| !lost[s.0]).collect();
-        let mut k = keep.iter();
-        c.surface.retain(|_| *k.next().unwrap_or(&true));
-        let mut k = keep.iter();
-        c.exposed.retain(|_| *k.next().unwrap_or(&true));
+        c.drop_particles(&self.lost);
         self.hydro
             .set_rain(&c.surface, self.rain.clone())
             .map_err(|e| hydro_error(f, "rainfall", e))?;
