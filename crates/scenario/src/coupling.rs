@@ -809,8 +809,6 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         }
     }
 
-    /// The free surface of a catchment: its exposed particles' free-surface vectors on
-    /// the ground mesh over their catchment areas (`water_mechanics::free_surface_m2`).
     /// The closed rain nodes of `c` with the depths of their gaps, m: up to the top of
     /// the rained particles within two largest radii in plan (the reach that picks the
     /// free surface).
@@ -823,6 +821,8 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
         )
     }
 
+    /// The free surface of a catchment: its exposed particles' free-surface vectors on
+    /// the ground mesh over their catchment areas (`water_mechanics::free_surface_m2`).
     fn free_surface_of(&self, c: &Catchment) -> Vec<SurfaceParticle> {
         let p = self.built.world.particles();
         free_surface_m2(
