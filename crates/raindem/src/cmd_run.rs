@@ -38,7 +38,9 @@ pub const AFTER_HELP: &str = concat!(
       also sets the run beside the site's readings (comparison.*)
 
 Outputs:
-  summary.json  the run record: sensors' θ, wall pressure, equilibrium, water balance, timings
+  summary.json  the run record: sensors' θ, wall pressure, equilibrium, water balance,
+                the moved mass and the failure (movement), the water under positive
+                pressure (pore_pressure), particles that left the scene, timings
   sensors.csv   time_s,rain_depth_m,theta_<sensor>,… (θ volumetric, 0..1)
   wall.csv      time_s,pressure_pa,force_x_n,force_y_n,force_z_n (with a wall_gauge)
   water_content.svg, wall_pressure.svg   charts of the same
