@@ -55,7 +55,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 use terrain_import::rain_surface::{
-    contact_count_surface, exposed_particles, rain_catchment, ContactCountParams, RainParams,
+    contact_count_surface, exposed_particles_with_tops, rain_catchment, ContactCountParams,
+    RainParams,
 };
 
 pub use crate::water_mechanics::WATER_DENSITY_KG_PER_M3;
@@ -335,69 +336,33 @@ fn run_inner(
 struct Catchment {
     surface: Vec<(usize, f64)>,
     exposed: Vec<bool>,
+    /// The local top of each entry of `surface` (terrain-import's
+    /// `exposed_particles_with_tops`), m: where an interior grain's gap opens.
+    tops_m: Vec<f64>,
     note: String,
 }
 
 impl Catchment {
     /// Removes the particles flagged in `gone` (one flag per particle of the world).
     fn drop_particles(&mut self, gone: &[bool]) {
-        let (surface, exposed): (Vec<_>, Vec<_>) = self
-            .surface
-            .iter()
-            .zip(&self.exposed)
-            .filter(|(s, _)| !gone[s.0])
-            .map(|(&s, &e)| (s, e))
-            .unzip();
-        (self.surface, self.exposed) = (surface, exposed);
-    }
-
-    /// The rained particles that are not the free surface, in the order of `surface`.
-    fn interior(&self) -> Vec<usize> {
-        self.surface
-            .iter()
-            .zip(&self.exposed)
-            .filter(|(_, &e)| !e)
-            .map(|(s, _)| s.0)
-            .collect()
+        let kept: Vec<usize> = (0..self.surface.len())
+            .filter(|&k| !gone[self.surface[k].0])
+            .collect();
+        self.surface = kept.iter().map(|&k| self.surface[k]).collect();
+        self.exposed = kept.iter().map(|&k| self.exposed[k]).collect();
+        self.tops_m = kept.iter().map(|&k| self.tops_m[k]).collect();
     }
 
     /// The rained particles that are not the free surface, each with the depth of its
-    /// gap below the surface, m: from its centre up to the top of the highest rained
-    /// particle within `reach_m` of it in plan (itself included, so at least its
-    /// radius). `positions_m` and `radii_m` are the world's.
-    fn interior_depths(
-        &self,
-        positions_m: &[DVec3],
-        radii_m: &[f64],
-        reach_m: f64,
-    ) -> Vec<(usize, f64)> {
-        let cell = |x: DVec3| {
-            (
-                (x.x / reach_m).floor() as i64,
-                (x.y / reach_m).floor() as i64,
-            )
-        };
-        let mut grid: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
-        for &(j, _) in &self.surface {
-            grid.entry(cell(positions_m[j])).or_default().push(j);
-        }
-        self.interior()
-            .into_iter()
-            .map(|i| {
-                let (x, (cx, cy)) = (positions_m[i], cell(positions_m[i]));
-                let mut top = x.z + radii_m[i];
-                for gx in cx - 1..=cx + 1 {
-                    for gy in cy - 1..=cy + 1 {
-                        for &j in grid.get(&(gx, gy)).map_or(&[][..], |v| &v[..]) {
-                            let y = positions_m[j];
-                            if (y.x - x.x).hypot(y.y - x.y) <= reach_m {
-                                top = top.max(y.z + radii_m[j]);
-                            }
-                        }
-                    }
-                }
-                (i, top - x.z)
-            })
+    /// gap below the surface, m: from its centre (`positions_m`, the world's) up to its
+    /// local top.
+    fn interior_depths(&self, positions_m: &[DVec3]) -> Vec<(usize, f64)> {
+        self.surface
+            .iter()
+            .zip(&self.exposed)
+            .zip(&self.tops_m)
+            .filter(|((_, &e), _)| !e)
+            .map(|((s, _), &top)| (s.0, top - positions_m[s.0].z))
             .collect()
     }
 
@@ -763,8 +728,9 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             // particles (two largest radii around in plan), as the contact-count rule's
             // depth clause; the rest are grains a ray reached through a gap.
             let r_max = self.l.scenario.particles.radius_max_m;
-            let exposed = exposed_particles(settled, radii, &rained, r_max, 2.0 * r_max)
-                .map_err(terrain_error)?;
+            let (exposed, tops_m) =
+                exposed_particles_with_tops(settled, radii, &rained, r_max, 2.0 * r_max)
+                    .map_err(terrain_error)?;
             let note = format!(
                 "rain: vertical rays on {:.3} m cells; {:.1} m² of the rained plan falls on bare bed or \
                  misses and leaves as surface water, not counted as rain on the body; of the {} \
@@ -788,6 +754,7 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             Ok(Catchment {
                 surface,
                 exposed: flags,
+                tops_m,
                 note,
             })
         } else {
@@ -803,22 +770,20 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                     .to_string();
             Ok(Catchment {
                 exposed: vec![true; surface.len()],
+                tops_m: surface
+                    .iter()
+                    .map(|s| settled[s.0].z + radii[s.0])
+                    .collect(),
                 surface,
                 note,
             })
         }
     }
 
-    /// The closed rain nodes of `c` with the depths of their gaps, m: up to the top of
-    /// the rained particles within two largest radii in plan (the reach that picks the
-    /// free surface).
+    /// The closed rain nodes of `c` with the depths of their gaps, m: up to the local
+    /// top the free surface was picked by.
     fn gap_depths(&self, c: &Catchment) -> Vec<(usize, f64)> {
-        let p = self.built.world.particles();
-        c.interior_depths(
-            p.positions(),
-            p.radii(),
-            2.0 * self.l.scenario.particles.radius_max_m,
-        )
+        c.interior_depths(self.built.world.particles().positions())
     }
 
     /// The free surface of a catchment: its exposed particles' free-surface vectors on

@@ -314,6 +314,18 @@ pub fn exposed_particles(
     depth_m: f64,
     plan_radius_m: f64,
 ) -> Result<Vec<usize>, ImportError> {
+    Ok(exposed_particles_with_tops(centers, radii, rained, depth_m, plan_radius_m)?.0)
+}
+
+/// [`exposed_particles`], with the local top of each of the `rained` particles (m, in
+/// the order of `rained`): the height an interior grain's gap reaches up to.
+pub fn exposed_particles_with_tops(
+    centers: &[DVec3],
+    radii: &[f64],
+    rained: &[usize],
+    depth_m: f64,
+    plan_radius_m: f64,
+) -> Result<(Vec<usize>, Vec<f64>), ImportError> {
     check_spheres(centers, radii)?;
     for (name, v, least) in [
         ("depth_m", depth_m, 0.0),
@@ -337,21 +349,24 @@ pub fn exposed_particles(
     let c: Vec<DVec3> = rained.iter().map(|&i| centers[i]).collect();
     let zeros = vec![0.0; c.len()];
     let buckets = plan_buckets(&c, &zeros, plan_radius_m);
-    Ok((0..c.len())
-        .filter(|&k| {
+    let tops: Vec<f64> = (0..c.len())
+        .map(|k| {
             let i = rained[k];
-            let top_i = centers[i].z + radii[i];
-            let mut top = top_i;
+            let mut top = centers[i].z + radii[i];
             buckets.for_each_near([c[k].x, c[k].y], |m| {
                 let j = rained[m];
                 if (c[m].truncate() - c[k].truncate()).length() <= plan_radius_m {
                     top = top.max(centers[j].z + radii[j]);
                 }
             });
-            top_i >= top - depth_m
+            top
         })
+        .collect();
+    let exposed = (0..c.len())
+        .filter(|&k| centers[rained[k]].z + radii[rained[k]] >= tops[k] - depth_m)
         .map(|k| rained[k])
-        .collect())
+        .collect();
+    Ok((exposed, tops))
 }
 
 /// The paper's contact-count heuristic: `true` for the particles it calls surface
