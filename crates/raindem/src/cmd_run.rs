@@ -436,7 +436,6 @@ fn perched_water_text(rec: &RunRecord) -> Option<String> {
         first,
         |a, q| if q.max_head_m > a.max_head_m { q } else { a },
     );
-    let at = |a: [f64; 3]| format!("({:.1}, {:.1}, {:.1})", a[0], a[1], a[2]);
     Some(format!(
         "water under positive pressure (h > 0): from t = {:.2} h; most at {:.2} h, {} \
          particles ({:.2} m³); highest head {:.2} m at {:.2} h, at {} m",
@@ -446,8 +445,13 @@ fn perched_water_text(rec: &RunRecord) -> Option<String> {
         most.volume_m3,
         highest.max_head_m,
         highest.time_s / 3600.0,
-        at(highest.max_head_at_m)
+        point_m(highest.max_head_at_m)
     ))
+}
+
+/// A point in metres as the summaries print it: "(x, y, z)" to 0.1 m.
+fn point_m(a: [f64; 3]) -> String {
+    format!("({:.1}, {:.1}, {:.1})", a[0], a[1], a[2])
 }
 
 /// The water under positive pressure at the state where the slope failed, in words.
@@ -455,13 +459,11 @@ fn pressure_at_failure(rec: &RunRecord, time_s: f64) -> String {
     match rec.pore_pressure.iter().find(|q| q.time_s == time_s) {
         Some(q) if q.particles > 0 => format!(
             "; {} particles ({:.2} m³) were then under positive pore pressure, the head up to \
-             {:.2} m at ({:.1}, {:.1}, {:.1}) m",
+             {:.2} m at {} m",
             q.particles,
             q.volume_m3,
             q.max_head_m,
-            q.max_head_at_m[0],
-            q.max_head_at_m[1],
-            q.max_head_at_m[2]
+            point_m(q.max_head_at_m)
         ),
         _ => String::new(),
     }
@@ -471,7 +473,6 @@ fn pressure_at_failure(rec: &RunRecord, time_s: f64) -> String {
 /// saw before it.
 fn slope_failure_text(rec: &RunRecord, f: &SlopeFailure, out: &Path) -> String {
     let h = |t: f64| t / 3600.0;
-    let p = |a: [f64; 3]| format!("({:.1}, {:.1}, {:.1})", a[0], a[1], a[2]);
     let fs = rec
         .stability
         .as_ref()
@@ -511,14 +512,14 @@ fn slope_failure_text(rec: &RunRecord, f: &SlopeFailure, out: &Path) -> String {
         f.moving_volume_m3,
         f.mean_displacement_m,
         f.max_displacement_m,
-        p(f.source_centroid_m),
+        point_m(f.source_centroid_m),
         f.source_min_m[0],
         f.source_max_m[0],
         f.source_min_m[1],
         f.source_max_m[1],
         f.source_min_m[2],
         f.source_max_m[2],
-        p(f.deposit_centroid_m),
+        point_m(f.deposit_centroid_m),
         if f.came_to_rest {
             "at rest again at that time"
         } else {
