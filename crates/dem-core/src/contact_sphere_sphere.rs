@@ -15,10 +15,15 @@
 //! F_n   = k_n δ − c_n v_n                                 (linear: c_n = 2ζ√(m_eff k_n))
 //! u_s   ← |u_s| · P(u_s)/|P(u_s)| + v_t Δt                P: projection on the new tangent plane
 //! F_t   = k_t u_s + c_t v_t                               (linear: k_t = k_s, c_t = 0)
-//! if |F_t| > μ max(F_n, 0):  F_t ← F_t · μ max(F_n,0)/|F_t|,  u_s ← (F_t − c_t v_t)/k_t   (sliding)
+//! F_max = μ max(F_n, 0) + c_c π r̄²                         (c_c: contact cohesion, 0 by default)
+//! if |F_t| > F_max:  F_t ← F_t · F_max/|F_t|,  u_s ← (F_t − c_t v_t)/k_t   (sliding)
 //! Fᵢ    = −F_n n + F_t,          Fⱼ = −Fᵢ
 //! Tᵢ    = L_ic n × Fᵢ,               Tⱼ = L_jc n × Fᵢ
 //! ```
+//!
+//! **Contact cohesion** (`params.rs`, [`crate::ContactCohesion`]): c_c adds to the
+//! sliding limit of every touching unbonded pair, on the bond area of the smaller
+//! sphere, r̄ = min(rᵢ, rⱼ); it never breaks and carries no tension.
 //!
 //! **Bonds** (`params.rs`, [`crate::ContactModel::bond`], linear law only): a bonded pair acts while
 //! apart too (δ < 0 gives tension k_n δ) and is not capped by Coulomb; the bond breaks
@@ -46,6 +51,8 @@ pub(crate) struct PairStep {
     pub bond_shear_pa: f64,
     /// Bond every touching pair (bonding switched on).
     pub auto_bond: bool,
+    /// Contact cohesion c_c, Pa, already scaled by 1/F (0: none).
+    pub cohesion_pa: f64,
 }
 
 /// Force on i, moment on i and moment on j of one touching pair.
@@ -153,7 +160,8 @@ pub(crate) fn pair_force<L: ContactLaw>(
         if *bond {
             f64::INFINITY
         } else {
-            mu * fn_mag.max(0.0)
+            let r = ri.min(rj);
+            mu * fn_mag.max(0.0) + step.cohesion_pa * std::f64::consts::PI * r * r
         },
     );
     *shear = u;
@@ -309,6 +317,7 @@ mod tests {
         bond_tensile_pa: 0.0,
         bond_shear_pa: 0.0,
         auto_bond: false,
+        cohesion_pa: 0.0,
     };
 
     #[test]
@@ -363,6 +372,61 @@ mod tests {
         assert!((f.f_i.z + fnorm).abs() < 1e-6 * fnorm);
         // Moment on i: L_ic n × F = 0.495 ẑ × (0.3 Fn x̂) = 0.495·0.3·Fn ŷ.
         assert!((f.t_i.y - 0.495 * 0.3 * fnorm).abs() < 1e-6 * fnorm);
+    }
+
+    #[test]
+    fn contact_cohesion_adds_c_times_the_smaller_bond_area_to_the_cap_and_never_breaks() {
+        // Radii 0.5 and 0.3: r̄ = 0.3, A = π·0.09; c_c = 1e4 Pa adds 2 827 N to μF_n.
+        let step = PairStep {
+            cohesion_pa: 1e4,
+            ..STEP
+        };
+        let (ri, rj) = (0.5, 0.3);
+        let mut u = DVec3::ZERO;
+        let mut bond = false;
+        let mut last = None;
+        for _ in 0..10_000 {
+            last = pair_force(
+                &law(),
+                &step,
+                DVec3::ZERO,
+                DVec3::new(0.0, 0.0, 0.79),
+                ri,
+                rj,
+                DVec3::ZERO,
+                DVec3::new(1.0, 0.0, 0.0),
+                DVec3::ZERO,
+                DVec3::ZERO,
+                0.3,
+                || 1.0,
+                &mut u,
+                &mut bond,
+            );
+        }
+        let f = last.unwrap();
+        let fnorm = 1e6 * 0.01;
+        let cap = 0.3 * fnorm + 1e4 * std::f64::consts::PI * 0.09;
+        // 1 m/s for 1 s of slip: the cap holds after a displacement far past it.
+        assert!((f.f_i.x - cap).abs() < 1e-9 * cap, "{:?} vs {cap}", f.f_i);
+        assert!(!bond, "cohesion is not a bond");
+        // Apart, the contact carries nothing: no tension.
+        let apart = pair_force(
+            &law(),
+            &step,
+            DVec3::ZERO,
+            DVec3::new(0.0, 0.0, 0.81),
+            ri,
+            rj,
+            DVec3::ZERO,
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::ZERO,
+            DVec3::ZERO,
+            0.3,
+            || 1.0,
+            &mut u,
+            &mut bond,
+        );
+        assert!(apart.is_none());
     }
 
     #[test]

@@ -84,7 +84,7 @@ pub(crate) struct WallLaw {
     /// Rolling resistance μ_r (0: none).
     pub mu_r: f64,
     pub dt: f64,
-    /// 1/F: the strength-reduction factor's inverse, applied to μ and bonds.
+    /// 1/F: the strength-reduction factor's inverse, applied to μ, bonds and cohesion.
     pub strength_scale: f64,
     /// Bond shear strength τ_b, Pa, already scaled; 0 when walls do not bond.
     pub bond_shear_pa: f64,
@@ -93,6 +93,8 @@ pub(crate) struct WallLaw {
     pub bond_tensile_pa: f64,
     /// Bond every touching contact (bonding switched on, walls bond).
     pub auto_bond: bool,
+    /// Contact cohesion c_c, Pa, already scaled; 0 when walls have none.
+    pub cohesion_pa: f64,
 }
 
 /// A raw hit before the feature rule.
@@ -320,7 +322,7 @@ pub(crate) fn wall_force<L: ContactLaw>(
     let limit = if c.bonded {
         f64::INFINITY
     } else {
-        mu * fn_mag.max(0.0)
+        mu * fn_mag.max(0.0) + law.cohesion_pa * std::f64::consts::PI * radius * radius
     };
     let fs = tangential_force(
         &mut u,

@@ -42,8 +42,8 @@ pub use equilibrium::{
 };
 pub use error::{DemError, StepError};
 pub use params::{
-    BondStrength, ContactModel, ElasticLaw, FrictionRule, HertzMindlin, IntegrationParameters,
-    LinearSprings, WallMaterial,
+    BondStrength, ContactCohesion, ContactModel, ElasticLaw, FrictionRule, HertzMindlin,
+    IntegrationParameters, LinearSprings, WallMaterial,
 };
 pub use particles::{Fixity, ParticleSet, ParticleSpec};
 pub use snapshot::WorldState;

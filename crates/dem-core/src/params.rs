@@ -57,6 +57,9 @@ pub struct ContactModel {
     /// Contact bonds (cohesion), part of the linear law only. Default: none (both
     /// strengths 0).
     pub bond: BondStrength,
+    /// Contact cohesion (a Mohr–Coulomb contact that does not break), either law.
+    /// Default: none.
+    pub cohesion: ContactCohesion,
 }
 
 /// Which elastic law a contact follows.
@@ -148,6 +151,30 @@ pub struct BondStrength {
     pub to_walls: bool,
 }
 
+/// Contact cohesion: the sliding limit of a touching, unbonded contact gets a cohesive
+/// term on the bond area A = π·r̄², r̄ = min(rᵢ, rⱼ) (r for a wall contact), that no
+/// displacement destroys:
+///
+/// ```text
+/// |F_t| ≤ μ·max(F_n, 0) + c_c·A
+/// ```
+///
+/// It is the contact-level Mohr–Coulomb of Yade's `CohFrictMat` with `fragile = false`
+/// in shear, without its tensile part: the contact carries no tension and its
+/// cohesion acts only while the spheres touch. Unlike a [`BondStrength`], which is
+/// brittle (a bond is gone once its strength is passed, so its share of the peak
+/// depends on how many bonds survive to it), the cohesion is there at every contact
+/// at every step, before and after the peak; the soil's macroscopic c′ grows in
+/// proportion to c_c (soil-calib `strength_envelope.rs` measures it). The
+/// strength-reduction factor divides c_c as it divides μ.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactCohesion {
+    /// Cohesive stress c_c on the contact's bond area, Pa (≥ 0; 0: none).
+    pub stress_pa: f64,
+    /// Whether particle–wall contacts have it too.
+    pub to_walls: bool,
+}
+
 impl BondStrength {
     /// True when bonds can exist (some strength is positive).
     pub fn any(&self) -> bool {
@@ -183,6 +210,7 @@ impl ContactModel {
             friction_rule: FrictionRule::Minimum,
             rolling_resistance: 0.0,
             bond: BondStrength::default(),
+            cohesion: ContactCohesion::default(),
         }
     }
 
@@ -222,6 +250,7 @@ impl ContactModel {
         for (field, v) in [
             ("bond.tensile_pa", self.bond.tensile_pa),
             ("bond.shear_pa", self.bond.shear_pa),
+            ("cohesion.stress_pa", self.cohesion.stress_pa),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(DemError::InvalidContactParameter {

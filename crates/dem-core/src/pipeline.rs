@@ -22,8 +22,8 @@
 //! Each stage is timed into [`crate::Counters`].
 //!
 //! **Strength reduction.** The forces stage divides every contact's friction
-//! coefficient (sphere–sphere and sphere–wall) and both bond strengths by the world's
-//! strength factor F ([`World::set_strength_factor`], 1 by default); rolling
+//! coefficient (sphere–sphere and sphere–wall), both bond strengths and the contact
+//! cohesion by the world's strength factor F ([`World::set_strength_factor`], 1 by default); rolling
 //! resistance and stiffnesses are not reduced.
 //!
 //! **Parallelism and determinism.** [`World::run`] takes its steps in one team
@@ -264,6 +264,7 @@ impl World {
             bond_tensile_pa: bond.tensile_pa * scale,
             bond_shear_pa: bond.shear_pa * scale,
             auto_bond: self.bonding && bond.any(),
+            cohesion_pa: self.model.cohesion.stress_pa * scale,
         };
         let rule = self.model.friction_rule;
         let mu_r = self.model.rolling_resistance;
@@ -284,6 +285,11 @@ impl World {
                 0.0
             },
             auto_bond: self.bonding && bond.any() && bond.to_walls,
+            cohesion_pa: if self.model.cohesion.to_walls {
+                self.model.cohesion.stress_pa * scale
+            } else {
+                0.0
+            },
         };
         let bonds = bond.any();
         let list = &mut self.list;

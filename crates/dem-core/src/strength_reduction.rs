@@ -4,13 +4,13 @@
 //! From a recorded equilibrium state, every trial takes a copy of the world (a
 //! [`World`] clone carries positions, velocities and every contact history, so no trial
 //! drifts from the one before), divides every contact's friction coefficient tan φ
-//! (sphere–sphere and sphere–wall) and both bond strengths by a factor F
+//! (sphere–sphere and sphere–wall), both bond strengths and the contact cohesion by a factor F
 //! ([`World::set_strength_factor`]), and steps it. The factor of safety is the smallest
 //! F at which the body fails:
 //!
 //! ```text
-//! μ_F = μ / F,   σ_t,F = σ_t / F,   τ_b,F = τ_b / F      (k_n, k_s, μ_r unchanged)
-//! FS  = min { F : the body fails under μ_F, σ_t,F, τ_b,F }
+//! μ_F = μ / F,   σ_t,F = σ_t / F,   τ_b,F = τ_b / F,   c_c,F = c_c / F   (k_n, k_s, μ_r unchanged)
+//! FS  = min { F : the body fails under μ_F, σ_t,F, τ_b,F, c_c,F }
 //! ```
 //!
 //! **When a trial fails.** A trial is stepped in windows of `check_every` steps. After

@@ -361,13 +361,29 @@ impl World {
         Ok(())
     }
 
+    /// Sets the contact cohesion from the next step on (a virtual test that shears one
+    /// prepared sample at several cohesions); a negative or non-finite stress is
+    /// refused by name.
+    pub fn set_contact_cohesion(
+        &mut self,
+        cohesion: crate::ContactCohesion,
+    ) -> Result<(), DemError> {
+        let model = ContactModel {
+            cohesion,
+            ..self.model
+        };
+        model.validate()?;
+        self.model = model;
+        Ok(())
+    }
+
     /// Whether bonding is on.
     pub fn bonding(&self) -> bool {
         self.bonding
     }
 
     /// Sets the strength-reduction factor F (> 0, 1 = full strength): every contact's
-    /// friction coefficient and both bond strengths are divided by F from the next
+    /// friction coefficient, both bond strengths and the contact cohesion are divided by F from the next
     /// step on (see `pipeline.rs`).
     pub fn set_strength_factor(&mut self, f: f64) -> Result<(), DemError> {
         if !(f.is_finite() && f > 0.0) {

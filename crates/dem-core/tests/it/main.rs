@@ -3,6 +3,7 @@
 
 mod bad_input;
 mod bonds;
+mod cohesion;
 mod common;
 mod energy;
 mod equilibrium;
