@@ -382,15 +382,13 @@ mod tests {
             ..STEP
         };
         let (ri, rj) = (0.5, 0.3);
-        let mut u = DVec3::ZERO;
-        let mut bond = false;
-        let mut last = None;
-        for _ in 0..10_000 {
-            last = pair_force(
+        // j at height z above i, sliding past it at 1 m/s.
+        let at = |z: f64, u: &mut DVec3, bond: &mut bool| {
+            pair_force(
                 &law(),
                 &step,
                 DVec3::ZERO,
-                DVec3::new(0.0, 0.0, 0.79),
+                DVec3::new(0.0, 0.0, z),
                 ri,
                 rj,
                 DVec3::ZERO,
@@ -399,9 +397,15 @@ mod tests {
                 DVec3::ZERO,
                 0.3,
                 || 1.0,
-                &mut u,
-                &mut bond,
-            );
+                u,
+                bond,
+            )
+        };
+        let mut u = DVec3::ZERO;
+        let mut bond = false;
+        let mut last = None;
+        for _ in 0..10_000 {
+            last = at(0.79, &mut u, &mut bond);
         }
         let f = last.unwrap();
         let fnorm = 1e6 * 0.01;
@@ -410,22 +414,7 @@ mod tests {
         assert!((f.f_i.x - cap).abs() < 1e-9 * cap, "{:?} vs {cap}", f.f_i);
         assert!(!bond, "cohesion is not a bond");
         // Apart, the contact carries nothing: no tension.
-        let apart = pair_force(
-            &law(),
-            &step,
-            DVec3::ZERO,
-            DVec3::new(0.0, 0.0, 0.81),
-            ri,
-            rj,
-            DVec3::ZERO,
-            DVec3::new(1.0, 0.0, 0.0),
-            DVec3::ZERO,
-            DVec3::ZERO,
-            0.3,
-            || 1.0,
-            &mut u,
-            &mut bond,
-        );
+        let apart = at(0.81, &mut u, &mut bond);
         assert!(apart.is_none());
     }
 
