@@ -15,15 +15,17 @@
 //! F_n   = k_n δ − c_n v_n                                 (linear: c_n = 2ζ√(m_eff k_n))
 //! u_s   ← |u_s| · P(u_s)/|P(u_s)| + v_t Δt                P: projection on the new tangent plane
 //! F_t   = k_t u_s + c_t v_t                               (linear: k_t = k_s, c_t = 0)
-//! F_max = μ max(F_n, 0) + c_c π r̄²                         (c_c: contact cohesion, 0 by default)
+//! F_max = μ max(F_n, 0)                                    (contact cohesion: below)
 //! if |F_t| > F_max:  F_t ← F_t · F_max/|F_t|,  u_s ← (F_t − c_t v_t)/k_t   (sliding)
 //! Fᵢ    = −F_n n + F_t,          Fⱼ = −Fᵢ
 //! Tᵢ    = L_ic n × Fᵢ,               Tⱼ = L_jc n × Fᵢ
 //! ```
 //!
-//! **Contact cohesion** (`params.rs`, [`crate::ContactCohesion`]): c_c adds to the
-//! sliding limit of every touching unbonded pair, on the bond area of the smaller
-//! sphere, r̄ = min(rᵢ, rⱼ); it never breaks and carries no tension.
+//! **Contact cohesion** (`params.rs`, [`crate::ContactCohesion`]): every touching
+//! unbonded pair is pulled together by c_c·A and its sliding limit gets c_c·A, on the
+//! bond area A = π r̄² of the smaller sphere, r̄ = min(rᵢ, rⱼ):
+//! F_n ← F_n − c_c A, F_max = μ max(F_n, 0) + c_c A; it never breaks, and it ends
+//! when the spheres part (δ = 0) and acts again whenever they touch.
 //!
 //! **Bonds** (`params.rs`, [`crate::ContactModel::bond`], linear law only): a bonded pair acts while
 //! apart too (δ < 0 gives tension k_n δ) and is not capped by Coulomb; the bond breaks
@@ -132,7 +134,7 @@ pub(crate) fn pair_force<L: ContactLaw>(
     let vn = v_rel.dot(n);
     let vt = v_rel - vn * n;
     let resp = law.respond(delta, vn, || ri * rj / rsum, m_eff);
-    let fn_mag = resp.normal_n;
+    let mut fn_mag = resp.normal_n;
     let kt = resp.tangential_stiffness_n_per_m;
     let mut u = rotate_shear(*shear, n) + vt * step.dt;
     let fs2 = kt * kt * u.length_squared();
@@ -151,18 +153,22 @@ pub(crate) fn pair_force<L: ContactLaw>(
         *shear = DVec3::ZERO;
         return None;
     }
+    let limit = if *bond {
+        f64::INFINITY
+    } else {
+        // Touching and unbonded: the contact cohesion's adhesion and sliding strength.
+        let r = ri.min(rj);
+        let cohesion = step.cohesion_pa * std::f64::consts::PI * r * r;
+        fn_mag -= cohesion;
+        mu * fn_mag.max(0.0) + cohesion
+    };
     let fs = tangential_force(
         &mut u,
         kt,
         resp.tangential_damping_n_s_per_m,
         vt,
         fs2,
-        if *bond {
-            f64::INFINITY
-        } else {
-            let r = ri.min(rj);
-            mu * fn_mag.max(0.0) + step.cohesion_pa * std::f64::consts::PI * r * r
-        },
+        limit,
     );
     *shear = u;
     let f_i = fs - fn_mag * n;
@@ -375,8 +381,9 @@ mod tests {
     }
 
     #[test]
-    fn contact_cohesion_adds_c_times_the_smaller_bond_area_to_the_cap_and_never_breaks() {
-        // Radii 0.5 and 0.3: r̄ = 0.3, A = π·0.09; c_c = 1e4 Pa adds 2 827 N to μF_n.
+    fn contact_cohesion_pulls_by_and_adds_c_times_the_smaller_bond_area_and_ends_apart() {
+        // Radii 0.5 and 0.3: r̄ = 0.3, A = π·0.09; c_c = 1e4 Pa: 2 827 N of adhesion,
+        // and as much sliding strength.
         let step = PairStep {
             cohesion_pa: 1e4,
             ..STEP
@@ -408,12 +415,17 @@ mod tests {
             last = at(0.79, &mut u, &mut bond);
         }
         let f = last.unwrap();
-        let fnorm = 1e6 * 0.01;
-        let cap = 0.3 * fnorm + 1e4 * std::f64::consts::PI * 0.09;
+        let cohesion = 1e4 * std::f64::consts::PI * 0.09;
+        let fnorm = 1e6 * 0.01 - cohesion;
+        assert!((f.fn_mag - fnorm).abs() < 1e-9 * fnorm, "{}", f.fn_mag);
+        let cap = 0.3 * fnorm + cohesion;
         // 1 m/s for 1 s of slip: the cap holds after a displacement far past it.
         assert!((f.f_i.x - cap).abs() < 1e-9 * cap, "{:?} vs {cap}", f.f_i);
         assert!(!bond, "cohesion is not a bond");
-        // Apart, the contact carries nothing: no tension.
+        // Barely touching, the pair is in tension: −c_c A + k_n·1e-5.
+        let t = at(0.79999, &mut u, &mut bond).unwrap();
+        assert!((t.fn_mag - (10.0 - cohesion)).abs() < 1e-6, "{}", t.fn_mag);
+        // Apart, the contact carries nothing.
         let apart = at(0.81, &mut u, &mut bond);
         assert!(apart.is_none());
     }

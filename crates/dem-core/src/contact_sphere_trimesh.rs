@@ -304,7 +304,7 @@ pub(crate) fn wall_force<L: ContactLaw>(
     let vn = v_c.dot(n);
     let vt = v_c - vn * n;
     let resp = contact_law.respond(c.overlap, vn, || radius, || mass);
-    let fn_mag = resp.normal_n;
+    let mut fn_mag = resp.normal_n;
     let kt = resp.tangential_stiffness_n_per_m;
     let mu = law.rule.combine(mu_particle, wall.material.friction) * law.strength_scale;
     let mut u = rotate_shear(c.shear, n) + vt * dt;
@@ -322,7 +322,10 @@ pub(crate) fn wall_force<L: ContactLaw>(
     let limit = if c.bonded {
         f64::INFINITY
     } else {
-        mu * fn_mag.max(0.0) + law.cohesion_pa * std::f64::consts::PI * radius * radius
+        // The contact cohesion's adhesion and sliding strength (0 unless walls have it).
+        let cohesion = law.cohesion_pa * std::f64::consts::PI * radius * radius;
+        fn_mag -= cohesion;
+        mu * fn_mag.max(0.0) + cohesion
     };
     let fs = tangential_force(
         &mut u,

@@ -151,21 +151,25 @@ pub struct BondStrength {
     pub to_walls: bool,
 }
 
-/// Contact cohesion: the sliding limit of a touching, unbonded contact gets a cohesive
-/// term on the bond area A = π·r̄², r̄ = min(rᵢ, rⱼ) (r for a wall contact), that no
-/// displacement destroys:
+/// Contact cohesion: a touching, unbonded contact is pulled together by a cohesive
+/// force and gets the same force as a sliding strength besides its friction, on the
+/// bond area A = π·r̄², r̄ = min(rᵢ, rⱼ) (r for a wall contact), and nothing destroys it:
 ///
 /// ```text
+/// F_n ← F_n − c_c·A                      (tension up to c_c·A while δ > 0)
 /// |F_t| ≤ μ·max(F_n, 0) + c_c·A
 /// ```
 ///
-/// It is the contact-level Mohr–Coulomb of Yade's `CohFrictMat` with `fragile = false`
-/// in shear, without its tensile part: the contact carries no tension and its
-/// cohesion acts only while the spheres touch. Unlike a [`BondStrength`], which is
-/// brittle (a bond is gone once its strength is passed, so its share of the peak
-/// depends on how many bonds survive to it), the cohesion is there at every contact
-/// at every step, before and after the peak; the soil's macroscopic c′ grows in
-/// proportion to c_c (soil-calib `strength_envelope.rs` measures it). The
+/// It is a Mohr–Coulomb contact with a tensile strength equal to its cohesion (the
+/// contact bond's tensile = shear choice), reversible as a capillary bridge or the
+/// adhesion of LIGGGHTS' `cohesion sjkr` is: it ends when the spheres part and acts
+/// again at every new contact, so a soil keeps its cohesion after it has sheared.
+/// The potential ½k_n δ² − c_c A δ (δ > 0, 0 apart) is continuous at δ = 0, so the
+/// adhesion does no net work over a contact's life. A [`BondStrength`] is brittle
+/// instead: a bond is gone once passed, so its share of the peak depends on how many
+/// bonds survive to it. The tension is what gives a packing a macroscopic c′: sheared,
+/// a packing dilates, opening contacts, and a sliding strength alone acts only as
+/// more friction (soil-calib `strength_envelope.rs` measures both). The
 /// strength-reduction factor divides c_c as it divides μ.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactCohesion {

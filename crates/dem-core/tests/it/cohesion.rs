@@ -1,6 +1,7 @@
 //! Contact cohesion (`params.rs`, `ContactCohesion`) on a locked sphere on an incline:
-//! the wall's sliding limit is μ·N + c_c·π r², so with N = m g cos θ the sphere
-//! stays when m g sin θ < μ m g cos θ + c_c π r² and otherwise slides at
+//! the wall pulls it by c_c·π r² and its sliding limit is μ·N + c_c·π r², N the net
+//! normal force, so with N = m g cos θ (the elastic force then m g cos θ + c_c π r²)
+//! the sphere stays when m g sin θ < μ m g cos θ + c_c π r² and otherwise slides at
 //!
 //! ```text
 //! a = g (sin θ − μ cos θ) − c_c π r² / m
@@ -40,7 +41,12 @@ fn sliding(law: Law, cohesion: ContactCohesion, v0: f64) -> (World, usize, f64) 
         .add_particle(sphere(DVec3::new(-15.0, 0.0, R), R, MU))
         .unwrap();
     let m = w.particles().masses()[i];
-    let overlap = law.wall_overlap_m(m * g * th.cos(), R);
+    let adhesion = if cohesion.to_walls {
+        cohesion.stress_pa * std::f64::consts::PI * R * R
+    } else {
+        0.0
+    };
+    let overlap = law.wall_overlap_m(m * g * th.cos() + adhesion, R);
     w.set_position(i, DVec3::new(-15.0, 0.0, R - overlap))
         .unwrap();
     w.set_fixity(i, Fixity::NO_ROTATION).unwrap();
@@ -129,5 +135,50 @@ fn particle_cohesion_does_not_hold_on_a_wall_unless_asked_and_bad_values_are_nam
             })
             .unwrap_err();
         assert!(e.to_string().contains("cohesion.stress_pa"), "{e}");
+    }
+}
+
+#[test]
+fn a_sphere_hangs_from_the_wall_while_its_weight_is_below_c_pi_r2_and_falls_away_above() {
+    // Gravity away from the floor: the adhesion c_c π r² is all that holds the sphere.
+    for law in LAWS {
+        for (share, holds) in [(1.25, true), (0.8, false)] {
+            let p = dem_core::IntegrationParameters {
+                gravity_m_per_s2: DVec3::new(0.0, 0.0, 9.81),
+                local_damping: 0.0,
+                ..dem_core::IntegrationParameters::default()
+            };
+            let mut model = law.model();
+            let mut w = World::new(model, p).unwrap();
+            w.add_wall(floor(2.0, material(MU, 0.0))).unwrap();
+            let i = w
+                .add_particle(sphere(DVec3::new(0.0, 0.0, R), R, MU))
+                .unwrap();
+            let m = w.particles().masses()[i];
+            model.cohesion = ContactCohesion {
+                stress_pa: share * m * 9.81 / (std::f64::consts::PI * R * R),
+                to_walls: true,
+            };
+            w.set_contact_cohesion(model.cohesion).unwrap();
+            // Start where the elastic force balances the pull less the weight (0 when
+            // the weight is the larger).
+            let adhesion = model.cohesion.stress_pa * std::f64::consts::PI * R * R;
+            let overlap = law.wall_overlap_m((adhesion - m * 9.81).max(0.0), R);
+            w.set_position(i, DVec3::new(0.0, 0.0, R - overlap))
+                .unwrap();
+            w.set_time_step(2e-5).unwrap();
+            w.run(25_000).unwrap();
+            let z = w.particles().positions()[i].z - R;
+            if holds {
+                assert!(
+                    z.abs() < 1e-3,
+                    "{law:?}: held at share {share}, moved {z} m"
+                );
+            } else {
+                // Free of the wall at once, it flies 0.5 g t² in 0.5 s.
+                let s = 0.5 * 9.81 * 0.25;
+                assert!((z - s).abs() < 0.01 * s, "{law:?}: {z} m vs {s} m");
+            }
+        }
     }
 }
