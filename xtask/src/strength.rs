@@ -1,12 +1,13 @@
 //! `strength [--particles N] [--radii MIN,MAX] [--stresses KPA,KPA,…] [--seeds S,S,…]
-//! [--rolling-resistance R] [--mu M --bond-kpa B | --target-c-kpa C --target-phi-deg P]
-//! [--out FILE.json]`: the c′ (kPa) and φ′ of a DEM soil's micro-parameters by the
-//! virtual direct shear, or the micro-parameters of a stated c′ and φ′ (soil-calib
-//! `strength_envelope.rs`).
+//! [--rolling-resistance R] [--mu M [--bond-kpa B] [--cohesion-kpa C] | --target-c-kpa C
+//! --target-phi-deg P [--by bonds|contact]] [--out FILE.json]`: the c′ (kPa) and φ′ of a
+//! DEM soil's micro-parameters by the virtual direct shear, or the micro-parameters of a
+//! stated c′ and φ′ (soil-calib `strength_envelope.rs`).
 //!
-//! With `--mu` (and optionally `--bond-kpa`, default 0) it measures that envelope on
-//! every seed at every stress; with `--target-c-kpa` and `--target-phi-deg` it
-//! calibrates. Prints one JSON object (and writes it to `--out` when given).
+//! With `--mu` (and optionally `--bond-kpa` and `--cohesion-kpa`, the contact bonds'
+//! strength and the contact cohesion, default 0) it measures that envelope on every seed
+//! at every stress; with `--target-c-kpa` and `--target-phi-deg` it calibrates μ and the
+//! bond strength (`--by bonds`, the default) or the contact cohesion (`--by contact`). Prints one JSON object (and writes it to `--out` when given).
 
 use crate::Opts;
 use soil_calib::{
@@ -44,9 +45,10 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
     );
     let report = |e: &soil_calib::StrengthEnvelope| {
         eprintln!(
-            "  μ = {:.4}, σ_b = {:.2} kPa: {} ({:.0} s so far)",
+            "  μ = {:.4}, σ_b = {:.2} kPa, c_c = {:.2} kPa: {} ({:.0} s so far)",
             e.micro.particle_friction,
             e.micro.bond_strength_pa / 1e3,
+            e.micro.contact_cohesion_pa / 1e3,
             e.summary(),
             t0.elapsed().as_secs_f64()
         )
@@ -59,10 +61,18 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
                 * 1e3,
             friction_angle_deg: o.parse("target-phi-deg", 20.0)?,
         };
+        let cohesion_by = match o.get("by").unwrap_or("bonds") {
+            "bonds" => soil_calib::CohesionBy::Bonds,
+            "contact" => soil_calib::CohesionBy::ContactCohesion,
+            other => anyhow::bail!("--by `{other}`: write `bonds` or `contact`"),
+        };
         let cal = calibrate_strength(
             &samples,
             target,
-            &StrengthCalibrationSettings::default(),
+            &StrengthCalibrationSettings {
+                cohesion_by,
+                ..StrengthCalibrationSettings::default()
+            },
             &mut |e| report(e),
         )?;
         serde_json::json!({"task": "strength", "settings": settings, "calibration": cal,
@@ -71,6 +81,7 @@ pub(crate) fn run(args: &[String]) -> anyhow::Result<()> {
         let micro = MicroParameters {
             particle_friction: o.parse("mu", 0.5)?,
             bond_strength_pa: o.parse("bond-kpa", 0.0)? * 1e3,
+            contact_cohesion_pa: o.parse("cohesion-kpa", 0.0)? * 1e3,
         };
         let e = samples.envelope(micro)?;
         report(&e);

@@ -1001,8 +1001,28 @@ impl PreparedSample {
         particle_friction: f64,
         bond_strength_pa: f64,
     ) -> Result<DirectShearResult, DirectShearError> {
+        self.shear_with_strength(particle_friction, bond_strength_pa, 0.0)
+    }
+
+    /// Shears a copy of the sample as [`PreparedSample::shear_bonded`], with a contact
+    /// cohesion c_c = `contact_cohesion_pa` (Pa, ≥ 0; 0: none) at every particle–particle
+    /// contact besides (dem-core's `ContactCohesion`, not at the box's walls): the sliding
+    /// limit of a contact is μ·F_n + c_c·π r̄², at every step of the shear.
+    pub fn shear_with_strength(
+        &self,
+        particle_friction: f64,
+        bond_strength_pa: f64,
+        contact_cohesion_pa: f64,
+    ) -> Result<DirectShearResult, DirectShearError> {
         check_friction(particle_friction)?;
         check_bond_strength(bond_strength_pa)?;
+        if !(contact_cohesion_pa.is_finite() && contact_cohesion_pa >= 0.0) {
+            return Err(DirectShearError::Invalid {
+                field: "contact_cohesion_pa",
+                value: contact_cohesion_pa.to_string(),
+                problem: "a contact cohesion is a finite stress ≥ 0 Pa (0: none)".into(),
+            });
+        }
         let s = &self.settings;
         let sigma_t = self.normal_stress_pa;
         // The skeleton's stress: what the servo holds and what sets the rate.
@@ -1035,6 +1055,12 @@ impl PreparedSample {
                 to_walls: false,
             })?;
             world.set_bonding(true)?;
+        }
+        if contact_cohesion_pa > 0.0 {
+            world.set_contact_cohesion(dem_core::ContactCohesion {
+                stress_pa: contact_cohesion_pa,
+                to_walls: false,
+            })?;
         }
         let dt = world.time_step();
         let area = g.length_m * g.width_m;

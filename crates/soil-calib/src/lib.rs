@@ -97,7 +97,7 @@ pub use lab_table::{LabGroup, LabTable, LabTableError, LabTest};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulombError, MohrCoulombFit};
 pub use polyfit::{polyfit, PolyFit, PolyFitError};
 pub use strength_envelope::{
-    calibrate_strength, DirectShearSummary, MicroParameters, StrengthCalibration,
+    calibrate_strength, CohesionBy, DirectShearSummary, MicroParameters, StrengthCalibration,
     StrengthCalibrationError, StrengthCalibrationSettings, StrengthEnvelope, StrengthSamples,
     StrengthTarget,
 };

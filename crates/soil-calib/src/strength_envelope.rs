@@ -31,6 +31,30 @@
 //! 10/25/50        400        82.8  (59.5 … 96.8)       49.0 (37.9 … 58.3)     8 149 → 3 686
 //! ```
 //!
+//!
+//! The ductile contact cohesion c_c (dem-core's `ContactCohesion`: a pull and a sliding
+//! strength of c_c·π r̄² at every touching contact, never broken), μ = 0.5, three seeds:
+//!
+//! ```text
+//! particles (m)   σₙ (kPa)     c_c (kPa)   c′ (kPa), seeds' range   φ′ (°), seeds' range
+//! 0.40–0.55       10/25/50         0          0.6  (0.3 … 0.9)       41.1 (39.3 … 42.7)
+//! 0.40–0.55       10/25/50        10          4.1  (2.4 … 5.4)       45.4 (44.1 … 46.7)
+//! 0.40–0.55       10/25/50        20          7.8  (6.6 … 8.7)       47.2 (46.2 … 48.1)
+//! 0.40–0.55       10/25/50        30         11.2  (9.9 … 12.4)      47.9 (47.7 … 48.0)
+//! 0.25–0.40       10/25/50        20          5.5  (2.1 … 8.5)       47.4 (43.9 … 51.0)
+//! 0.25–0.40       50/100/200       0 (μ 0.1)  2.0  (−8.0 … 11.5)     25.3, six seeds
+//! 0.25–0.40       50/100/200       2 (μ 0.1)  4.0  (−5.2 … 11.1)     26.0, six seeds
+//! 0.25–0.40       50/100/200      10 (μ 0.1) 12.5  (5.5 … 16.8)      27.1, six seeds
+//! ```
+//!
+//! At a slope's stresses c′ grows about in proportion to c_c (≈ 0.37 c_c) and is known
+//! to ±1–3 kPa on three packings; φ′ rises by 4–7° as well. The pull matters: sheared,
+//! a packing dilates and opens its contacts, so a sliding strength alone acts as more
+//! friction and hardly moves the intercept. The same common-packing comparison at
+//! 50/100/200 kPa scatters by ±2–4 kPa per shear (the sheared packings part ways as
+//! soon as anything differs), so there too a c′ of 1 kPa is below what the test
+//! resolves, with bonds or with the contact cohesion.
+//!
 //! c′(σ_b) is far from linear: a bond weaker than the friction its contact already
 //! carries (σ_b·π r² below μ·F_n) breaks before the peak and adds nothing, so up to
 //! ≈ 100 kPa at these stresses the bonded intercept stays inside the unbonded one's
@@ -42,7 +66,7 @@
 //!
 //! ## Calibration ([`calibrate_strength`])
 //!
-//! φ′ is set by μ and c′ by σ_b. Each is found by regula falsi (Illinois) on its own
+//! φ′ is set by μ and c′ by σ_b (or by c_c, [`CohesionBy`]). Each is found by regula falsi (Illinois) on its own
 //! monotone relation, the other held: μ on tan φ′(μ) in [`StrengthCalibrationSettings::mu_bracket`],
 //! then σ_b on c′(σ_b) in [0, [`StrengthCalibrationSettings::bond_max_pa`]] (refused
 //! when the target is within the scatter of the unbonded packings' intercepts, which
@@ -67,6 +91,20 @@ pub struct MicroParameters {
     pub particle_friction: f64,
     /// Contact bond strength σ_b, tensile = shear, Pa (≥ 0; 0: no bonds).
     pub bond_strength_pa: f64,
+    /// Contact cohesion c_c (dem-core's `ContactCohesion`, ductile), Pa (≥ 0; 0: none).
+    #[serde(default)]
+    pub contact_cohesion_pa: f64,
+}
+
+impl MicroParameters {
+    /// Friction alone: no bonds, no cohesion.
+    pub fn frictional(particle_friction: f64) -> Self {
+        MicroParameters {
+            particle_friction,
+            bond_strength_pa: 0.0,
+            contact_cohesion_pa: 0.0,
+        }
+    }
 }
 
 /// The envelope of one set of micro-parameters.
@@ -218,7 +256,13 @@ impl StrengthSamples {
         let results: Vec<DirectShearResult> = self
             .samples
             .par_iter()
-            .map(|p| p.shear_bonded(micro.particle_friction, micro.bond_strength_pa))
+            .map(|p| {
+                p.shear_with_strength(
+                    micro.particle_friction,
+                    micro.bond_strength_pa,
+                    micro.contact_cohesion_pa,
+                )
+            })
             .collect::<Result<_, _>>()?;
         let n = self.stresses_pa.len();
         let mut peaks = Vec::with_capacity(results.len());
@@ -307,7 +351,11 @@ impl StrengthTarget {
 pub struct StrengthCalibrationSettings {
     /// Bracket of the particle friction searched for φ′. Default (0.01, 1.0).
     pub mu_bracket: (f64, f64),
-    /// Largest bond strength searched for c′, Pa. Default 1 MPa.
+    /// Which micro-parameter sets c′. Default [`CohesionBy::Bonds`].
+    #[serde(default)]
+    pub cohesion_by: CohesionBy,
+    /// Largest bond strength σ_b (or contact cohesion c_c) searched for c′, Pa.
+    /// Default 1 MPa.
     pub bond_max_pa: f64,
     /// Accepted |c′ − target|, Pa. Default 100 (10 % of the paper's 1 kPa).
     pub cohesion_tolerance_pa: f64,
@@ -323,11 +371,56 @@ impl Default for StrengthCalibrationSettings {
     fn default() -> Self {
         StrengthCalibrationSettings {
             mu_bracket: (0.01, 1.0),
+            cohesion_by: CohesionBy::Bonds,
             bond_max_pa: 1e6,
             cohesion_tolerance_pa: 100.0,
             friction_angle_tolerance_deg: 0.5,
             root_steps: 6,
             max_rounds: 3,
+        }
+    }
+}
+
+/// The micro-parameter a strength calibration searches for c′.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum CohesionBy {
+    /// The strength σ_b of brittle contact bonds made before shearing.
+    #[default]
+    Bonds,
+    /// The ductile contact cohesion c_c (dem-core's `ContactCohesion`).
+    ContactCohesion,
+}
+
+impl CohesionBy {
+    /// `micro` with this micro-parameter set to `pa` and the other cohesive one 0.
+    pub fn with(self, micro: MicroParameters, pa: f64) -> MicroParameters {
+        match self {
+            CohesionBy::Bonds => MicroParameters {
+                bond_strength_pa: pa,
+                contact_cohesion_pa: 0.0,
+                ..micro
+            },
+            CohesionBy::ContactCohesion => MicroParameters {
+                bond_strength_pa: 0.0,
+                contact_cohesion_pa: pa,
+                ..micro
+            },
+        }
+    }
+
+    /// This micro-parameter's value in `micro`, Pa.
+    pub fn strength_of(self, micro: &MicroParameters) -> f64 {
+        match self {
+            CohesionBy::Bonds => micro.bond_strength_pa,
+            CohesionBy::ContactCohesion => micro.contact_cohesion_pa,
+        }
+    }
+
+    /// Its symbol, for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            CohesionBy::Bonds => "σ_b (Pa)",
+            CohesionBy::ContactCohesion => "c_c (Pa)",
         }
     }
 }
@@ -408,7 +501,7 @@ pub enum StrengthCalibrationError {
     #[error(
         "not converged after {rounds} rounds: c′ = {c_pa:.0} Pa (target {target_c_pa:.0} ± \
          {tol_c_pa:.0}), φ′ = {phi_deg:.2}° (target {target_phi_deg:.2} ± {tol_phi_deg:.2}) at μ = \
-         {mu:.4}, σ_b = {bond_pa:.0} Pa; the samples' scatter may exceed the tolerance: use more \
+         {mu:.4}, {param} = {bond_pa:.0}; the samples' scatter may exceed the tolerance: use more \
          seeds or particles, or a wider tolerance"
     )]
     NotConverged {
@@ -428,7 +521,9 @@ pub enum StrengthCalibrationError {
         tol_phi_deg: f64,
         /// Last μ.
         mu: f64,
-        /// Last σ_b, Pa.
+        /// The cohesive micro-parameter searched (`σ_b (Pa)` or `c_c (Pa)`).
+        param: &'static str,
+        /// Its last value, Pa.
         bond_pa: f64,
     },
 }
@@ -460,14 +555,12 @@ pub fn calibrate_strength(
     let phi_tol = settings.friction_angle_tolerance_deg.to_radians();
     // tan φ′ tolerance from the angle's: d(tan φ) = dφ / cos² φ.
     let tan_tol = phi_tol / target.friction_angle_deg.to_radians().cos().powi(2);
-    let mut micro = MicroParameters {
-        particle_friction: settings.mu_bracket.0,
-        bond_strength_pa: 0.0,
-    };
+    let mut micro = MicroParameters::frictional(settings.mu_bracket.0);
+    let by = settings.cohesion_by;
     let mut last = None;
     for round in 0..settings.max_rounds {
-        // φ′ from μ with the bonds held.
-        let bond = micro.bond_strength_pa;
+        // φ′ from μ with the bonds or the cohesion held.
+        let held = micro;
         let (mu, e) = find_root(
             settings.mu_bracket,
             settings.root_steps,
@@ -476,7 +569,7 @@ pub fn calibrate_strength(
             |mu| {
                 let e = measure(MicroParameters {
                     particle_friction: mu,
-                    bond_strength_pa: bond,
+                    ..held
                 })?;
                 Ok((e.pooled.tan_phi, e))
             },
@@ -506,10 +599,10 @@ pub fn calibrate_strength(
                 });
             }
         }
-        // c′ from σ_b with μ held, unless it is already there.
-        let (bond, e) =
+        // c′ from σ_b (or c_c) with μ held, unless it is already there.
+        let (strength, e) =
             if (e.pooled.c_pa - target.cohesion_pa).abs() <= settings.cohesion_tolerance_pa {
-                (bond, e)
+                (by.strength_of(&held), e)
             } else {
                 find_root(
                     (0.0, settings.bond_max_pa),
@@ -517,16 +610,13 @@ pub fn calibrate_strength(
                     target.cohesion_pa,
                     settings.cohesion_tolerance_pa,
                     |b| {
-                        let e = measure(MicroParameters {
-                            particle_friction: mu,
-                            bond_strength_pa: b,
-                        })?;
+                        let e = measure(by.with(MicroParameters::frictional(mu), b))?;
                         Ok((e.pooled.c_pa, e))
                     },
                     |lo, hi, low, high| StrengthCalibrationError::OutOfReach {
                         what: "c′ (Pa)",
                         target: target.cohesion_pa,
-                        param: "σ_b (Pa)",
+                        param: by.name(),
                         lo,
                         hi,
                         low,
@@ -536,7 +626,7 @@ pub fn calibrate_strength(
                     },
                 )?
             };
-        micro.bond_strength_pa = bond;
+        micro = by.with(micro, strength);
         let c_ok = (e.pooled.c_pa - target.cohesion_pa).abs() <= settings.cohesion_tolerance_pa;
         let phi_ok = (e.pooled.phi_deg - target.friction_angle_deg).abs()
             <= settings.friction_angle_tolerance_deg;
@@ -568,7 +658,8 @@ pub fn calibrate_strength(
         target_phi_deg: target.friction_angle_deg,
         tol_phi_deg: settings.friction_angle_tolerance_deg,
         mu: micro.particle_friction,
-        bond_pa: micro.bond_strength_pa,
+        param: by.name(),
+        bond_pa: by.strength_of(&micro),
     })
 }
 
@@ -640,9 +731,11 @@ mod tests {
     struct ClosedForm;
 
     impl ClosedForm {
+        /// Bonds and contact cohesion act alike here (their sum).
         fn line(m: MicroParameters) -> (f64, f64) {
-            let tan_phi = 0.2 + 0.5 * m.particle_friction - 1e-7 * m.bond_strength_pa;
-            let c = 0.25 * m.bond_strength_pa + 2e3 * m.particle_friction;
+            let b = m.bond_strength_pa + m.contact_cohesion_pa;
+            let tan_phi = 0.2 + 0.5 * m.particle_friction - 1e-7 * b;
+            let c = 0.25 * b + 2e3 * m.particle_friction;
             (c, tan_phi)
         }
     }
@@ -669,17 +762,30 @@ mod tests {
 
     #[test]
     fn the_calibration_finds_the_micro_parameters_of_a_closed_form_soil() {
+        for by in [CohesionBy::Bonds, CohesionBy::ContactCohesion] {
+            closed_form_soil_by(by);
+        }
+    }
+
+    fn closed_form_soil_by(by: CohesionBy) {
         let target = StrengthTarget {
             cohesion_pa: 1e3,
             friction_angle_deg: 20.0,
         };
         let settings = StrengthCalibrationSettings {
+            cohesion_by: by,
             cohesion_tolerance_pa: 10.0,
             friction_angle_tolerance_deg: 0.01,
             root_steps: 40,
             ..StrengthCalibrationSettings::default()
         };
         let cal = calibrate_strength(&ClosedForm, target, &settings, &mut |_| {}).unwrap();
+        // Only the micro-parameter asked for is searched.
+        let other = match by {
+            CohesionBy::Bonds => cal.micro.contact_cohesion_pa,
+            CohesionBy::ContactCohesion => cal.micro.bond_strength_pa,
+        };
+        assert_eq!(other, 0.0, "{by:?}: {:?}", cal.micro);
         let (c, t) = ClosedForm::line(cal.micro);
         assert!((c - 1e3).abs() <= 10.0, "c′ = {c} Pa");
         assert!((t.atan().to_degrees() - 20.0).abs() <= 0.01, "tan φ′ = {t}");
@@ -689,7 +795,7 @@ mod tests {
         let sb = (1e3 - 4e3 * (tan20 - 0.2)) / (0.25 + 4e3 * 1e-7);
         let mu = (tan20 - 0.2 + 1e-7 * sb) / 0.5;
         assert!(
-            (cal.micro.bond_strength_pa - sb).abs() < 50.0,
+            (by.strength_of(&cal.micro) - sb).abs() < 50.0,
             "{cal:?} vs σ_b {sb}"
         );
         assert!((cal.micro.particle_friction - mu).abs() < 1e-3, "μ {mu}");
