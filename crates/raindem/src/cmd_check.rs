@@ -18,7 +18,7 @@
 //! 7. With `--strength`: the Mohr–Coulomb c′ (kPa) and φ′ that the micro-parameters
 //!    give, by soil-calib's virtual direct shear (`StrengthSamples`) of the scenario's
 //!    particles on three packings, μ from its friction law at the initial water
-//!    content, bonded as `mechanics.bond` says.
+//!    content, bonded as `mechanics.bond` says and with its `mechanics.cohesion`.
 //!
 //! Values that are legal but almost certainly a slip of units are warned about on
 //! stderr ([`scenario::plausibility`]); `run` warns the same.
@@ -298,7 +298,7 @@ struct StrengthTest {
 
 /// The shear test of the scenario's micro-parameters: soil-calib's virtual direct
 /// shear of its particles (sizes, density, stiffnesses, rolling resistance), bonded as
-/// its `mechanics.bond` says, at μ of its friction law at the mean initial water
+/// its `mechanics.bond` says and with its `mechanics.cohesion`, at μ of its friction law at the mean initial water
 /// content. Bad `--strength-*` options are bad input, found here.
 fn strength_test(l: &scenario::LoadedScenario, a: &CheckArgs) -> Result<StrengthTest, Failure> {
     use scenario::schema::InitialMoisture;
@@ -320,6 +320,16 @@ fn strength_test(l: &scenario::LoadedScenario, a: &CheckArgs) -> Result<Strength
             format!(
                 "bonds of {} kPa (the box bonds with tensile = shear strength)",
                 b.shear_strength_pa / 1e3
+            ),
+        ),
+    };
+    let (cohesion_pa, bond_note) = match &m.cohesion {
+        None => (0.0, bond_note),
+        Some(c) => (
+            c.contact_pa,
+            format!(
+                "{bond_note}, a contact cohesion of {} kPa",
+                c.contact_pa / 1e3
             ),
         ),
     };
@@ -358,6 +368,7 @@ fn strength_test(l: &scenario::LoadedScenario, a: &CheckArgs) -> Result<Strength
         micro: MicroParameters {
             particle_friction: law.mu_at(theta0).mu,
             bond_strength_pa: bond_pa,
+            contact_cohesion_pa: cohesion_pa,
         },
         theta0,
         bond_note,

@@ -506,6 +506,9 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 .map_err(|e| dem_error(f, "mechanics.bond", e))?;
             self.assumptions.push(bond_assumption(b));
         }
+        if let Some(c) = &s.mechanics.cohesion {
+            self.assumptions.push(cohesion_assumption(c));
+        }
         let mut settle = self.relax_settle(RunPhase::Settling, 0, nu.max_settle_steps, progress)?;
         if s.mechanics.bond.is_some() {
             // Bonds made; from now on they only break. The body must stand on them
@@ -866,6 +869,15 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
             moved_fraction: g.moved_fraction,
         }
     }
+}
+
+/// The record's sentence on the contact cohesion of `c`.
+fn cohesion_assumption(c: &Cohesion) -> String {
+    format!(
+        "cohesion: a contact cohesion of {} kPa on π·min(r)² at every particle contact{}          (sliding limit μ·F_n + c_c·π r², no tension, never broken), from the fill on;          `raindem check --strength` gives the c′ (kPa) and φ′ it makes of these particles",
+        c.contact_pa / 1e3,
+        if c.to_bed { " and at the bed" } else { "" }
+    )
 }
 
 /// The record's sentence on the contact bonds of `b`.

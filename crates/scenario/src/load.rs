@@ -284,6 +284,16 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             ));
         }
     }
+    if let Some(c) = &m.cohesion {
+        if !(c.contact_pa.is_finite() && c.contact_pa > 0.0) {
+            return Err(ScenarioError::invalid(
+                f,
+                "mechanics.cohesion.contact_pa",
+                c.contact_pa,
+                "must be a finite stress > 0 (Pa), or write `cohesion: None`",
+            ));
+        }
+    }
     fraction(f, "mechanics.local_damping", m.local_damping, false)?;
     if !(m.time_step_safety > 0.0 && m.time_step_safety <= 1.0) {
         return Err(ScenarioError::invalid(

@@ -170,8 +170,11 @@ pub struct Mechanics {
     /// Rolling resistance coefficient μ_r (dem-core's `rrlinear`). Default 0 (the
     /// paper names none); spheres without it roll down any slope.
     pub rolling_resistance: f64,
-    /// Contact bonds (cohesion), made while the body settles. Default: none.
+    /// Contact bonds (brittle cohesion), made while the body settles. Default: none.
     pub bond: Option<Bond>,
+    /// Contact cohesion (ductile: it never breaks), at every contact from the start.
+    /// Default: none.
+    pub cohesion: Option<Cohesion>,
     /// Local damping α. Default 0.7.
     pub local_damping: f64,
     /// Time step as a fraction of the critical step. Default 0.2.
@@ -188,6 +191,7 @@ impl Default for Mechanics {
             wall_friction: 0.5,
             rolling_resistance: 0.0,
             bond: None,
+            cohesion: None,
             local_damping: 0.7,
             time_step_safety: 0.2,
         }
@@ -231,6 +235,20 @@ pub struct Bond {
     /// strengths as the full scene.
     #[serde(default)]
     pub quick_strength_pa: Option<f64>,
+}
+
+/// Contact cohesion (dem-core's `ContactCohesion`): the sliding limit of every touching
+/// contact is μ·F_n + c_c·π·min(rᵢ, rⱼ)², with c_c here; it never breaks and carries no
+/// tension, so the soil keeps its cohesion after it has sheared, as a cohesive soil's
+/// residual strength does, and the slope's c′ is in proportion to c_c (`raindem check
+/// --strength` gives the c′ and φ′ in kPa and degrees). Either contact law.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cohesion {
+    /// Cohesive stress c_c on a contact's area π·min(rᵢ, rⱼ)², Pa (> 0).
+    pub contact_pa: f64,
+    /// Whether the particle–bed and particle–wall contacts have it too.
+    pub to_bed: bool,
 }
 
 /// Which consistent reading of the paper's Table 1 triple "α, m, n = 1.76, 4.53, 0.22".

@@ -79,6 +79,11 @@ fn invalid_values_name_their_field() {
             "`mechanics.bond.quick_strength_pa` = 0: must be a finite stress > 0 (Pa)",
         ),
         (
+            "mechanics: (rolling_resistance: 0.05)",
+            "mechanics: (rolling_resistance: 0.05, cohesion: Some((contact_pa: -5e3, to_bed: true)))",
+            "`mechanics.cohesion.contact_pa` = -5000: must be a finite stress > 0 (Pa)",
+        ),
+        (
             "coupling_interval_s: 600.0",
             "coupling_interval_s: 600.0, max_particles: 0",
             "`numerics.max_particles` = 0: a limit must be > 0",

@@ -1,5 +1,6 @@
 //! The scenario's choice of contact law: Hertz–Mindlin reaches dem-core, runs the
-//! tiny basin through the coupling loop, and its bad values name their field.
+//! tiny basin through the coupling loop, and its bad values name their field; the
+//! contact cohesion reaches dem-core with either law.
 
 use crate::fixture;
 use scenario::load::parse_str;
@@ -75,4 +76,28 @@ fn bad_hertz_mindlin_values_name_their_field() {
             .to_string();
         assert!(msg.contains(expect), "expected `{expect}` in: {msg}");
     }
+}
+
+#[test]
+fn a_contact_cohesion_reaches_dem_core_and_the_record_states_it_in_kpa() {
+    let text = tiny_with(
+        "mechanics: (rolling_resistance: 0.05)",
+        "mechanics: (rolling_resistance: 0.05, cohesion: Some((contact_pa: 5e3, to_bed: true)))",
+    );
+    let l = parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap();
+    let built = scenario::world_build::build(&l).unwrap();
+    let c = built.world.contact_model().cohesion;
+    assert_eq!((c.stress_pa, c.to_walls), (5e3, true));
+    let rec = run(&l, &mut NoFrames, &mut |_| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    assert!(rec.settle.reached, "{:?}", rec.settle);
+    assert!(
+        rec.assumptions
+            .iter()
+            .any(|a| a.contains("contact cohesion of 5 kPa") && a.contains("and at the bed")),
+        "{:?}",
+        rec.assumptions
+    );
 }
