@@ -1,6 +1,6 @@
 //! The scenario's choice of contact law: Hertz–Mindlin reaches dem-core, runs the
 //! tiny basin through the coupling loop, and its bad values name their field; the
-//! contact cohesion reaches dem-core with either law.
+//! contact cohesion reaches dem-core and the record.
 
 use crate::fixture;
 use scenario::load::parse_str;
