@@ -293,6 +293,16 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
                 "must be a finite stress > 0 (Pa), or write `cohesion: None`",
             ));
         }
+        if let Some(q) = c.quick_contact_pa {
+            if !(q.is_finite() && q > 0.0) {
+                return Err(ScenarioError::invalid(
+                    f,
+                    "mechanics.cohesion.quick_contact_pa",
+                    q,
+                    "must be a finite stress > 0 (Pa), or left out to use the full scene's",
+                ));
+            }
+        }
     }
     fraction(f, "mechanics.local_damping", m.local_damping, false)?;
     if !(m.time_step_safety > 0.0 && m.time_step_safety <= 1.0) {

@@ -89,6 +89,11 @@ impl Scenario {
                 b.shear_strength_pa = q;
             }
         }
+        if let Some(c) = &mut self.mechanics.cohesion {
+            if let Some(q) = c.quick_contact_pa {
+                c.contact_pa = q;
+            }
+        }
         self.name.push_str(" (quick)");
     }
 }
@@ -249,6 +254,11 @@ pub struct Cohesion {
     pub contact_pa: f64,
     /// Whether the particle–bed and particle–wall contacts have it too.
     pub to_bed: bool,
+    /// c_c, Pa, used instead of `contact_pa` when the scene is made quick
+    /// ([`Scenario::make_quick`]): its coarser particles are calibrated on their own by
+    /// the same rule (data/nanping/cohesion.md). Default: the full scene's.
+    #[serde(default)]
+    pub quick_contact_pa: Option<f64>,
 }
 
 /// Which consistent reading of the paper's Table 1 triple "α, m, n = 1.76, 4.53, 0.22".

@@ -189,6 +189,33 @@ fn the_quick_scene_takes_its_own_bond_strength_and_keeps_the_full_one_otherwise(
 }
 
 #[test]
+fn the_quick_scene_takes_its_own_contact_cohesion_and_keeps_the_full_one_otherwise() {
+    let dir = fixture("tiny");
+    let with = |quick: &str| {
+        let text = tiny_with(
+            "mechanics: (rolling_resistance: 0.05)",
+            &format!(
+                "mechanics: (rolling_resistance: 0.05, cohesion: Some((contact_pa: 4e4, to_bed: true{quick})))"
+            ),
+        );
+        parse_str(&text, "tiny.ron", &dir).map(|l| {
+            let mut s = l.scenario;
+            s.make_quick();
+            s.mechanics.cohesion.unwrap().contact_pa
+        })
+    };
+    assert_eq!(with(", quick_contact_pa: Some(2e4)").unwrap(), 2e4);
+    assert_eq!(with("").unwrap(), 4e4);
+    let e = with(", quick_contact_pa: Some(-1.0)")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`mechanics.cohesion.quick_contact_pa` = -1"),
+        "{e}"
+    );
+}
+
+#[test]
 fn a_byte_order_mark_before_the_scenario_is_skipped() {
     let dir = fixture("tiny");
     let text = std::fs::read_to_string(dir.join("tiny.ron")).unwrap();
