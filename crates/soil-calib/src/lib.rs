@@ -97,8 +97,8 @@ pub use lab_table::{LabGroup, LabTable, LabTableError, LabTest};
 pub use mohr_coulomb::{fit_mohr_coulomb, MohrCoulombError, MohrCoulombFit};
 pub use polyfit::{polyfit, PolyFit, PolyFitError};
 pub use strength_envelope::{
-    calibrate_strength, CohesionBy, DirectShearSummary, MicroParameters, StrengthCalibration,
-    StrengthCalibrationError, StrengthCalibrationSettings, StrengthEnvelope, StrengthSamples,
-    StrengthTarget,
+    calibrate_cohesion, calibrate_strength, CohesionBy, DirectShearSummary, MicroParameters,
+    StrengthCalibration, StrengthCalibrationError, StrengthCalibrationSettings, StrengthEnvelope,
+    StrengthSamples, StrengthTarget,
 };
 pub use tabulated_oracle::TabulatedOracle;

@@ -589,42 +589,14 @@ pub fn calibrate_strength(
         if round == 0 {
             // The first envelope at μ is unbonded: the seeds' scatter of its intercept is
             // the resolution of c′.
-            let half = 0.5 * (e.c_spread_pa.1 - e.c_spread_pa.0);
-            if (target.cohesion_pa - e.pooled.c_pa).abs() <= half {
-                return Err(StrengthCalibrationError::BelowResolution {
-                    target_pa: target.cohesion_pa,
-                    unbonded_pa: e.pooled.c_pa,
-                    spread_pa: e.c_spread_pa,
-                    seeds: e.per_seed.len(),
-                });
-            }
+            check_resolution(&e, target.cohesion_pa)?;
         }
         // c′ from σ_b (or c_c) with μ held, unless it is already there.
         let (strength, e) =
             if (e.pooled.c_pa - target.cohesion_pa).abs() <= settings.cohesion_tolerance_pa {
                 (by.strength_of(&held), e)
             } else {
-                find_root(
-                    (0.0, settings.bond_max_pa),
-                    settings.root_steps,
-                    target.cohesion_pa,
-                    settings.cohesion_tolerance_pa,
-                    |b| {
-                        let e = measure(by.with(MicroParameters::frictional(mu), b))?;
-                        Ok((e.pooled.c_pa, e))
-                    },
-                    |lo, hi, low, high| StrengthCalibrationError::OutOfReach {
-                        what: "c′ (Pa)",
-                        target: target.cohesion_pa,
-                        param: by.name(),
-                        lo,
-                        hi,
-                        low,
-                        high,
-                        advice: "raise bond_max_pa; a c′ below the unbonded sample's intercept \
-                                 is within its scatter: check c_spread_pa",
-                    },
-                )?
+                search_cohesion(&measure, mu, target.cohesion_pa, settings)?
             };
         micro = by.with(micro, strength);
         let c_ok = (e.pooled.c_pa - target.cohesion_pa).abs() <= settings.cohesion_tolerance_pa;
@@ -660,6 +632,117 @@ pub fn calibrate_strength(
         mu: micro.particle_friction,
         param: by.name(),
         bond_pa: by.strength_of(&micro),
+    })
+}
+
+/// Refuses a target c′ within half the frictional packings' spread of their intercept
+/// (`frictional` is the envelope without bonds or cohesion).
+fn check_resolution(
+    frictional: &StrengthEnvelope,
+    target_pa: f64,
+) -> Result<(), StrengthCalibrationError> {
+    let e = frictional;
+    let half = 0.5 * (e.c_spread_pa.1 - e.c_spread_pa.0);
+    if (target_pa - e.pooled.c_pa).abs() <= half {
+        return Err(StrengthCalibrationError::BelowResolution {
+            target_pa,
+            unbonded_pa: e.pooled.c_pa,
+            spread_pa: e.c_spread_pa,
+            seeds: e.per_seed.len(),
+        });
+    }
+    Ok(())
+}
+
+/// The c′ search at friction `mu`: regula falsi on c′(σ_b) or c′(c_c) over
+/// [0, `bond_max_pa`] to within `cohesion_tolerance_pa` of `target_pa`.
+fn search_cohesion(
+    measure: &dyn Fn(MicroParameters) -> Result<StrengthEnvelope, DirectShearError>,
+    mu: f64,
+    target_pa: f64,
+    settings: &StrengthCalibrationSettings,
+) -> Result<(f64, StrengthEnvelope), StrengthCalibrationError> {
+    let by = settings.cohesion_by;
+    find_root(
+        (0.0, settings.bond_max_pa),
+        settings.root_steps,
+        target_pa,
+        settings.cohesion_tolerance_pa,
+        |b| {
+            let e = measure(by.with(MicroParameters::frictional(mu), b))?;
+            Ok((e.pooled.c_pa, e))
+        },
+        |lo, hi, low, high| StrengthCalibrationError::OutOfReach {
+            what: "c′ (Pa)",
+            target: target_pa,
+            param: by.name(),
+            lo,
+            hi,
+            low,
+            high,
+            advice: "raise bond_max_pa; a c′ below the unbonded sample's intercept \
+                                 is within its scatter: check c_spread_pa",
+        },
+    )
+}
+
+/// Finds the contact cohesion c_c (or bond strength, [`StrengthCalibrationSettings::cohesion_by`])
+/// whose pooled envelope on `samples` at the particle friction `mu` has the c′
+/// `target_pa` (Pa), φ′ left to what μ and the cohesion give: the calibration of a
+/// scenario that states its soil's c′ and takes its friction from μ(w). Refused, as in
+/// [`calibrate_strength`], when the target is within the frictional packings' scatter.
+/// `on_envelope` hears of every envelope measured.
+pub fn calibrate_cohesion(
+    samples: &dyn EnvelopeOracle,
+    mu: f64,
+    target_pa: f64,
+    settings: &StrengthCalibrationSettings,
+    on_envelope: &mut dyn FnMut(&StrengthEnvelope),
+) -> Result<StrengthCalibration, StrengthCalibrationError> {
+    if !(target_pa.is_finite() && target_pa >= 0.0) {
+        return Err(StrengthCalibrationError::InvalidTarget {
+            field: "cohesion_pa",
+            value: target_pa,
+            problem: "c′ is a finite stress ≥ 0 Pa",
+        });
+    }
+    if !(mu.is_finite() && mu >= 0.0) {
+        return Err(StrengthCalibrationError::InvalidTarget {
+            field: "particle_friction",
+            value: mu,
+            problem: "μ is a finite coefficient ≥ 0",
+        });
+    }
+    let on_envelope = std::cell::RefCell::new(on_envelope);
+    let measured: std::cell::RefCell<Vec<StrengthEnvelope>> = Default::default();
+    let measure = |micro: MicroParameters| -> Result<StrengthEnvelope, DirectShearError> {
+        if let Some(e) = measured.borrow().iter().find(|e| e.micro == micro) {
+            return Ok(e.clone());
+        }
+        let e = samples.envelope(micro)?;
+        (on_envelope.borrow_mut())(&e);
+        measured.borrow_mut().push(e.clone());
+        Ok(e)
+    };
+    check_resolution(&measure(MicroParameters::frictional(mu))?, target_pa)?;
+    let (strength, e) = search_cohesion(&measure, mu, target_pa, settings)?;
+    // φ′ is not searched: the target records the one μ and the cohesion give.
+    let target = StrengthTarget {
+        cohesion_pa: target_pa,
+        friction_angle_deg: e.pooled.phi_deg,
+    };
+    let history = measured
+        .borrow()
+        .iter()
+        .map(|e| (e.micro, e.pooled.c_pa, e.pooled.phi_deg))
+        .collect();
+    Ok(StrengthCalibration {
+        target,
+        micro: settings
+            .cohesion_by
+            .with(MicroParameters::frictional(mu), strength),
+        envelope: e,
+        history,
     })
 }
 
@@ -809,6 +892,37 @@ mod tests {
                 a.0
             );
         }
+    }
+
+    #[test]
+    fn the_cohesion_alone_is_found_at_a_given_friction() {
+        let settings = StrengthCalibrationSettings {
+            cohesion_by: CohesionBy::ContactCohesion,
+            cohesion_tolerance_pa: 10.0,
+            root_steps: 40,
+            ..StrengthCalibrationSettings::default()
+        };
+        let cal = calibrate_cohesion(&ClosedForm, 0.4, 5e3, &settings, &mut |_| {}).unwrap();
+        // c′ = 0.25 c_c + 2 kPa·μ ⇒ c_c = (5e3 − 800)/0.25 = 16 800 Pa.
+        assert!(
+            (cal.micro.contact_cohesion_pa - 16_800.0).abs() < 50.0,
+            "{cal:?}"
+        );
+        assert_eq!(
+            (cal.micro.particle_friction, cal.micro.bond_strength_pa),
+            (0.4, 0.0)
+        );
+        let (_, t) = ClosedForm::line(cal.micro);
+        assert!((cal.target.friction_angle_deg - t.atan().to_degrees()).abs() < 1e-9);
+        let e = calibrate_cohesion(&Scattered, 0.4, 1e3, &settings, &mut |_| {}).unwrap_err();
+        assert!(
+            matches!(e, StrengthCalibrationError::BelowResolution { .. }),
+            "{e}"
+        );
+        let e = calibrate_cohesion(&ClosedForm, f64::NAN, 5e3, &settings, &mut |_| {}).unwrap_err();
+        assert!(e.to_string().contains("particle_friction"), "{e}");
+        let e = calibrate_cohesion(&ClosedForm, 0.4, -1.0, &settings, &mut |_| {}).unwrap_err();
+        assert!(e.to_string().contains("cohesion_pa"), "{e}");
     }
 
     /// The closed form with the intercepts of its packings spread by ±2 kPa.
