@@ -71,7 +71,8 @@ pub struct Scenario {
 impl Scenario {
     /// The quick variant of a Nanping scenario, for CI: the coarse terrain, larger
     /// particles (r = 0.40–0.55 m, so about a fifth as many), a 30 min coupling
-    /// interval, 20 000 steps to settle, and no factor of safety (a search costs about
+    /// interval, at most 150 000 steps to settle (its cohesive body settles in about
+    /// 96 000; a settle stops when it has), and no factor of safety (a search costs about
     /// as much as the run; ask for it afterwards to have one). Its relaxations keep the
     /// scenario's step budget: with a fifth of it (4 000) the proposed model's fifth
     /// interval of 27 April ended at a ratio of 3.4e-4 before it had held for its hold
@@ -82,7 +83,7 @@ impl Scenario {
         self.particles.radius_min_m = 0.40;
         self.particles.radius_max_m = 0.55;
         self.numerics.coupling_interval_s = 1800.0;
-        self.numerics.max_settle_steps = 20_000;
+        self.numerics.max_settle_steps = self.numerics.max_settle_steps.min(150_000);
         if let Some(b) = &mut self.mechanics.bond {
             if let Some(q) = b.quick_strength_pa {
                 b.tensile_strength_pa = q;
