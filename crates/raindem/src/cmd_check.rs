@@ -92,6 +92,22 @@ pub fn check(a: &CheckArgs) -> Result<(), Failure> {
     crate::print_warnings(&l)?;
     let s = &l.scenario;
     let built = scenario::world_build::build(&l)?;
+    if let Some((c, Some(cal))) = scenario::cohesion_calibration::contact_cohesion(&l)? {
+        println!(
+            "cohesion: c′ = {:.2} kPa stated; the contact cohesion c_c = {:.2} kPa gives c′ = \
+             {:.2} kPa (packings {:.2} … {:.2}) and φ′ = {:.2}° at μ = {:.4} in the direct shear \
+             of these particles ({} envelopes, {})",
+            cal.target_pa / 1e3,
+            c.stress_pa / 1e3,
+            cal.c_prime_pa / 1e3,
+            cal.c_prime_range_pa.0 / 1e3,
+            cal.c_prime_range_pa.1 / 1e3,
+            cal.phi_deg,
+            cal.particle_friction,
+            cal.envelopes,
+            human_duration(cal.seconds)
+        );
+    }
     let t = &built.terrain;
     let positions = scenario::moisture::sensor_positions(&l.file, &s.sensors, &t.ground)?;
     let centres = built.world.particles().positions();
@@ -301,18 +317,10 @@ struct StrengthTest {
 /// its `mechanics.bond` says and with its `mechanics.cohesion`, at μ of its friction law at the mean initial water
 /// content. Bad `--strength-*` options are bad input, found here.
 fn strength_test(l: &scenario::LoadedScenario, a: &CheckArgs) -> Result<StrengthTest, Failure> {
-    use scenario::schema::InitialMoisture;
-    use soil_calib::{DirectShearSettings, FrictionLaw, MicroParameters};
-    let s = &l.scenario;
-    let m = &s.mechanics;
-    let theta0 = match &s.initial_moisture {
-        InitialMoisture::Uniform { theta } => *theta,
-        _ => s.sensors.iter().map(|x| x.initial_theta).sum::<f64>() / s.sensors.len() as f64,
-    };
-    let law = s
-        .friction_law
-        .validate()
-        .map_err(|e| Failure::bad(format!("{}: friction_law.{}: {e}", l.file, e.field)))?;
+    use scenario::cohesion_calibration::{contact_cohesion, initial_friction, shear_settings};
+    use soil_calib::MicroParameters;
+    let m = &l.scenario.mechanics;
+    let (theta0, mu) = initial_friction(l)?;
     let (bond_pa, bond_note) = match &m.bond {
         None => (0.0, "no bonds".to_string()),
         Some(b) => (
@@ -323,26 +331,7 @@ fn strength_test(l: &scenario::LoadedScenario, a: &CheckArgs) -> Result<Strength
             ),
         ),
     };
-    let (cohesion_pa, bond_note) = match &m.cohesion {
-        None => (0.0, bond_note),
-        Some(c) => (
-            c.contact_pa,
-            format!(
-                "{bond_note}, a contact cohesion of {} kPa",
-                c.contact_pa / 1e3
-            ),
-        ),
-    };
-    let settings = DirectShearSettings {
-        particle_count: a.strength_particles,
-        radius_min_m: s.particles.radius_min_m,
-        radius_max_m: s.particles.radius_max_m,
-        density_kg_per_m3: m.density_kg_per_m3,
-        kn_n_per_m: m.kn_n_per_m,
-        ks_n_per_m: m.ks_n_per_m,
-        rolling_resistance: m.rolling_resistance,
-        ..DirectShearSettings::default()
-    };
+    let settings = shear_settings(l, a.strength_particles);
     settings.validate().map_err(|e| {
         Failure::bad(format!(
             "--strength-particles {}: {e}",
@@ -362,11 +351,27 @@ fn strength_test(l: &scenario::LoadedScenario, a: &CheckArgs) -> Result<Strength
              kPa, e.g. 10,25,50"
         )));
     }
+    // Last: a stated c′ is calibrated here (once per process), after the options.
+    let (cohesion_pa, bond_note) = match contact_cohesion(l)? {
+        None => (0.0, bond_note),
+        Some((c, cal)) => (
+            c.stress_pa,
+            format!(
+                "{bond_note}, a contact cohesion of {} kPa{}",
+                c.stress_pa / 1e3,
+                if cal.is_some() {
+                    " (calibrated to the stated c′)"
+                } else {
+                    ""
+                }
+            ),
+        ),
+    };
     Ok(StrengthTest {
         settings,
         stresses_kpa: k.clone(),
         micro: MicroParameters {
-            particle_friction: law.mu_at(theta0).mu,
+            particle_friction: mu,
             bond_strength_pa: bond_pa,
             contact_cohesion_pa: cohesion_pa,
         },

@@ -245,6 +245,7 @@ pub(crate) fn settle_key(l: &LoadedScenario) -> String {
         "equilibrium_ratio": s.numerics.equilibrium_ratio,
         "max_settle_steps": s.numerics.max_settle_steps,
         "equilibrium_hold_steps": s.numerics.equilibrium_hold_steps,
+        "cohesion_calibration_particles": s.numerics.cohesion_calibration_particles,
     })
     .to_string()
 }
@@ -295,14 +296,7 @@ fn run_inner(
     stop: Option<Arc<AtomicBool>>,
 ) -> Result<RunRecord, ScenarioError> {
     let t_start = Instant::now();
-    let law = l.scenario.friction_law.validate().map_err(|e| {
-        ScenarioError::invalid(
-            &l.file,
-            format!("friction_law.{}", e.field),
-            "",
-            e.to_string(),
-        )
-    })?;
+    let law = crate::load::friction_law(l)?;
     let key = settle_key(l);
     let hit = cache.as_ref().filter(|c| c.key == key).cloned();
     let mut run = Run::new(l, hit.as_ref(), law)?;
@@ -506,8 +500,15 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 .map_err(|e| dem_error(f, "mechanics.bond", e))?;
             self.assumptions.push(bond_assumption(b));
         }
-        if let Some(c) = &s.mechanics.cohesion {
-            self.assumptions.push(cohesion_assumption(c));
+        match (
+            s.mechanics.cohesion,
+            crate::cohesion_calibration::contact_cohesion(self.l)?,
+        ) {
+            (Some(Cohesion::Soil { to_bed, .. }), Some((_, Some(cal)))) => {
+                self.assumptions.push(cal.assumption(to_bed))
+            }
+            (_, Some((c, None))) => self.assumptions.push(cohesion_assumption(&c)),
+            _ => {}
         }
         let mut settle = self.relax_settle(RunPhase::Settling, 0, nu.max_settle_steps, progress)?;
         if s.mechanics.bond.is_some() {
@@ -871,12 +872,15 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
     }
 }
 
-/// The record's sentence on the contact cohesion of `c`.
-fn cohesion_assumption(c: &Cohesion) -> String {
+/// The record's sentence on a contact cohesion stated as the micro-parameter `c`.
+fn cohesion_assumption(c: &dem_core::ContactCohesion) -> String {
     format!(
-        "cohesion: a contact cohesion of {} kPa on π·min(r)² at every particle contact{}          (sliding limit μ·F_n + c_c·π r², no tension, never broken), from the fill on;          `raindem check --strength` gives the c′ (kPa) and φ′ it makes of these particles",
-        c.contact_pa / 1e3,
-        if c.to_bed { " and at the bed" } else { "" }
+        "cohesion: a contact cohesion of {} kPa on π·min(r)² at every particle contact{} \
+         (a pull and a sliding strength of c_c·π r² while the spheres touch, never broken), \
+         from the fill on; `raindem check --strength` gives the c′ (kPa) and φ′ it makes of \
+         these particles",
+        c.stress_pa / 1e3,
+        if c.to_walls { " and at the bed" } else { "" }
     )
 }
 

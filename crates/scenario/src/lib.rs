@@ -23,6 +23,7 @@
 //! terrain-import each stay ignorant of the others.
 
 pub mod body;
+pub mod cohesion_calibration;
 pub mod cost;
 pub mod coupling;
 pub mod error;

@@ -284,25 +284,43 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             ));
         }
     }
-    if let Some(c) = &m.cohesion {
-        if !(c.contact_pa.is_finite() && c.contact_pa > 0.0) {
-            return Err(ScenarioError::invalid(
-                f,
-                "mechanics.cohesion.contact_pa",
-                c.contact_pa,
-                "must be a finite stress > 0 (Pa), or write `cohesion: None`",
-            ));
-        }
-        if let Some(q) = c.quick_contact_pa {
-            if !(q.is_finite() && q > 0.0) {
+    match m.cohesion {
+        None => {}
+        Some(Cohesion::Contact {
+            contact_pa,
+            quick_contact_pa,
+            ..
+        }) => {
+            if !(contact_pa.is_finite() && contact_pa > 0.0) {
                 return Err(ScenarioError::invalid(
                     f,
-                    "mechanics.cohesion.quick_contact_pa",
-                    q,
-                    "must be a finite stress > 0 (Pa), or left out to use the full scene's",
+                    "mechanics.cohesion.contact_pa",
+                    contact_pa,
+                    "must be a finite stress > 0 (Pa), or write `cohesion: None`",
                 ));
             }
+            if let Some(q) = quick_contact_pa {
+                if !(q.is_finite() && q > 0.0) {
+                    return Err(ScenarioError::invalid(
+                        f,
+                        "mechanics.cohesion.quick_contact_pa",
+                        q,
+                        "must be a finite stress > 0 (Pa), or left out to use the full scene's",
+                    ));
+                }
+            }
         }
+        Some(Cohesion::Soil { c_prime_kpa, .. })
+            if !(c_prime_kpa.is_finite() && c_prime_kpa > 0.0) =>
+        {
+            return Err(ScenarioError::invalid(
+                f,
+                "mechanics.cohesion.c_prime_kpa",
+                c_prime_kpa,
+                "c′ must be a finite stress > 0 (kPa), or write `cohesion: None`",
+            ));
+        }
+        Some(Cohesion::Soil { .. }) => {}
     }
     fraction(f, "mechanics.local_damping", m.local_damping, false)?;
     if !(m.time_step_safety > 0.0 && m.time_step_safety <= 1.0) {
@@ -420,6 +438,14 @@ pub fn validate(l: &LoadedScenario) -> Result<(), ScenarioError> {
             return Err(ScenarioError::invalid(f, field, 0, "a limit must be > 0"));
         }
     }
+    if n.cohesion_calibration_particles < 20 {
+        return Err(ScenarioError::invalid(
+            f,
+            "numerics.cohesion_calibration_particles",
+            n.cohesion_calibration_particles,
+            "a shear box needs 20 particles or more (400 by default)",
+        ));
+    }
     if n.max_relax_steps == 0 || n.max_settle_steps == 0 {
         return Err(ScenarioError::invalid(
             f,
@@ -501,4 +527,16 @@ fn check_theta(
             ),
         ))
     }
+}
+
+/// The scenario's friction law, checked; a bad one names its field.
+pub fn friction_law(l: &LoadedScenario) -> Result<soil_calib::AnyFrictionLaw, ScenarioError> {
+    l.scenario.friction_law.validate().map_err(|e| {
+        ScenarioError::invalid(
+            &l.file,
+            format!("friction_law.{}", e.field),
+            "",
+            e.to_string(),
+        )
+    })
 }

@@ -90,10 +90,13 @@ impl Scenario {
                 b.shear_strength_pa = q;
             }
         }
-        if let Some(c) = &mut self.mechanics.cohesion {
-            if let Some(q) = c.quick_contact_pa {
-                c.contact_pa = q;
-            }
+        if let Some(Cohesion::Contact {
+            contact_pa,
+            quick_contact_pa: Some(q),
+            ..
+        }) = &mut self.mechanics.cohesion
+        {
+            *contact_pa = *q;
         }
         self.name.push_str(" (quick)");
     }
@@ -243,23 +246,38 @@ pub struct Bond {
     pub quick_strength_pa: Option<f64>,
 }
 
-/// Contact cohesion (dem-core's `ContactCohesion`): the sliding limit of every touching
-/// contact is μ·F_n + c_c·π·min(rᵢ, rⱼ)², with c_c here; it never breaks and carries no
-/// tension, so the soil keeps its cohesion after it has sheared, as a cohesive soil's
-/// residual strength does, and the slope's c′ is in proportion to c_c (`raindem check
-/// --strength` gives the c′ and φ′ in kPa and degrees). Either contact law.
+/// Contact cohesion (dem-core's `ContactCohesion`): every touching contact is pulled
+/// together by c_c·π·min(rᵢ, rⱼ)² and has as much sliding strength besides μ·F_n; it
+/// never breaks and acts again at every new contact, so the soil keeps its cohesion
+/// after it has sheared, as a cohesive soil's residual strength does. Either contact
+/// law. Stated as the micro-parameter c_c, or as the soil's c′ in kPa, from which c_c
+/// is calibrated on the virtual direct shear of the scenario's particles
+/// (`cohesion_calibration.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Cohesion {
-    /// Cohesive stress c_c on a contact's area π·min(rᵢ, rⱼ)², Pa (> 0).
-    pub contact_pa: f64,
-    /// Whether the particle–bed and particle–wall contacts have it too.
-    pub to_bed: bool,
-    /// c_c, Pa, used instead of `contact_pa` when the scene is made quick
-    /// ([`Scenario::make_quick`]): its coarser particles are calibrated on their own by
-    /// the same rule (data/nanping/cohesion.md). Default: the full scene's.
-    #[serde(default)]
-    pub quick_contact_pa: Option<f64>,
+pub enum Cohesion {
+    /// The micro-parameter: `raindem check --strength` gives the c′ (kPa) and φ′ it
+    /// makes of these particles.
+    Contact {
+        /// Cohesive stress c_c on a contact's area π·min(rᵢ, rⱼ)², Pa (> 0).
+        contact_pa: f64,
+        /// Whether the particle–bed and particle–wall contacts have it too.
+        to_bed: bool,
+        /// c_c, Pa, used instead of `contact_pa` when the scene is made quick
+        /// ([`Scenario::make_quick`]): its coarser particles are calibrated on their own
+        /// by the same rule (data/nanping/cohesion.md). Default: the full scene's.
+        #[serde(default)]
+        quick_contact_pa: Option<f64>,
+    },
+    /// The soil's effective cohesion c′: c_c is calibrated to it at the start of a run
+    /// (direct shear at 10/25/50 kPa, μ of the friction law at the initial water), and
+    /// the record states the c_c found; the quick scene calibrates its own particles.
+    Soil {
+        /// c′, kPa (> 0).
+        c_prime_kpa: f64,
+        /// Whether the particle–bed and particle–wall contacts have the calibrated c_c.
+        to_bed: bool,
+    },
 }
 
 /// Which consistent reading of the paper's Table 1 triple "α, m, n = 1.76, 4.53, 0.22".
@@ -537,6 +555,9 @@ pub struct Numerics {
     /// relaxation budget per interval); more is refused before anything is built.
     /// Default 10⁹.
     pub max_total_steps: u64,
+    /// Particles in the shear box that calibrates a stated c′
+    /// (`mechanics.cohesion: Some(Soil(..))`, `cohesion_calibration.rs`). Default 400.
+    pub cohesion_calibration_particles: usize,
 }
 
 impl Default for Numerics {
@@ -550,6 +571,7 @@ impl Default for Numerics {
             hydro_scheme: HydroScheme::Implicit,
             max_particles: crate::cost::DEFAULT_MAX_PARTICLES,
             max_total_steps: crate::cost::DEFAULT_MAX_TOTAL_STEPS,
+            cohesion_calibration_particles: crate::cohesion_calibration::SHEAR_PARTICLES,
         }
     }
 }

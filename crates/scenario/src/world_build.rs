@@ -134,11 +134,8 @@ pub fn build_on(
             to_walls: b.to_bed,
         };
     }
-    if let Some(c) = &m.cohesion {
-        model.cohesion = dem_core::ContactCohesion {
-            stress_pa: c.contact_pa,
-            to_walls: c.to_bed,
-        };
+    if let Some((c, _)) = crate::cohesion_calibration::contact_cohesion(l)? {
+        model.cohesion = c;
     }
     let ip = IntegrationParameters {
         gravity_m_per_s2: DVec3::new(0.0, 0.0, -9.81),

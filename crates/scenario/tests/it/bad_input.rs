@@ -80,7 +80,7 @@ fn invalid_values_name_their_field() {
         ),
         (
             "mechanics: (rolling_resistance: 0.05)",
-            "mechanics: (rolling_resistance: 0.05, cohesion: Some((contact_pa: -5e3, to_bed: true)))",
+            "mechanics: (rolling_resistance: 0.05, cohesion: Some(Contact(contact_pa: -5e3, to_bed: true)))",
             "`mechanics.cohesion.contact_pa` = -5000: must be a finite stress > 0 (Pa)",
         ),
         (
@@ -195,13 +195,16 @@ fn the_quick_scene_takes_its_own_contact_cohesion_and_keeps_the_full_one_otherwi
         let text = tiny_with(
             "mechanics: (rolling_resistance: 0.05)",
             &format!(
-                "mechanics: (rolling_resistance: 0.05, cohesion: Some((contact_pa: 4e4, to_bed: true{quick})))"
+                "mechanics: (rolling_resistance: 0.05, cohesion: Some(Contact(contact_pa: 4e4, to_bed: true{quick})))"
             ),
         );
         parse_str(&text, "tiny.ron", &dir).map(|l| {
             let mut s = l.scenario;
             s.make_quick();
-            s.mechanics.cohesion.unwrap().contact_pa
+            match s.mechanics.cohesion {
+                Some(scenario::schema::Cohesion::Contact { contact_pa, .. }) => contact_pa,
+                other => panic!("{other:?}"),
+            }
         })
     };
     assert_eq!(with(", quick_contact_pa: Some(2e4)").unwrap(), 2e4);

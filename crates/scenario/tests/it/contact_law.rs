@@ -82,7 +82,7 @@ fn bad_hertz_mindlin_values_name_their_field() {
 fn a_contact_cohesion_reaches_dem_core_and_the_record_states_it_in_kpa() {
     let text = tiny_with(
         "mechanics: (rolling_resistance: 0.05)",
-        "mechanics: (rolling_resistance: 0.05, cohesion: Some((contact_pa: 5e3, to_bed: true)))",
+        "mechanics: (rolling_resistance: 0.05, cohesion: Some(Contact(contact_pa: 5e3, to_bed: true)))",
     );
     let l = parse_str(&text, "tiny.ron", &fixture("tiny")).unwrap();
     let built = scenario::world_build::build(&l).unwrap();

@@ -2,6 +2,7 @@
 //! factor of safety, and a world built on a terrain source of the tests' own.
 
 mod bad_input;
+mod cohesion_calibration;
 mod contact_law;
 mod cost;
 mod end_to_end;
