@@ -155,11 +155,11 @@ pub fn report_markdown(summary: &Summary, artifacts: &Artifacts) -> String {
         .collect();
     if !absolute.is_empty() {
         md.push_str(&format!(
-            "\nIn the run's own unit: {}. A bonded body carries itself and leans little on \
-             the wall (`data/nanping/cohesion.md`), so its start value is small and a rise of \
-             a few hundred pascals is a large fraction of it; the fraction is compared as the \
-             issue asks, but it measures how little the wall is loaded at the start as much \
-             as how the rain loads it.\n",
+            "\nIn the run's own unit: {}. The rise is compared as a fraction of the start \
+             value, so it depends on how much the settled body leans on the wall before the \
+             rain as much as on what the rain adds: a body that carries itself on its \
+             cohesion loads the wall little, and a small start makes any rise a large \
+             fraction (`data/nanping/cohesion.md`).\n",
             absolute.join("; ")
         ));
     }

@@ -240,8 +240,7 @@ pub struct Bond {
     pub to_bed: bool,
     /// Tensile and shear strength, Pa, used instead of the two above when the scene
     /// is made quick ([`Scenario::make_quick`]): its coarser particles are calibrated
-    /// on their own by the same rule (data/nanping/cohesion.md). Default: the same
-    /// strengths as the full scene.
+    /// on their own. Default: the same strengths as the full scene.
     #[serde(default)]
     pub quick_strength_pa: Option<f64>,
 }
