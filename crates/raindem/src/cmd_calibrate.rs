@@ -172,6 +172,11 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
             Err(e) => println!("lab, w = {:>5} %: no envelope ({e})", g.water_content_pct),
         }
     }
+    println!(
+        "a scenario takes a lab c′ as `mechanics.cohesion: Some(Soil(c_prime_kpa: …, to_bed: \
+         true))`: the run calibrates the contact cohesion that gives it on the direct shear of \
+         its own particles"
+    );
 
     let stresses = lab_stresses_pa(&table);
     let total = grid.len() * stresses.len();
