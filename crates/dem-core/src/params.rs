@@ -38,8 +38,8 @@ impl FrictionRule {
 }
 
 /// The contact model of a world: its elastic law (linear or Hertz–Mindlin, see
-/// [`ElasticLaw`]), how the friction of a contact is formed, rolling resistance and
-/// contact bonds. The force loop evaluates the law through the
+/// [`ElasticLaw`]), how the friction of a contact is formed, rolling resistance,
+/// contact bonds and contact cohesion. The force loop evaluates the law through the
 /// [`crate::ContactLaw`] trait (`contact_law.rs`), monomorphised per law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactModel {
@@ -169,8 +169,8 @@ pub struct BondStrength {
 /// instead: a bond is gone once passed, so its share of the peak depends on how many
 /// bonds survive to it. The tension is what gives a packing a macroscopic c′: sheared,
 /// a packing dilates, opening contacts, and a sliding strength alone acts only as
-/// more friction (soil-calib `strength_envelope.rs` measures both). The
-/// strength-reduction factor divides c_c as it divides μ.
+/// more friction (soil-calib `strength_envelope.rs` gives the c′ that c_c makes).
+/// The strength-reduction factor divides c_c as it divides μ.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactCohesion {
     /// Cohesive stress c_c on the contact's bond area, Pa (≥ 0; 0: none).

@@ -13,12 +13,14 @@
 //! - Ks above 10⁻² m/s (open gravel) or below 10⁻¹² m/s (an aquitard): cm/s or m/day;
 //! - dry density outside 1 000–3 000 kg/m³: g/cm³ or the solid grains' 2 650;
 //! - bed friction above 1.5: an angle in degrees where the coefficient tan φ belongs;
+//! - a contact cohesion below 100 Pa or above 10 MPa: kPa typed as Pa, or Pa as kPa;
+//!   a stated c′ above 1 000 kPa: Pa typed as kPa (soils' c′ are 0–100 kPa);
 //! - an initial water content drier than the soil at the model's suction cap (a van
 //!   Genuchten n close to 1 puts almost the whole range there): the head is held at the
 //!   cap and the implicit solve crawls.
 
 use crate::load::LoadedScenario;
-use crate::schema::{InitialMoisture, Soil};
+use crate::schema::{Cohesion, InitialMoisture, Soil};
 
 /// One warning: the field, its value and what is likely wrong.
 #[derive(Debug, Clone, PartialEq)]
@@ -164,6 +166,21 @@ pub fn warnings(l: &LoadedScenario, rain: &hydro::Hyetograph) -> Vec<Warning> {
             format!("{} kg/m³", m.density_kg_per_m3),
             "outside 1000 .. 3000 kg/m³ (dry soils are 1200 .. 2000): was it g/cm³?".into(),
         );
+    }
+    match m.cohesion {
+        Some(Cohesion::Contact { contact_pa, .. }) if !(100.0..=1e7).contains(&contact_pa) => warn(
+            "mechanics.cohesion.contact_pa",
+            format!("{contact_pa} Pa"),
+            "outside 100 Pa .. 10 MPa (a slope's contact cohesion is kPa to tens of kPa): \
+                 the stress is in Pa, was it kPa?"
+                .into(),
+        ),
+        Some(Cohesion::Soil { c_prime_kpa, .. }) if c_prime_kpa > 1000.0 => warn(
+            "mechanics.cohesion.c_prime_kpa",
+            format!("{c_prime_kpa} kPa"),
+            "above 1000 kPa (soils' c′ are 0 .. 100 kPa): c′ is in kPa, was it Pa?".into(),
+        ),
+        _ => {}
     }
     if m.wall_friction > 1.5 {
         warn(

@@ -172,6 +172,18 @@ fn warnings_catch_unit_slips() {
             "was it an angle in degrees?",
         ),
         (
+            "mechanics: (rolling_resistance: 0.05)",
+            "mechanics: (rolling_resistance: 0.05, cohesion: Some(Contact(contact_pa: 20.0, to_bed: true)))",
+            "mechanics.cohesion.contact_pa",
+            "was it kPa?",
+        ),
+        (
+            "mechanics: (rolling_resistance: 0.05)",
+            "mechanics: (rolling_resistance: 0.05, cohesion: Some(Soil(c_prime_kpa: 5000.0, to_bed: true)))",
+            "mechanics.cohesion.c_prime_kpa",
+            "was it Pa?",
+        ),
+        (
             "soil: Table1(A)",
             "soil: Custom((theta_r: 0.05, theta_s: 0.45, alpha_per_m: 1.76, n: 1.0001, ks_m_per_s: 1e-5))",
             "initial_moisture.theta",
