@@ -22,9 +22,10 @@
 //! give it. A search that ends farther from the target than the tolerance is an error
 //! too, never a silent approximation.
 //!
-//! One calibration takes a few envelopes of 3 × 3 shears (about a minute on two
-//! cores); the result is kept for the process, keyed by everything it depends on, so
-//! the runs of a validation that share the particles calibrate once.
+//! One calibration takes a few envelopes of 3 × 3 shears (five, 18 s in all, for the
+//! tiny basin's 150-particle box on two cores, release build); the result is kept for
+//! the process, keyed by everything it depends on, so the runs of a validation that
+//! share the particles calibrate once.
 
 use crate::error::ScenarioError;
 use crate::load::LoadedScenario;
