@@ -691,6 +691,9 @@ fn search_cohesion(
 /// `target_pa` (Pa), φ′ left to what μ and the cohesion give: the calibration of a
 /// scenario that states its soil's c′ and takes its friction from μ(w). Refused, as in
 /// [`calibrate_strength`], when the target is within the frictional packings' scatter.
+/// The search stops within `cohesion_tolerance_pa` of the target or after `root_steps`
+/// evaluations and returns the envelope measured nearest the target: the caller checks
+/// `envelope.pooled.c_pa` against its tolerance (a noisy c′(c_c) can end outside it).
 /// `on_envelope` hears of every envelope measured.
 pub fn calibrate_cohesion(
     samples: &dyn EnvelopeOracle,
