@@ -327,13 +327,7 @@ pub struct StrengthTarget {
 impl StrengthTarget {
     /// Checks the target; the error names the field.
     pub fn validate(&self) -> Result<(), StrengthCalibrationError> {
-        if !(self.cohesion_pa.is_finite() && self.cohesion_pa >= 0.0) {
-            return Err(StrengthCalibrationError::InvalidTarget {
-                field: "cohesion_pa",
-                value: self.cohesion_pa,
-                problem: "c′ is a finite stress ≥ 0 Pa",
-            });
-        }
+        check_cohesion_target(self.cohesion_pa)?;
         let phi = self.friction_angle_deg;
         if !(phi.is_finite() && phi > 0.0 && phi < 90.0) {
             return Err(StrengthCalibrationError::InvalidTarget {
@@ -537,20 +531,10 @@ pub fn calibrate_strength(
     on_envelope: &mut dyn FnMut(&StrengthEnvelope),
 ) -> Result<StrengthCalibration, StrengthCalibrationError> {
     target.validate()?;
-    let on_envelope = std::cell::RefCell::new(on_envelope);
-    // Every envelope measured, so that a point two searches share (the unbonded one at
-    // the μ of the first round is both the φ′ search's answer and the c′ search's lower
-    // end) is sheared once.
-    let measured: std::cell::RefCell<Vec<StrengthEnvelope>> = Default::default();
-    let measure = |micro: MicroParameters| -> Result<StrengthEnvelope, DirectShearError> {
-        if let Some(e) = measured.borrow().iter().find(|e| e.micro == micro) {
-            return Ok(e.clone());
-        }
-        let e = samples.envelope(micro)?;
-        (on_envelope.borrow_mut())(&e);
-        measured.borrow_mut().push(e.clone());
-        Ok(e)
-    };
+    // The unbonded envelope at the μ of the first round is both the φ′ search's answer
+    // and the c′ search's lower end: the memo shears it once.
+    let memo = Measured::new(samples, on_envelope);
+    let measure = |micro| memo.measure(micro);
     let tan_target = target.friction_angle_deg.to_radians().tan();
     let phi_tol = settings.friction_angle_tolerance_deg.to_radians();
     // tan φ′ tolerance from the angle's: d(tan φ) = dφ / cos² φ.
@@ -607,11 +591,7 @@ pub fn calibrate_strength(
                 target,
                 micro,
                 envelope: e,
-                history: measured
-                    .borrow()
-                    .iter()
-                    .map(|e| (e.micro, e.pooled.c_pa, e.pooled.phi_deg))
-                    .collect(),
+                history: memo.history(),
             });
         }
         last = Some((round + 1, e));
@@ -633,6 +613,59 @@ pub fn calibrate_strength(
         param: by.name(),
         bond_pa: by.strength_of(&micro),
     })
+}
+
+/// Refuses a target c′ that is not a finite stress ≥ 0 Pa, naming `cohesion_pa`.
+fn check_cohesion_target(cohesion_pa: f64) -> Result<(), StrengthCalibrationError> {
+    if cohesion_pa.is_finite() && cohesion_pa >= 0.0 {
+        return Ok(());
+    }
+    Err(StrengthCalibrationError::InvalidTarget {
+        field: "cohesion_pa",
+        value: cohesion_pa,
+        problem: "c′ is a finite stress ≥ 0 Pa",
+    })
+}
+
+/// Every envelope a calibration has measured: a point two searches share is sheared
+/// once, and each new one is told to the caller's `on_envelope`.
+struct Measured<'a> {
+    samples: &'a dyn EnvelopeOracle,
+    on_envelope: std::cell::RefCell<&'a mut dyn FnMut(&StrengthEnvelope)>,
+    done: std::cell::RefCell<Vec<StrengthEnvelope>>,
+}
+
+impl<'a> Measured<'a> {
+    fn new(
+        samples: &'a dyn EnvelopeOracle,
+        on_envelope: &'a mut dyn FnMut(&StrengthEnvelope),
+    ) -> Self {
+        Measured {
+            samples,
+            on_envelope: std::cell::RefCell::new(on_envelope),
+            done: Default::default(),
+        }
+    }
+
+    /// The envelope of `micro`, sheared unless it was already.
+    fn measure(&self, micro: MicroParameters) -> Result<StrengthEnvelope, DirectShearError> {
+        if let Some(e) = self.done.borrow().iter().find(|e| e.micro == micro) {
+            return Ok(e.clone());
+        }
+        let e = self.samples.envelope(micro)?;
+        (self.on_envelope.borrow_mut())(&e);
+        self.done.borrow_mut().push(e.clone());
+        Ok(e)
+    }
+
+    /// (micro-parameters, c′ Pa, φ′ °) of every envelope, in the order measured.
+    fn history(&self) -> Vec<(MicroParameters, f64, f64)> {
+        self.done
+            .borrow()
+            .iter()
+            .map(|e| (e.micro, e.pooled.c_pa, e.pooled.phi_deg))
+            .collect()
+    }
 }
 
 /// Refuses a target c′ within half the frictional packings' spread of their intercept
@@ -702,13 +735,7 @@ pub fn calibrate_cohesion(
     settings: &StrengthCalibrationSettings,
     on_envelope: &mut dyn FnMut(&StrengthEnvelope),
 ) -> Result<StrengthCalibration, StrengthCalibrationError> {
-    if !(target_pa.is_finite() && target_pa >= 0.0) {
-        return Err(StrengthCalibrationError::InvalidTarget {
-            field: "cohesion_pa",
-            value: target_pa,
-            problem: "c′ is a finite stress ≥ 0 Pa",
-        });
-    }
+    check_cohesion_target(target_pa)?;
     if !(mu.is_finite() && mu >= 0.0) {
         return Err(StrengthCalibrationError::InvalidTarget {
             field: "particle_friction",
@@ -716,17 +743,8 @@ pub fn calibrate_cohesion(
             problem: "μ is a finite coefficient ≥ 0",
         });
     }
-    let on_envelope = std::cell::RefCell::new(on_envelope);
-    let measured: std::cell::RefCell<Vec<StrengthEnvelope>> = Default::default();
-    let measure = |micro: MicroParameters| -> Result<StrengthEnvelope, DirectShearError> {
-        if let Some(e) = measured.borrow().iter().find(|e| e.micro == micro) {
-            return Ok(e.clone());
-        }
-        let e = samples.envelope(micro)?;
-        (on_envelope.borrow_mut())(&e);
-        measured.borrow_mut().push(e.clone());
-        Ok(e)
-    };
+    let memo = Measured::new(samples, on_envelope);
+    let measure = |micro| memo.measure(micro);
     check_resolution(&measure(MicroParameters::frictional(mu))?, target_pa)?;
     let (strength, e) = search_cohesion(&measure, mu, target_pa, settings)?;
     // φ′ is not searched: the target records the one μ and the cohesion give.
@@ -734,11 +752,7 @@ pub fn calibrate_cohesion(
         cohesion_pa: target_pa,
         friction_angle_deg: e.pooled.phi_deg,
     };
-    let history = measured
-        .borrow()
-        .iter()
-        .map(|e| (e.micro, e.pooled.c_pa, e.pooled.phi_deg))
-        .collect();
+    let history = memo.history();
     Ok(StrengthCalibration {
         target,
         micro: settings
