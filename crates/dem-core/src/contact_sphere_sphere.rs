@@ -350,27 +350,39 @@ mod tests {
         assert_eq!(f.t_i, DVec3::ZERO);
     }
 
+    /// Sphere j (radius `rj`) at height `z` above sphere i (radius `ri`) at the
+    /// origin, sliding past it at 1 m/s along x, μ = 0.3, unit effective mass.
+    fn slide_past(
+        step: &PairStep,
+        (ri, rj): (f64, f64),
+        z: f64,
+        u: &mut DVec3,
+        bond: &mut bool,
+    ) -> Option<PairForce> {
+        pair_force(
+            &law(),
+            step,
+            DVec3::ZERO,
+            DVec3::new(0.0, 0.0, z),
+            ri,
+            rj,
+            DVec3::ZERO,
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::ZERO,
+            DVec3::ZERO,
+            0.3,
+            || 1.0,
+            u,
+            bond,
+        )
+    }
+
     #[test]
     fn shear_force_is_capped_at_coulomb_and_drags_i_along_j() {
         let mut u = DVec3::ZERO;
         let mut last = None;
         for _ in 0..1000 {
-            last = pair_force(
-                &law(),
-                &STEP,
-                DVec3::ZERO,
-                DVec3::new(0.0, 0.0, 0.99),
-                0.5,
-                0.5,
-                DVec3::ZERO,
-                DVec3::new(1.0, 0.0, 0.0),
-                DVec3::ZERO,
-                DVec3::ZERO,
-                0.3,
-                || 1.0,
-                &mut u,
-                &mut false,
-            );
+            last = slide_past(&STEP, (0.5, 0.5), 0.99, &mut u, &mut false);
         }
         let f = last.unwrap();
         let fnorm = 1e6 * 0.01;
@@ -388,26 +400,7 @@ mod tests {
             cohesion_pa: 1e4,
             ..STEP
         };
-        let (ri, rj) = (0.5, 0.3);
-        // j at height z above i, sliding past it at 1 m/s.
-        let at = |z: f64, u: &mut DVec3, bond: &mut bool| {
-            pair_force(
-                &law(),
-                &step,
-                DVec3::ZERO,
-                DVec3::new(0.0, 0.0, z),
-                ri,
-                rj,
-                DVec3::ZERO,
-                DVec3::new(1.0, 0.0, 0.0),
-                DVec3::ZERO,
-                DVec3::ZERO,
-                0.3,
-                || 1.0,
-                u,
-                bond,
-            )
-        };
+        let at = |z: f64, u: &mut DVec3, bond: &mut bool| slide_past(&step, (0.5, 0.3), z, u, bond);
         let mut u = DVec3::ZERO;
         let mut bond = false;
         let mut last = None;
