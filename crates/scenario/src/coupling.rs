@@ -500,15 +500,10 @@ impl<'a, L: FrictionLaw> Run<'a, L> {
                 .map_err(|e| dem_error(f, "mechanics.bond", e))?;
             self.assumptions.push(bond_assumption(b));
         }
-        match (
-            s.mechanics.cohesion,
-            crate::cohesion_calibration::contact_cohesion(self.l)?,
-        ) {
-            (Some(Cohesion::Soil { to_bed, .. }), Some((_, Some(cal)))) => {
-                self.assumptions.push(cal.assumption(to_bed))
-            }
-            (_, Some((c, None))) => self.assumptions.push(cohesion_assumption(&c)),
-            _ => {}
+        match crate::cohesion_calibration::contact_cohesion(self.l)? {
+            Some((c, Some(cal))) => self.assumptions.push(cal.assumption(c.to_walls)),
+            Some((c, None)) => self.assumptions.push(cohesion_assumption(&c)),
+            None => {}
         }
         let mut settle = self.relax_settle(RunPhase::Settling, 0, nu.max_settle_steps, progress)?;
         if s.mechanics.bond.is_some() {
